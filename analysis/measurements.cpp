@@ -1,0 +1,63 @@
+#include "analysis/measurements.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "common/progress.hpp"
+#include "packer/cell_grid.hpp"
+
+namespace porepack::analysis {
+
+Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, double median_radius) {
+  const auto& sp = packing.spheres;
+  if (sp.empty()) throw std::invalid_argument("the packing has no spheres");
+  Measurements m;
+  m.count = sp.size();
+  m.median_radius = median_radius;
+  double sum_r = 0, sum_r2 = 0, sum_r3 = 0, r_min = sp[0].radius, r_max = sp[0].radius;
+  m.top = sp[0].centre.z() + sp[0].radius;
+  for (const auto& s : sp) {
+    sum_r += s.radius;
+    sum_r2 += s.radius * s.radius;
+    sum_r3 += s.radius * s.radius * s.radius;
+    r_min = std::min(r_min, s.radius);
+    r_max = std::max(r_max, s.radius);
+    m.top = std::max(m.top, s.centre.z() + s.radius);
+  }
+  m.mean_diameter = 2.0 * sum_r / static_cast<double>(sp.size());
+  m.sauter_diameter = 2.0 * sum_r3 / sum_r2;
+  const double d = m.mean_diameter;
+  m.window = {spec.margin * d, m.top - spec.margin * d};
+  if (!(m.window.thickness() > 0)) {
+    throw std::invalid_argument(fmt::format(
+        "the packing is {:.4g} mean diameters thick, too thin for a bulk window with margin {} (needs more than {}); "
+        "lower [analysis] margin or pack more spheres",
+        m.top / d, spec.margin, 2 * spec.margin));
+  }
+
+  common::Stopwatch clock;
+  m.porosity = slab_porosity(packing, m.window);
+  m.porosity_whole = slab_porosity(packing, {0.0, m.top});
+  m.profile = porosity_profile(packing, spec.profile_bin * d, m.top);
+  m.timings["porosity"] = clock.seconds();
+
+  clock = {};
+  const auto grid = packer::CellGrid::for_packing(packing);
+  m.contacts = find_contacts(packing, grid, spec.contact_tolerance);
+  for (auto f : m.contacts.on_floor) m.floor_contacts += f;
+  const auto edges = spec.radius_class_edges.empty() ? default_radius_class_edges(median_radius, r_min, r_max)
+                                                     : spec.radius_class_edges;
+  m.coordination = coordination(packing, m.contacts, m.window, edges);
+  m.timings["contacts"] = clock.seconds();
+
+  if (spec.rdf) {
+    clock = {};
+    m.rdf = radial_distribution(packing, m.window, d, spec.rdf_max, spec.rdf_bin);
+    m.timings["rdf"] = clock.seconds();
+  }
+  return m;
+}
+
+}  // namespace porepack::analysis

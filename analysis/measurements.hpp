@@ -1,0 +1,48 @@
+#pragma once
+// All measurements of Sec. IV on one packing, with the settings of the scene's [analysis] section.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/contacts.hpp"
+#include "analysis/porosity.hpp"
+#include "analysis/rdf.hpp"
+#include "packer/packing.hpp"
+
+namespace porepack::analysis {
+
+/// The scene's [analysis] section. Lengths in units of the mean diameter D (number mean of 2 r_i).
+struct AnalysisSpec {
+  double margin = 3.0;              ///< D excluded above the floor and below the top for bulk measures
+  bool rdf = true;                  ///< compute g(r)
+  double rdf_max = 5.0;             ///< largest r of g(r), in D
+  double rdf_bin = 0.02;            ///< bin width of g(r), in D
+  double profile_bin = 0.1;         ///< slab thickness of the porosity profile, in D
+  double contact_tolerance = 1e-6;  ///< relative gap that still counts as contact
+  std::vector<double> radius_class_edges;  ///< m; empty: default_radius_class_edges
+};
+
+/// What `measure` found. All lengths in metres unless named otherwise.
+struct Measurements {
+  std::uint64_t count = 0;
+  double mean_diameter = 0;         ///< D, number mean of 2 r_i
+  double sauter_diameter = 0;       ///< d_32 = 2 sum r^3 / sum r^2
+  double median_radius = 0;         ///< r_o used for the default radius classes
+  double top = 0;                   ///< max over spheres of z_i + r_i
+  Slab window;                      ///< bulk window [margin D, top - margin D]
+  double porosity = 0;              ///< porosity of the bulk window
+  double porosity_whole = 0;        ///< porosity of [0, top]
+  std::vector<ProfileBin> profile;  ///< porosity against z
+  Contacts contacts;
+  Coordination coordination;
+  std::uint64_t floor_contacts = 0;
+  std::optional<Rdf> rdf;
+  std::map<std::string, double> timings;  ///< seconds per stage
+};
+
+/// Measures a packing. Throws std::invalid_argument when the bulk window is empty (the packing is
+/// thinner than two margins); the message says how thick it is and what margin would fit.
+Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, double median_radius);
+
+}  // namespace porepack::analysis

@@ -1,0 +1,51 @@
+#include "analysis/porosity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace porepack::analysis {
+namespace {
+// Antiderivative of pi (r^2 - t^2) in t = z - z_c.
+double cap_primitive(double r, double t) { return std::numbers::pi * (r * r * t - t * t * t / 3.0); }
+}  // namespace
+
+double slab_solid_volume(const packer::Sphere& s, Slab slab) {
+  const double r = s.radius;
+  const double t_lo = std::max(slab.z_lo - s.centre.z(), -r);
+  const double t_hi = std::min(slab.z_hi - s.centre.z(), r);
+  if (!(t_hi > t_lo)) return 0.0;
+  return cap_primitive(r, t_hi) - cap_primitive(r, t_lo);
+}
+
+double slab_porosity(const packer::Packing& packing, Slab slab) {
+  if (!(slab.thickness() > 0)) throw std::invalid_argument("porosity slab must have z_hi > z_lo");
+  double solid = 0;
+  for (const auto& s : packing.spheres) solid += slab_solid_volume(s, slab);
+  return 1.0 - solid / (packing.domain.size_x * packing.domain.size_y * slab.thickness());
+}
+
+std::vector<ProfileBin> porosity_profile(const packer::Packing& packing, double bin, double z_top) {
+  if (!(bin > 0) || !(z_top > 0)) throw std::invalid_argument("porosity profile needs bin > 0 and z_top > 0");
+  const std::size_t n = static_cast<std::size_t>(std::ceil(z_top / bin));
+  std::vector<double> solid(n, 0.0);
+  for (const auto& s : packing.spheres) {
+    const double lo = std::max(0.0, s.centre.z() - s.radius), hi = std::min(z_top, s.centre.z() + s.radius);
+    if (!(hi > lo)) continue;
+    const std::size_t first = std::min(n - 1, static_cast<std::size_t>(lo / bin));
+    const std::size_t last = std::min(n - 1, static_cast<std::size_t>(hi / bin));
+    for (std::size_t k = first; k <= last; ++k) {
+      solid[k] += slab_solid_volume(s, {bin * static_cast<double>(k), std::min(z_top, bin * static_cast<double>(k + 1))});
+    }
+  }
+  std::vector<ProfileBin> out(n);
+  const double area = packing.domain.size_x * packing.domain.size_y;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double lo = bin * static_cast<double>(k), hi = std::min(z_top, bin * static_cast<double>(k + 1));
+    out[k] = {lo, hi, 1.0 - solid[k] / (area * (hi - lo))};
+  }
+  return out;
+}
+
+}  // namespace porepack::analysis

@@ -1,0 +1,40 @@
+#pragma once
+// The subcommands of `porepack`. Each returns the process exit code; errors are thrown as
+// common::Error subclasses and turned into exit codes by main.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/measurements.hpp"
+#include "io/stats_json.hpp"
+#include "scene/scene.hpp"
+
+namespace porepack::app {
+
+struct PackOptions {
+  std::filesystem::path scene;
+  std::filesystem::path output;
+  std::vector<std::string> overrides;
+  bool force = false;
+};
+
+struct AnalyzeOptions {
+  std::filesystem::path input;   ///< a pack output folder or a packing.csv
+  std::filesystem::path scene;   ///< scene for a bare packing.csv (default: scene.toml beside it)
+  std::filesystem::path output;  ///< empty: print stats.json to stdout
+  std::vector<std::string> overrides;
+  bool force = false;
+};
+
+/// `porepack pack SCENE -o DIR`: place the spheres of a scene and measure them.
+int run_pack(const PackOptions& options);
+/// `porepack analyze DIR|packing.csv`: measure an existing packing again.
+int run_analyze(const AnalyzeOptions& options);
+
+/// Measures with the scene's [analysis] settings; a window that does not fit is an InputError naming
+/// [analysis] margin.
+analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene);
+/// The human-readable summary printed at the end of pack and analyze.
+void print_summary(const analysis::Measurements& m, const io::RunInfo& info);
+
+}  // namespace porepack::app

@@ -1,0 +1,58 @@
+// porepack: random packings of random-size spheres, measured.
+//
+//   porepack pack SCENE -o DIR [--set section.key=value ...] [--force] [--quiet]
+//   porepack analyze DIR|packing.csv [--scene FILE] [-o DIR] [--set ...] [--force] [--quiet]
+//
+// Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 130 interrupted.
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "common/error.hpp"
+#include "common/interrupt.hpp"
+#include "common/progress.hpp"
+
+int main(int argc, char** argv) {
+  using namespace porepack;
+  CLI::App cli{"porepack: random packings of random-size spheres (Yang, Miller & Turcoliver 1996), measured", "porepack"};
+  cli.set_version_flag("--version", POREPACK_VERSION);
+  cli.require_subcommand(1);
+  bool quiet = false;
+  cli.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+
+  app::PackOptions pack;
+  auto* pack_cmd = cli.add_subcommand("pack", "place the spheres of a scene and measure them");
+  pack_cmd->add_option("scene", pack.scene, "scene file (TOML)")->required();
+  pack_cmd->add_option("-o,--output", pack.output, "output folder (created; must not exist or be empty)")->required();
+  pack_cmd->add_option("--set", pack.overrides, "override a scene key: section.key=value (repeatable)");
+  pack_cmd->add_flag("--force", pack.force, "replace an existing output folder");
+
+  app::AnalyzeOptions an;
+  auto* an_cmd = cli.add_subcommand("analyze", "measure an existing packing (pack output folder or packing.csv)");
+  an_cmd->add_option("input", an.input, "pack output folder or packing.csv")->required();
+  an_cmd->add_option("--scene", an.scene, "scene for a packing.csv (default: scene.toml beside it)");
+  an_cmd->add_option("-o,--output", an.output, "write stats.json and CSVs here instead of printing stats.json");
+  an_cmd->add_option("--set", an.overrides, "override a scene key, e.g. analysis.margin=2 (repeatable)");
+  an_cmd->add_flag("--force", an.force, "replace an existing output folder");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);  // prints help or the error
+    return code == 0 ? 0 : 2;
+  }
+  common::Progress::set_globally_enabled(!quiet);
+  common::install_interrupt_handlers();
+  try {
+    if (*pack_cmd) return app::run_pack(pack);
+    return app::run_analyze(an);
+  } catch (const common::Error& e) {
+    fmt::print(stderr, "porepack: error: {}\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "porepack: internal error: {}\n", e.what());
+    return 1;
+  }
+}

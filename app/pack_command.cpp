@@ -1,0 +1,71 @@
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "app/commands.hpp"
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "io/output_dir.hpp"
+#include "io/packing_csv.hpp"
+#include "io/packing_vtp.hpp"
+#include "packer/initial_placement.hpp"
+
+namespace porepack::app {
+
+int run_pack(const PackOptions& opt) {
+  const auto sc = scene::load_scene(opt.scene, opt.overrides);
+  io::OutputDir out(opt.output, opt.force);  // refuses an existing folder before any work
+
+  // Say what this run is, MFEM-style, before it starts.
+  fmt::print("porepack pack {} -> {}\n", opt.scene.string(), out.target().string());
+  if (!opt.overrides.empty()) fmt::print("  overrides: --set {}\n", fmt::join(opt.overrides, " --set "));
+  const auto& p = sc.packing;
+  fmt::print("  domain {} x {} m, {}, phi_0 = {}, seed {}\n", sc.domain.size_x, sc.domain.size_y,
+             p.count ? fmt::format("N = {}", *p.count) : fmt::format("Z = {} m", *sc.domain.height), p.initial_porosity, p.seed);
+  fmt::print("  sizes: {}", sc.sizes.distribution);
+  if (sc.sizes.median_radius) fmt::print(", r_o = {} m", *sc.sizes.median_radius);
+  if (sc.sizes.distribution == "lognormal") fmt::print(", sigma = {}, truncation = {}", sc.sizes.sigma, sc.sizes.truncation);
+  fmt::print("\n");
+  std::fflush(stdout);
+
+  io::RunInfo info;
+  common::Stopwatch clock;
+  packer::Packing packing;
+  try {
+    packing = packer::place_initial(sc.placement(), sc.size_distribution());
+  } catch (const std::invalid_argument& e) {
+    throw common::InputError(fmt::format("{}: {}", sc.source, e.what()));
+  }
+  info.timings["placement"] = clock.seconds();
+  info.stage = "initial_placement";
+  info.seed = p.seed;
+  info.domain = packing.domain;
+  info.initial_porosity_eq_3_3 = packer::initial_porosity_eq_3_3(packing);
+  info.scene_json = scene::to_json(sc);
+  fmt::print(stderr,
+             "note: this packing is the initial, overlapping placement of Sec. III.A; the rearrangement of "
+             "Sec. III.B is not implemented yet, so the spheres overlap\n");
+
+  const auto m = measure_for_scene(packing, sc);
+
+  clock = {};
+  io::write_packing_csv(out.path() / "packing.csv", packing.spheres);
+  io::write_packing_vtp(out.path() / "packing.vtp", packing.spheres);
+  std::vector<std::string> notes = {
+      fmt::format("stage: {}; {} spheres; initial height Z = {} m{}", info.stage, packing.spheres.size(), packing.domain.height,
+                  sc.domain.height ? "" : " (from [packing] count by Eq. 3.3)")};
+  std::ofstream(out.path() / "scene.toml") << scene::to_toml(sc, notes);
+  info.timings["write"] = clock.seconds();
+  io::write_measurement_files(out.path(), m, info);
+  out.commit();
+
+  print_summary(m, info);
+  fmt::print("wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json, porosity_profile.csv, coordination_by_radius.csv{}}}\n",
+             out.target().string(), m.rdf ? ", rdf.csv" : "");
+  return 0;
+}
+
+}  // namespace porepack::app

@@ -1,0 +1,36 @@
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "common/error.hpp"
+
+namespace porepack::app {
+
+analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene) {
+  try {
+    return analysis::measure(packing, scene.analysis, scene.size_distribution().median_radius());
+  } catch (const std::invalid_argument& e) {
+    throw common::InputError(fmt::format("{}: [analysis] {}", scene.source, e.what()));
+  }
+}
+
+void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
+  const auto& c = m.coordination;
+  fmt::print("spheres                 {}\n", m.count);
+  fmt::print("mean diameter           {:.6g} m (Sauter d32 {:.6g} m)\n", m.mean_diameter, m.sauter_diameter);
+  fmt::print("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters)\n", m.window.z_lo, m.window.z_hi,
+             m.window.thickness() / m.mean_diameter);
+  fmt::print("porosity (bulk)         {:.5f}\n", m.porosity);
+  fmt::print("porosity (0 to top)     {:.5f}\n", m.porosity_whole);
+  fmt::print("coordination (bulk)     {:.4f} over {} spheres, tolerance {:g}\n", c.mean, c.spheres, m.contacts.tolerance);
+  fmt::print("max overlap             {:.4g} of the radii sum ({} overlapping pairs)\n", m.contacts.max_overlap_relative,
+             m.contacts.overlapping_pairs);
+  if (m.rdf) fmt::print("rdf                     {} bins to {:.3g} mean diameters\n", m.rdf->r.size(), m.rdf->max_used);
+  double total = 0;
+  for (const auto& [k, v] : info.timings) total += v;
+  for (const auto& [k, v] : m.timings) total += v;
+  fmt::print("time                    {:.3f} s\n", total);
+}
+
+}  // namespace porepack::app

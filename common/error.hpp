@@ -1,0 +1,60 @@
+#pragma once
+// Errors that porepack reports to its user, one type per exit code, and debug-only assertions.
+//
+// User-facing checks (bad scene, bad file, bad command line) are always on and throw a typed error
+// with a message that names the file, key or line and quotes the bad value. Internal invariants use
+// POREPACK_ASSERT, which compiles away in release builds.
+#include <cassert>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace porepack::common {
+
+/// Base of every error porepack reports; `exit_code()` is what the command returns for it.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  virtual int exit_code() const noexcept = 0;
+};
+
+/// The command line is wrong (unknown option, missing argument): exit code 2.
+class UsageError : public Error {
+ public:
+  using Error::Error;
+  int exit_code() const noexcept override { return 2; }
+};
+
+/// An input (scene, packing file, override) is wrong or refers to something that is not there;
+/// also an output that would overwrite existing data without --force: exit code 3.
+class InputError : public Error {
+ public:
+  using Error::Error;
+  int exit_code() const noexcept override { return 3; }
+};
+
+/// porepack itself failed (a bug, a full disk, a failed write): exit code 1.
+class InternalError : public Error {
+ public:
+  using Error::Error;
+  int exit_code() const noexcept override { return 1; }
+};
+
+/// The user pressed Ctrl-C (SIGINT) or sent SIGTERM: exit code 130.
+class Interrupted : public Error {
+ public:
+  Interrupted() : Error("interrupted") {}
+  int exit_code() const noexcept override { return 130; }
+};
+
+}  // namespace porepack::common
+
+/// Always-on check of user input: throws `ErrorType` with a fmt-formatted message when `cond` fails.
+#define POREPACK_CHECK(cond, ErrorType, ...)             \
+  do {                                                   \
+    if (!(cond)) throw ErrorType(fmt::format(__VA_ARGS__)); \
+  } while (false)
+
+/// Debug-only internal invariant; never used for anything a user can cause.
+#define POREPACK_ASSERT(cond) assert(cond)

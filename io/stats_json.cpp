@@ -1,0 +1,92 @@
+#include "io/stats_json.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+
+namespace porepack::io {
+namespace {
+
+using nlohmann::ordered_json;
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
+}
+
+}  // namespace
+
+std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
+  ordered_json j;
+  j["porepack_version"] = POREPACK_VERSION;
+  j["stage"] = info.stage;
+  j["count"] = m.count;
+  j["seed"] = info.seed;
+  j["domain"] = {{"size", {info.domain.size_x, info.domain.size_y}}, {"height", info.domain.height}, {"top", m.top}};
+  j["initial_porosity_eq_3_3"] = info.initial_porosity_eq_3_3;
+  j["mean_diameter"] = m.mean_diameter;
+  j["sauter_diameter"] = m.sauter_diameter;
+  j["porosity"] = m.porosity;
+  j["porosity_window"] = {m.window.z_lo, m.window.z_hi};
+  j["porosity_whole"] = m.porosity_whole;
+  const auto& c = m.coordination;
+  j["coordination_mean"] = c.mean;
+  j["coordination_spheres"] = c.spheres;
+  j["coordination_histogram"] = c.histogram;
+  j["contact_tolerance"] = m.contacts.tolerance;
+  j["contact_rule"] = "gap <= contact_tolerance * (r_i + r_j); spheres with centres in porosity_window; rattlers included";
+  ordered_json classes = ordered_json::array();
+  for (const auto& rc : c.by_radius)
+    classes.push_back({{"r_lo", rc.r_lo}, {"r_hi", rc.r_hi}, {"spheres", rc.spheres}, {"mean", rc.mean}, {"histogram", rc.histogram}});
+  j["coordination_by_radius"] = classes;
+  j["floor_contacts"] = m.floor_contacts;
+  j["contact_pairs"] = m.contacts.pairs;
+  j["overlapping_pairs"] = m.contacts.overlapping_pairs;
+  j["max_overlap_relative"] = m.contacts.max_overlap_relative;
+  j["max_floor_penetration_relative"] = m.contacts.max_floor_penetration_relative;
+  if (m.rdf) {
+    j["rdf"] = {{"file", "rdf.csv"}, {"unit", "mean_diameter"}, {"bin", m.rdf->bin}, {"max", m.rdf->max_used},
+                {"reference_spheres", m.rdf->reference_spheres}};
+  }
+  ordered_json t = ordered_json::object();
+  for (const auto& [k, v] : info.timings) t[k] = v;
+  for (const auto& [k, v] : m.timings) t[k] = v;
+  j["timings"] = t;
+  j["scene"] = info.scene_json.empty() ? ordered_json() : ordered_json::parse(info.scene_json);
+  return j.dump(2) + "\n";
+}
+
+void write_measurement_files(const std::filesystem::path& dir, const analysis::Measurements& m, const RunInfo& info) {
+  write_text(dir / "stats.json", stats_json(m, info));
+
+  std::string profile = "z_lo,z_hi,porosity\n";
+  for (const auto& b : m.profile) profile += fmt::format("{},{},{}\n", b.z_lo, b.z_hi, b.porosity);
+  write_text(dir / "porosity_profile.csv", profile);
+
+  std::string classes = "r_lo,r_hi,spheres,mean";
+  const std::size_t width = m.coordination.histogram.size();
+  for (std::size_t k = 0; k < width; ++k) classes += fmt::format(",n{}", k);
+  classes += "\n";
+  auto row = [&](double lo, double hi, std::uint64_t n, double mean, const std::vector<std::uint64_t>& h) {
+    classes += fmt::format("{},{},{},{}", lo, hi, n, mean);
+    for (std::size_t k = 0; k < width; ++k) classes += fmt::format(",{}", k < h.size() ? h[k] : 0);
+    classes += "\n";
+  };
+  for (const auto& rc : m.coordination.by_radius) row(rc.r_lo, rc.r_hi, rc.spheres, rc.mean, rc.histogram);
+  write_text(dir / "coordination_by_radius.csv", classes);
+
+  if (m.rdf) {
+    std::string rdf = "r_over_mean_diameter,g,pairs\n";
+    for (std::size_t k = 0; k < m.rdf->r.size(); ++k) rdf += fmt::format("{},{},{}\n", m.rdf->r[k], m.rdf->g[k], m.rdf->pairs[k]);
+    write_text(dir / "rdf.csv", rdf);
+  }
+}
+
+}  // namespace porepack::io

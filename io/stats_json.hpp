@@ -1,0 +1,30 @@
+#pragma once
+// stats.json and the CSV files beside it: what `measure` found, with the scene it was run with.
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "analysis/measurements.hpp"
+#include "packer/packing.hpp"
+
+namespace porepack::io {
+
+/// What a run adds to the measurements: how the packing was made and how long each stage took.
+struct RunInfo {
+  std::string stage;                 ///< state of the packing, e.g. "initial_placement"
+  std::uint64_t seed = 0;
+  packer::Domain domain;
+  double initial_porosity_eq_3_3 = 0;  ///< right-hand side of Eq. 3.3 for the placed spheres
+  std::string scene_json;            ///< the resolved scene (scene::to_json)
+  std::map<std::string, double> timings;  ///< seconds per stage, merged with the measurement timings
+};
+
+/// stats.json text: count, porosity, porosity_window, coordination_mean, coordination_histogram,
+/// max_overlap_relative, seed, timings and the rest (see docs/outputs.md).
+std::string stats_json(const analysis::Measurements& m, const RunInfo& info);
+
+/// Writes stats.json, porosity_profile.csv, coordination_by_radius.csv and (if computed) rdf.csv
+/// into `dir`.
+void write_measurement_files(const std::filesystem::path& dir, const analysis::Measurements& m, const RunInfo& info);
+
+}  // namespace porepack::io

@@ -1,0 +1,101 @@
+#pragma once
+// Cell lists of Sec. III.A: the domain is cut into cells of edge d_c >= D_m + delta, so that every
+// sphere that can overlap a given one lies in the 27 cells around it.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "packer/packing.hpp"
+
+namespace porepack::packer {
+
+/// A uniform grid of cells, periodic in x and y, bounded (clamped) in z, holding sphere ids.
+///
+/// Cells along x number n_x = max(1, floor(X / min_edge)), so each cell edge is X / n_x >= min_edge
+/// (likewise y; z uses min_edge over [z_lo, z_hi]). A neighbour query with cutoff c visits
+/// ceil(c / edge) cells either side along each axis and reports each periodic image of a candidate
+/// once, with the shift that brings it next to the query point. That stays right for periods of only
+/// one or two cells, where the same cell is visited with different shifts. Centres outside
+/// [z_lo, z_hi] go to the end cells; clamping never separates two points closer than an edge.
+/// Ids are dense indices 0..capacity-1; storage is 12 bytes a sphere plus 4 bytes a cell.
+class CellGrid {
+ public:
+  /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m).
+  CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity);
+
+  /// Builds a grid holding every sphere of `packing` (id = index), with min_edge = largest diameter
+  /// + delta, or `min_edge` if larger (for queries wider than a contact, such as the RDF).
+  static CellGrid for_packing(const Packing& packing, double min_edge = 0);
+
+  /// Adds (or re-adds) an id; its centre must lie in [0,X) x [0,Y) (wrap_periodic it first).
+  void insert(std::uint32_t id, const Vec3& centre);
+  void remove(std::uint32_t id);
+  /// Moves a held id to the cell of its new centre.
+  void move(std::uint32_t id, const Vec3& centre);
+  bool contains(std::uint32_t id) const { return id < cell_of_.size() && cell_of_[id] != kNone; }
+
+  /// Calls f(id, shift) for every held sphere id and every periodic image of it whose cell lies
+  /// within `cutoff` (m) of the cell of p. The image's centre is centre[id] + shift, shift being a
+  /// multiple of X along x and of Y along y. Candidates may be farther than the cutoff: test the
+  /// distance. Every image within the cutoff is reported exactly once.
+  template <class F>
+  void for_each_candidate(const Vec3& p, double cutoff, F&& f) const;
+
+  int cells_x() const { return nx_; }
+  int cells_y() const { return ny_; }
+  int cells_z() const { return nz_; }
+  double edge_x() const { return ex_; }
+  double edge_y() const { return ey_; }
+  double edge_z() const { return ez_; }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  int cell_x(double x) const { return clamp_index(static_cast<long>(std::floor(wrap_periodic(x, size_x_) / ex_)), nx_); }
+  int cell_y(double y) const { return clamp_index(static_cast<long>(std::floor(wrap_periodic(y, size_y_) / ey_)), ny_); }
+  int cell_z(double z) const {
+    const double t = (z - z_lo_) / ez_;
+    if (!(t > 0)) return 0;  // also catches NaN
+    return t >= nz_ ? nz_ - 1 : static_cast<int>(t);
+  }
+  static int clamp_index(long i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : static_cast<int>(i)); }
+  std::uint32_t cell_index(int ix, int iy, int iz) const {
+    return static_cast<std::uint32_t>((static_cast<long>(iz) * ny_ + iy) * nx_ + ix);
+  }
+
+  double size_x_, size_y_, z_lo_;
+  int nx_, ny_, nz_;
+  double ex_, ey_, ez_;
+  std::vector<std::uint32_t> head_;     // first id in each cell
+  std::vector<std::uint32_t> next_;     // next id in the same cell
+  std::vector<std::uint32_t> prev_;     // previous id in the same cell (kNone for the head)
+  std::vector<std::uint32_t> cell_of_;  // cell of each id (kNone if not held)
+};
+
+template <class F>
+void CellGrid::for_each_candidate(const Vec3& p, double cutoff, F&& f) const {
+  const int cx = cell_x(p.x()), cy = cell_y(p.y()), cz = cell_z(p.z());
+  const int kx = std::max(1, static_cast<int>(std::ceil(cutoff / ex_)));
+  const int ky = std::max(1, static_cast<int>(std::ceil(cutoff / ey_)));
+  const int kz = std::max(1, static_cast<int>(std::ceil(cutoff / ez_)));
+  // p's own image offset: a query point outside [0,X) sees shifts relative to its wrapped cell.
+  const double base_x = p.x() - wrap_periodic(p.x(), size_x_);
+  const double base_y = p.y() - wrap_periodic(p.y(), size_y_);
+  for (int dz = -kz; dz <= kz; ++dz) {
+    const int iz = cz + dz;
+    if (iz < 0 || iz >= nz_) continue;
+    for (int dy = -ky; dy <= ky; ++dy) {
+      const int raw_y = cy + dy;
+      const int wy = ((raw_y % ny_) + ny_) % ny_;
+      const double shift_y = base_y + size_y_ * static_cast<double>((raw_y - wy) / ny_);
+      for (int dx = -kx; dx <= kx; ++dx) {
+        const int raw_x = cx + dx;
+        const int wx = ((raw_x % nx_) + nx_) % nx_;
+        const double shift_x = base_x + size_x_ * static_cast<double>((raw_x - wx) / nx_);
+        const Vec3 shift(shift_x, shift_y, 0.0);
+        for (std::uint32_t id = head_[cell_index(wx, wy, iz)]; id != kNone; id = next_[id]) f(id, shift);
+      }
+    }
+  }
+}
+
+}  // namespace porepack::packer

@@ -1,0 +1,33 @@
+#pragma once
+// Sec. III.A: the initial, overlapping placement of spheres in the domain.
+#include <cstdint>
+#include <optional>
+
+#include "packer/packing.hpp"
+#include "packer/size_distribution.hpp"
+
+namespace porepack::packer {
+
+/// What fixes the number of spheres: either the initial depth Z, and spheres are added while
+/// Eq. 3.3 still holds, or the count N, and Z follows from Eq. 3.3 taken with equality.
+struct PlacementSpec {
+  double size_x = 0;                   ///< X (m)
+  double size_y = 0;                   ///< Y (m)
+  std::optional<double> height;        ///< Z (m); exactly one of height and count is set
+  std::optional<std::uint64_t> count;  ///< N
+  double initial_porosity = 0.45;      ///< phi_0 of Eq. 3.3
+  std::uint64_t seed = 1;              ///< scene seed for the radii and positions streams
+};
+
+/// Places spheres with radii from `sizes` and centres uniform in [0,X) x [0,Y) x [0,Z).
+///
+/// Eq. 3.3, phi_0 <= 1 - (4 pi / 3 V_t) sum r_i^3, is read as: add spheres while it holds, so with a
+/// given Z the result has the largest N for which it holds. With a given N, Z is chosen so that it holds
+/// with equality. Radii and positions come from separate streams of the scene seed.
+/// Throws std::invalid_argument for an inconsistent spec (messages name the parameter).
+Packing place_initial(const PlacementSpec& spec, const SizeDistribution& sizes);
+
+/// 1 - (4 pi / 3 V_t) sum r_i^3 for the packing's domain: the right-hand side of Eq. 3.3.
+double initial_porosity_eq_3_3(const Packing& packing);
+
+}  // namespace porepack::packer

@@ -1,0 +1,25 @@
+#include "packer/random_stream.hpp"
+
+#include <new>
+
+namespace porepack::packer {
+namespace {
+// splitmix64 (Steele, Lea & Flood 2014): decorrelates nearby (seed, stream) pairs.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+RandomStream::RandomStream(std::uint64_t seed, Stream stream) : rng_(gsl_rng_alloc(gsl_rng_mt19937)) {
+  if (!rng_) throw std::bad_alloc();
+  const std::uint64_t mixed = splitmix64(seed ^ splitmix64(static_cast<std::uint64_t>(stream)));
+  // MT19937 takes a 32-bit seed; GSL maps seed 0 to its default, so avoid 0.
+  unsigned long s = static_cast<unsigned long>(mixed & 0xffffffffULL);
+  if (s == 0) s = 1;
+  gsl_rng_set(rng_.get(), s);
+}
+
+}  // namespace porepack::packer

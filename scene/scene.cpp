@@ -1,0 +1,456 @@
+#include "scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <toml++/toml.h>
+
+#include "common/error.hpp"
+
+namespace porepack::scene {
+namespace {
+
+using common::InputError;
+
+const std::vector<std::string> kSections = {"domain", "sizes", "packing", "analysis"};
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& allowed) {
+  std::string best;
+  std::size_t best_d = 3;  // suggest only close misspellings
+  for (const auto& a : allowed) {
+    const bool prefix = word.size() >= 3 && (a.rfind(word, 0) == 0 || word.rfind(a, 0) == 0);
+    const std::size_t d = prefix ? 0 : edit_distance(word, a);
+    if (d < best_d) best_d = d, best = a;
+  }
+  return best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best);
+}
+
+std::string describe(const toml::node& n) {
+  std::ostringstream os;
+  if (n.is_string()) {
+    os << '"' << n.value_or<std::string>("") << '"';
+  } else if (n.is_table()) {
+    return "a table";
+  } else if (n.is_array()) {
+    os << *n.as_array();
+  } else {
+    n.visit([&](auto&& v) { os << v; });
+  }
+  std::string s = os.str();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+// Where a key came from: "file:line:col", or the --set expression that put it there.
+class Locator {
+ public:
+  Locator(std::string source, std::map<std::string, std::string> overrides)
+      : source_(std::move(source)), overrides_(std::move(overrides)) {}
+  std::string at(const std::string& path, const toml::node* n) const {
+    return n ? at(path, n->source()) : at(path, toml::source_region{});
+  }
+  std::string at(const std::string& path, const toml::source_region& where) const {
+    if (auto it = overrides_.find(path); it != overrides_.end()) return fmt::format("--set {}", it->second);
+    if (where.begin.line > 0) return fmt::format("{}:{}:{}", source_, where.begin.line, where.begin.column);
+    return source_;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::map<std::string, std::string> overrides_;
+};
+
+// Reads the keys of one section with their types and ranges, and rejects the keys it did not read.
+class SectionReader {
+ public:
+  SectionReader(const toml::table* table, std::string name, const Locator& loc, std::vector<std::string> allowed)
+      : table_(table), name_(std::move(name)), loc_(loc), allowed_(std::move(allowed)) {
+    if (!table_) return;
+    for (auto&& [key, node] : *table_) {
+      const std::string k(key.str());
+      if (std::find(allowed_.begin(), allowed_.end(), k) == allowed_.end()) {
+        throw InputError(fmt::format("{}: [{}] unknown key '{}'{}; allowed: {}", loc_.at(name_ + "." + k, key.source()),
+                                     name_, k, suggestion(k, allowed_), fmt::join(allowed_, ", ")));
+      }
+    }
+  }
+
+  const toml::node* node(const std::string& key) const { return table_ ? table_->get(key) : nullptr; }
+  bool has(const std::string& key) const { return node(key) != nullptr; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(fmt::format("{}: [{}] {}: {}", loc_.at(name_ + "." + key, node(key)), name_, key, what));
+  }
+  [[noreturn]] void fail_type(const std::string& key, const char* expected) const {
+    const auto* n = node(key);
+    fail(key, fmt::format("expected {}, got {} {}", expected, type_name(*n), describe(*n)));
+  }
+
+  // A real number; integers are accepted. `ok` says whether it is in range; `range` says what is.
+  std::optional<double> number(const std::string& key, const std::function<bool(double)>& ok, const std::string& range) const {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    double v;
+    if (const auto* f = n->as_floating_point()) v = f->get();
+    else if (const auto* i = n->as_integer()) v = static_cast<double>(i->get());
+    else fail_type(key, "a number");
+    if (!std::isfinite(v) || !ok(v)) fail(key, fmt::format("must be {}, got {}", range, describe(*n)));
+    return v;
+  }
+  std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    const auto* i = n->as_integer();
+    if (!i) fail_type(key, "an integer");
+    if (i->get() < lo || i->get() > hi) fail(key, fmt::format("must be an integer in [{}, {}], got {}", lo, hi, i->get()));
+    return i->get();
+  }
+  std::optional<bool> boolean(const std::string& key) const {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail_type(key, "true or false");
+    return n->as_boolean()->get();
+  }
+  std::optional<std::string> choice(const std::string& key, const std::vector<std::string>& options) const {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail_type(key, fmt::format("one of \"{}\"", fmt::join(options, "\", \"")).c_str());
+    const std::string v = n->as_string()->get();
+    if (std::find(options.begin(), options.end(), v) == options.end())
+      fail(key, fmt::format("must be one of \"{}\", got \"{}\"{}", fmt::join(options, "\", \""), v, suggestion(v, options)));
+    return v;
+  }
+  std::optional<std::string> string(const std::string& key) const {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail_type(key, "a string");
+    return n->as_string()->get();
+  }
+  // An array of real numbers (integers accepted) of length `size` (0: any length).
+  std::optional<std::vector<double>> numbers(const std::string& key, std::size_t size) const {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    const auto* a = n->as_array();
+    const std::string expected = size ? fmt::format("an array of {} numbers", size) : std::string("an array of numbers");
+    if (!a) fail_type(key, expected.c_str());
+    if (size && a->size() != size) fail(key, fmt::format("expected {}, got {} with {} elements", expected, describe(*n), a->size()));
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      if (const auto* f = e.as_floating_point()) out.push_back(f->get());
+      else if (const auto* i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
+      else fail(key, fmt::format("expected {}, got {} in it", expected, type_name(e)));
+      if (!std::isfinite(out.back())) fail(key, "elements must be finite numbers");
+    }
+    return out;
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  const toml::table* table_;
+  std::string name_;
+  const Locator& loc_;
+  std::vector<std::string> allowed_;
+};
+
+const toml::table* section_table(const toml::table& root, const std::string& name, const Locator& loc) {
+  const auto* n = root.get(name);
+  if (!n) return nullptr;
+  if (!n->is_table()) throw InputError(fmt::format("{}: '{}' must be a section [{}], got {}", loc.at(name, n), name, name, type_name(*n)));
+  return n->as_table();
+}
+
+// Applies "section.key=value" to the document; returns the location table for messages.
+std::map<std::string, std::string> apply_overrides(toml::table& root, const std::vector<std::string>& overrides) {
+  std::map<std::string, std::string> where;
+  for (const auto& expr : overrides) {
+    const auto eq = expr.find('=');
+    const std::string path = eq == std::string::npos ? expr : expr.substr(0, eq);
+    const auto dot = path.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || path.find('.', dot + 1) != std::string::npos || dot == 0 ||
+        dot + 1 == path.size()) {
+      throw common::UsageError(fmt::format("--set '{}': expected section.key=value, e.g. packing.count=1000", expr));
+    }
+    const std::string section = path.substr(0, dot), key = path.substr(dot + 1), text = expr.substr(eq + 1);
+    if (std::find(kSections.begin(), kSections.end(), section) == kSections.end()) {
+      throw InputError(fmt::format("--set {}: unknown section [{}]{}; allowed: {}", expr, section, suggestion(section, kSections),
+                                   fmt::join(kSections, ", ")));
+    }
+    toml::table value_doc;
+    try {
+      value_doc = toml::parse("v = " + text);
+    } catch (const toml::parse_error&) {
+      value_doc = toml::table{{"v", text}};  // a bare word: a string
+    }
+    auto* sec = root.get(section);
+    if (!sec) {
+      root.insert(section, toml::table{});
+      sec = root.get(section);
+    }
+    if (!sec->is_table()) throw InputError(fmt::format("--set {}: '{}' is not a section in the scene", expr, section));
+    sec->as_table()->insert_or_assign(key, *value_doc.get("v"));
+    where[path] = expr;
+  }
+  return where;
+}
+
+std::string toml_number(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML tells floats from integers
+  return s;
+}
+
+std::string toml_string(const std::string& s) {
+  std::ostringstream os;
+  os << toml::value<std::string>(s);
+  return os.str();
+}
+
+}  // namespace
+
+packer::SizeDistribution Scene::size_distribution() const {
+  if (sizes.distribution == "table") {
+    packer::TabulatedSizes t;
+    for (const auto& [d, f] : sizes.table) {
+      t.diameters.push_back(d);
+      t.cumulative.push_back(f);
+    }
+    t.mass_basis = sizes.table_basis == "mass";
+    return packer::SizeDistribution(t);
+  }
+  const double sigma = sizes.distribution == "uniform" ? 0.0 : sizes.sigma;
+  return packer::SizeDistribution(packer::LognormalSizes{*sizes.median_radius, sigma, sizes.truncation});
+}
+
+packer::PlacementSpec Scene::placement() const {
+  packer::PlacementSpec p;
+  p.size_x = domain.size_x;
+  p.size_y = domain.size_y;
+  p.height = domain.height;
+  p.count = packing.count;
+  p.initial_porosity = packing.initial_porosity;
+  p.seed = packing.seed;
+  return p;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(source));
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", source, b.line, b.column, e.description()));
+  }
+  const Locator loc(source, apply_overrides(root, overrides));
+
+  Scene sc;
+  sc.source = source;
+  sc.overrides = overrides;
+  for (auto&& [key, node] : root) {
+    const std::string k(key.str());
+    if (k == "description") continue;
+    if (std::find(kSections.begin(), kSections.end(), k) == kSections.end()) {
+      throw InputError(fmt::format("{}: unknown section or key '{}'{}; allowed: description, [{}]", loc.at(k, key.source()), k,
+                                   suggestion(k, kSections), fmt::join(kSections, "], [")));
+    }
+  }
+  if (const auto* d = root.get("description")) {
+    if (!d->is_string()) throw InputError(fmt::format("{}: description: expected a string, got {}", loc.at("description", d), type_name(*d)));
+    sc.description = d->as_string()->get();
+  }
+  auto positive = [](double v) { return v > 0; };
+
+  // [domain]
+  const SectionReader domain(section_table(root, "domain", loc), "domain", loc, {"size", "height"});
+  if (!domain.has("size")) throw InputError(fmt::format("{}: [domain] size = [X, Y] is required (lateral period in metres)", source));
+  const auto size = *domain.numbers("size", 2);
+  if (!(size[0] > 0 && size[1] > 0)) domain.fail("size", fmt::format("both lengths must be > 0 (metres), got [{}, {}]", size[0], size[1]));
+  sc.domain.size_x = size[0];
+  sc.domain.size_y = size[1];
+  sc.domain.height = domain.number("height", positive, "> 0 (metres)");
+
+  // [sizes]
+  const SectionReader sizes(section_table(root, "sizes", loc), "sizes", loc,
+                            {"distribution", "median_radius", "sigma", "truncation", "table", "table_basis"});
+  sc.sizes.distribution = sizes.choice("distribution", {"lognormal", "uniform", "table"}).value_or("lognormal");
+  const std::string& dist = sc.sizes.distribution;
+  auto only_for = [&](const std::string& key, const std::vector<std::string>& kinds) {
+    if (sizes.has(key) && std::find(kinds.begin(), kinds.end(), dist) == kinds.end())
+      sizes.fail(key, fmt::format("applies to distribution = \"{}\" only, not \"{}\"", fmt::join(kinds, "\" or \""), dist));
+  };
+  only_for("median_radius", {"lognormal", "uniform"});
+  only_for("sigma", {"lognormal"});
+  only_for("truncation", {"lognormal"});
+  only_for("table", {"table"});
+  only_for("table_basis", {"table"});
+  if (dist != "table") {
+    sc.sizes.median_radius = sizes.number("median_radius", positive, "> 0 (metres)");
+    if (!sc.sizes.median_radius)
+      throw InputError(fmt::format("{}: [sizes] median_radius (r_o, metres) is required for distribution = \"{}\"", source, dist));
+  }
+  if (dist == "lognormal") {
+    sc.sizes.sigma = sizes.number("sigma", [](double v) { return v >= 0 && v <= 2; }, "in [0, 2]").value_or(0.3);
+    sc.sizes.truncation = sizes.number("truncation", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(0.005);
+  } else if (dist == "uniform") {
+    sc.sizes.sigma = 0;
+  } else {
+    const auto* n = sizes.node("table");
+    if (!n) throw InputError(fmt::format("{}: [sizes] table = [[d, F], ...] is required for distribution = \"table\"", source));
+    const auto* rows = n->as_array();
+    if (!rows) sizes.fail_type("table", "an array of [diameter, cumulative fraction] pairs");
+    for (std::size_t k = 0; k < rows->size(); ++k) {
+      const auto* row = (*rows)[k].as_array();
+      auto num = [&](std::size_t j) -> std::optional<double> {
+        if (!row || row->size() != 2) return std::nullopt;
+        if (const auto* f = (*row)[j].as_floating_point()) return f->get();
+        if (const auto* i = (*row)[j].as_integer()) return static_cast<double>(i->get());
+        return std::nullopt;
+      };
+      const auto d = num(0), f = num(1);
+      if (!d || !f) sizes.fail("table", fmt::format("row {} must be [diameter (m), cumulative fraction], got {}", k + 1, describe((*rows)[k])));
+      sc.sizes.table.emplace_back(*d, *f);
+    }
+    sc.sizes.table_basis = sizes.choice("table_basis", {"mass", "number"}).value_or("mass");
+    try {
+      (void)sc.size_distribution();
+    } catch (const std::invalid_argument& e) {
+      sizes.fail("table", e.what());
+    }
+  }
+
+  // [packing]
+  const SectionReader packing(section_table(root, "packing", loc), "packing", loc,
+                              {"count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed"});
+  if (auto c = packing.integer("count", 1, 1'000'000'000)) sc.packing.count = static_cast<std::uint64_t>(*c);
+  sc.packing.initial_porosity =
+      packing.number("initial_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(0.45);
+  sc.packing.stable_sites = static_cast<int>(packing.integer("stable_sites", 1, 1000).value_or(1));
+  sc.packing.porosity_index = static_cast<int>(packing.integer("porosity_index", 1, 1000).value_or(1));
+  if (sc.packing.porosity_index > sc.packing.stable_sites)
+    packing.fail(packing.has("porosity_index") ? "porosity_index" : "stable_sites",
+                 fmt::format("porosity_index I = {} must be <= stable_sites N_s = {}", sc.packing.porosity_index, sc.packing.stable_sites));
+  sc.packing.max_moves = static_cast<int>(packing.integer("max_moves", 1, 100'000'000).value_or(100));
+  sc.packing.seed = static_cast<std::uint64_t>(packing.integer("seed", 0, std::numeric_limits<std::int64_t>::max()).value_or(1));
+
+  if (sc.domain.height.has_value() == sc.packing.count.has_value()) {
+    throw InputError(fmt::format("{}: give exactly one of [domain] height (and spheres fill it to phi_0 by Eq. 3.3) "
+                                 "or [packing] count (and the height follows); {}",
+                                 source, sc.domain.height ? "both are given" : "neither is given"));
+  }
+
+  // [analysis]
+  const SectionReader an(section_table(root, "analysis", loc), "analysis", loc,
+                         {"margin", "rdf", "rdf_max", "rdf_bin", "profile_bin", "contact_tolerance", "radius_class_edges"});
+  auto& a = sc.analysis;
+  a.margin = an.number("margin", [](double v) { return v >= 0 && v <= 1000; }, "in [0, 1000] mean diameters").value_or(3.0);
+  a.rdf = an.boolean("rdf").value_or(true);
+  a.rdf_max = an.number("rdf_max", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] mean diameters").value_or(5.0);
+  a.rdf_bin = an.number("rdf_bin", [&](double v) { return v > 0 && v <= a.rdf_max; }, "> 0 and <= rdf_max").value_or(0.02);
+  a.profile_bin = an.number("profile_bin", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] mean diameters").value_or(0.1);
+  a.contact_tolerance =
+      an.number("contact_tolerance", [](double v) { return v >= 0 && v < 0.1; }, "in [0, 0.1) (relative gap)").value_or(1e-6);
+  if (auto e = an.numbers("radius_class_edges", 0)) {
+    if (e->size() < 2) an.fail("radius_class_edges", "needs at least two edges (metres)");
+    for (std::size_t k = 0; k < e->size(); ++k) {
+      if (!((*e)[k] >= 0) || (k > 0 && !((*e)[k] > (*e)[k - 1])))
+        an.fail("radius_class_edges", fmt::format("edges must be >= 0 and increase strictly; element {} is {}", k + 1, (*e)[k]));
+    }
+    a.radius_class_edges = *e;
+  }
+  return sc;
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot open scene '{}': {}", file.string(), std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), file.string(), overrides);
+}
+
+std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
+  std::string out = "# Resolved scene: every key porepack used, defaults filled in; `porepack pack` on this file\n"
+                    "# gives the same packing.\n";
+  out += fmt::format("# From {}", sc.source);
+  if (!sc.overrides.empty()) out += fmt::format(" with --set {}", fmt::join(sc.overrides, " --set "));
+  out += "\n";
+  for (const auto& n : notes) out += fmt::format("# {}\n", n);
+  if (!sc.description.empty()) out += fmt::format("description = {}\n", toml_string(sc.description));
+
+  out += fmt::format("\n[domain]\nsize = [{}, {}]\n", toml_number(sc.domain.size_x), toml_number(sc.domain.size_y));
+  if (sc.domain.height) out += fmt::format("height = {}\n", toml_number(*sc.domain.height));
+
+  const auto& s = sc.sizes;
+  out += fmt::format("\n[sizes]\ndistribution = {}\n", toml_string(s.distribution));
+  if (s.median_radius) out += fmt::format("median_radius = {}\n", toml_number(*s.median_radius));
+  if (s.distribution == "lognormal")
+    out += fmt::format("sigma = {}\ntruncation = {}\n", toml_number(s.sigma), toml_number(s.truncation));
+  if (s.distribution == "table") {
+    out += "table = [\n";
+    for (const auto& [d, f] : s.table) out += fmt::format("  [{}, {}],\n", toml_number(d), toml_number(f));
+    out += fmt::format("]\ntable_basis = {}\n", toml_string(s.table_basis));
+  }
+
+  const auto& p = sc.packing;
+  out += "\n[packing]\n";
+  if (p.count) out += fmt::format("count = {}\n", *p.count);
+  out += fmt::format("initial_porosity = {}\nporosity_index = {}\nstable_sites = {}\nmax_moves = {}\nseed = {}\n",
+                     toml_number(p.initial_porosity), p.porosity_index, p.stable_sites, p.max_moves, p.seed);
+
+  const auto& a = sc.analysis;
+  out += fmt::format("\n[analysis]\nmargin = {}\nrdf = {}\nrdf_max = {}\nrdf_bin = {}\nprofile_bin = {}\ncontact_tolerance = {}\n",
+                     toml_number(a.margin), a.rdf, toml_number(a.rdf_max), toml_number(a.rdf_bin), toml_number(a.profile_bin),
+                     toml_number(a.contact_tolerance));
+  if (!a.radius_class_edges.empty()) {
+    std::vector<std::string> e;
+    for (double v : a.radius_class_edges) e.push_back(toml_number(v));
+    out += fmt::format("radius_class_edges = [{}]\n", fmt::join(e, ", "));
+  }
+  return out;
+}
+
+std::string to_json(const Scene& sc) {
+  const std::string text = to_toml(sc);
+  const toml::table table = toml::parse(text, std::string_view("resolved scene"));
+  std::ostringstream os;
+  os << toml::json_formatter(table);
+  return os.str();
+}
+
+}  // namespace porepack::scene

@@ -1,0 +1,75 @@
+#pragma once
+// A scene: the TOML file that says what the user wants porepack to build and measure.
+//
+// Parsing is strict: an unknown section or key, a wrong type or a value out of range is a
+// common::InputError that names the file, line and key, quotes the value and says what is allowed.
+// Keys and their defaults are listed in docs/scene-reference.md.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/measurements.hpp"
+#include "packer/initial_placement.hpp"
+#include "packer/size_distribution.hpp"
+
+namespace porepack::scene {
+
+/// [domain]: the periodic box of Sec. III.A.
+struct DomainSection {
+  double size_x = 0, size_y = 0;  ///< size = [X, Y] (m), lateral period, periodic in x and y
+  std::optional<double> height;   ///< height = Z (m), initial depth; else it follows from [packing] count
+};
+
+/// [sizes]: the particle-size distribution.
+struct SizesSection {
+  std::string distribution = "lognormal";  ///< "lognormal" (Eq. 3.1), "uniform" or "table"
+  std::optional<double> median_radius;     ///< r_o (m), lognormal and uniform
+  double sigma = 0.3;                      ///< sigma, std of ln r (lognormal)
+  double truncation = 0.005;               ///< probability cut from each tail (lognormal)
+  std::vector<std::pair<double, double>> table;  ///< [[d (m), cumulative fraction], ...] (table)
+  std::string table_basis = "mass";        ///< "mass" (sieve curve) or "number" (table)
+};
+
+/// [packing]: placement (Eq. 3.3) and the rearrangement controls of Sec. III.B.
+struct PackingSection {
+  std::optional<std::uint64_t> count;  ///< N; else spheres are added until Eq. 3.3 holds
+  double initial_porosity = 0.45;      ///< phi_0 (Eq. 3.3)
+  int porosity_index = 1;              ///< I, 1 <= I <= N_s
+  int stable_sites = 1;                ///< N_s
+  int max_moves = 100;                 ///< N_m
+  std::uint64_t seed = 1;              ///< seed of every random stream
+};
+
+/// A parsed, validated scene with every default filled in.
+struct Scene {
+  std::string source;                  ///< where it came from (file path), for messages
+  std::vector<std::string> overrides;  ///< the --set expressions applied, in order
+  std::string description;
+  DomainSection domain;
+  SizesSection sizes;
+  PackingSection packing;
+  analysis::AnalysisSpec analysis;
+
+  /// The size distribution the scene describes.
+  packer::SizeDistribution size_distribution() const;
+  /// The placement parameters the scene describes.
+  packer::PlacementSpec placement() const;
+};
+
+/// Parses scene text. `source` names it in messages; `overrides` are "section.key=value" expressions
+/// (the value is TOML; a bare word is taken as a string) applied before validation.
+Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& overrides = {});
+
+/// Reads and parses a scene file; a missing or unreadable file is an InputError.
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+/// The resolved scene as TOML: every key with its value, defaults filled in, overrides applied, so
+/// that parsing it gives the same scene. `notes` become comment lines under the header.
+std::string to_toml(const Scene& scene, const std::vector<std::string>& notes = {});
+
+/// The resolved scene as JSON text (same content as to_toml), for embedding in stats.json.
+std::string to_json(const Scene& scene);
+
+}  // namespace porepack::scene

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages porepack builds with (skipping those already installed) and
+# builds it in Release (build/release). Safe to run again: it installs and rebuilds only what changed.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+packages=(
+  g++ cmake ninja-build pkg-config          # toolchain
+  libeigen3-dev libgsl-dev                  # packer: vectors, normal quantiles, MT19937
+  libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev  # scene, command line, JSON
+  libvtk9-dev                               # packing.vtp
+  libgtest-dev libgmock-dev                 # tests
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [[ $(id -u) -ne 0 ]] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake --preset release >/dev/null
+cmake --build --preset release
+echo "setup: built $(pwd)/build/release/bin/porepack"

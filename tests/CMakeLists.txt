@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# porepack_test(<name> <sources...> LIBS <targets...>): one test executable per module.
+function(porepack_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE POREPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             POREPACK_BINARY="$<TARGET_FILE:porepack>")
+  porepack_target(${name})
+  target_compile_options(${name} PRIVATE -Wno-conversion)  # test arithmetic mixes int and double freely
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+porepack_test(packer_tests
+  SOURCES packer/size_distribution_test.cpp packer/cell_grid_test.cpp packer/initial_placement_test.cpp
+  LIBS porepack::packer LABELS unit)
+porepack_test(analysis_tests
+  SOURCES analysis/porosity_test.cpp analysis/contacts_test.cpp analysis/rdf_test.cpp
+  LIBS porepack::analysis LABELS unit)
+porepack_test(scene_tests SOURCES scene/scene_test.cpp LIBS porepack::scene GTest::gmock LABELS unit)
+porepack_test(io_tests SOURCES io/io_test.cpp LIBS porepack::io GTest::gmock LABELS unit)
+porepack_test(cli_tests SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json GTest::gmock LABELS cli)
+add_dependencies(cli_tests porepack)

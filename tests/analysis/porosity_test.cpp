@@ -1,0 +1,91 @@
+// Porosity on hand-built configurations with known answers.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "analysis/porosity.hpp"
+
+namespace porepack::analysis {
+namespace {
+
+using packer::Packing;
+using packer::Sphere;
+using packer::Vec3;
+constexpr double pi = std::numbers::pi;
+
+// n x n x m simple cubic lattice of touching spheres of radius r, centres at (i + 1/2) 2r.
+Packing cubic_lattice(int n, int m, double r) {
+  Packing p;
+  p.domain = {n * 2 * r, n * 2 * r, m * 2 * r};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < m; ++k) p.spheres.push_back({Vec3((i + 0.5) * 2 * r, (j + 0.5) * 2 * r, (k + 0.5) * 2 * r), r});
+  return p;
+}
+
+TEST(SlabVolume, WholeSphereHalfSphereAndCap) {
+  const Sphere s{Vec3(0, 0, 5), 2};
+  EXPECT_NEAR(slab_solid_volume(s, {0, 10}), 4.0 / 3.0 * pi * 8, 1e-12);
+  EXPECT_NEAR(slab_solid_volume(s, {5, 10}), 2.0 / 3.0 * pi * 8, 1e-12);
+  // Cap of height h = 1: pi h^2 (3r - h) / 3.
+  EXPECT_NEAR(slab_solid_volume(s, {6, 10}), pi * 1 * (6 - 1) / 3, 1e-12);
+  EXPECT_EQ(slab_solid_volume(s, {7, 10}), 0.0);   // tangent to the window edge
+  EXPECT_EQ(slab_solid_volume(s, {8, 10}), 0.0);   // disjoint
+}
+
+TEST(SlabVolume, AdditiveOverAdjacentSlabs) {
+  const Sphere s{Vec3(1, 2, 0.3), 0.9};
+  const double whole = slab_solid_volume(s, {-1, 2});
+  double parts = 0;
+  for (double z = -1; z < 2; z += 0.1) parts += slab_solid_volume(s, {z, z + 0.1});
+  EXPECT_NEAR(parts, whole, 1e-12);
+}
+
+TEST(SlabPorosity, CubicLatticeIsOneMinusPiOverSix) {
+  const auto p = cubic_lattice(4, 6, 0.5);
+  // Windows on lattice planes, on centre planes, and cutting spheres off-centre: all pi/6.
+  for (auto w : {Slab{0, 6}, Slab{1, 5}, Slab{0.5, 4.5}, Slab{1.0, 3.0}}) EXPECT_NEAR(slab_porosity(p, w), 1 - pi / 6, 1e-12);
+}
+
+TEST(SlabPorosity, SphereCutByTheWindowEdge) {
+  Packing p;
+  p.domain = {2, 2, 2};
+  p.spheres = {{Vec3(1, 1, 1), 0.5}};
+  // Window [1.25, 2]: cap of height 0.25.
+  const double cap = pi * 0.25 * 0.25 * (3 * 0.5 - 0.25) / 3;
+  EXPECT_NEAR(slab_porosity(p, {1.25, 2}), 1 - cap / (2 * 2 * 0.75), 1e-12);
+}
+
+TEST(SlabPorosity, SphereAcrossThePeriodicBoundaryCountsWhole) {
+  Packing a, b;
+  a.domain = b.domain = {2, 2, 2};
+  a.spheres = {{Vec3(1, 1, 1), 0.5}};
+  b.spheres = {{Vec3(0, 1.9, 1), 0.5}};  // sticks out across x = 0 and y = 2: its images fill it in
+  EXPECT_NEAR(slab_porosity(a, {0, 2}), slab_porosity(b, {0, 2}), 1e-15);
+}
+
+TEST(PorosityProfile, CubicLatticeProfileAndSum) {
+  const auto p = cubic_lattice(3, 4, 0.5);
+  const auto profile = porosity_profile(p, 0.25, 4.0);
+  ASSERT_EQ(profile.size(), 16u);
+  // A slab [0, 0.25] of a layer of radius-0.5 spheres: cap of height 0.25 per sphere, 9 spheres in 3 x 3.
+  const double cap = pi * 0.25 * 0.25 * (1.5 - 0.25) / 3;
+  EXPECT_NEAR(profile[0].porosity, 1 - 9 * cap / (9 * 0.25), 1e-12);
+  double mean = 0;
+  for (const auto& b : profile) mean += (1 - b.porosity) * (b.z_hi - b.z_lo);
+  EXPECT_NEAR(mean / 4.0, pi / 6, 1e-12);
+  // Symmetric about the centre plane of each layer.
+  EXPECT_NEAR(profile[0].porosity, profile[1 * 4 - 1].porosity, 1e-12);
+}
+
+TEST(PorosityProfile, LastSlabIsCutAtTheTop) {
+  const auto p = cubic_lattice(2, 1, 0.5);
+  const auto profile = porosity_profile(p, 0.3, 1.0);
+  ASSERT_EQ(profile.size(), 4u);
+  EXPECT_NEAR(profile.back().z_hi, 1.0, 1e-15);
+  EXPECT_NEAR(profile.back().z_lo, 0.9, 1e-12);
+}
+
+}  // namespace
+}  // namespace porepack::analysis

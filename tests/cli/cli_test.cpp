@@ -1,0 +1,154 @@
+// The `porepack` command as a user runs it: outputs, exit codes, messages, reproducibility,
+// refusal to overwrite, nothing half written on failure or Ctrl-C.
+#include <sys/wait.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(POREPACK_BINARY) + " --quiet " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("porepack-cli-" + std::to_string(::getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string scene() const { return std::string(POREPACK_TEST_DATA) + "/small.toml"; }
+  std::string out(const std::string& name) const { return (dir_ / name).string(); }
+  std::size_t entries() const { return std::distance(fs::directory_iterator(dir_), fs::directory_iterator()); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, PackWritesEveryOutput) {
+  const auto r = run("pack " + scene() + " -o " + out("p"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"packing.csv", "packing.vtp", "scene.toml", "stats.json", "porosity_profile.csv",
+                        "coordination_by_radius.csv", "rdf.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / "p" / f)) << f;
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "p" / "stats.json"));
+  EXPECT_EQ(stats["count"], 600);
+  EXPECT_EQ(stats["seed"], 5);
+  for (const char* k : {"porosity", "porosity_window", "coordination_mean", "coordination_histogram", "max_overlap_relative",
+                        "timings", "scene"})
+    EXPECT_TRUE(stats.contains(k)) << k;
+  EXPECT_NEAR(stats["initial_porosity_eq_3_3"].get<double>(), 0.45, 1e-12);
+  EXPECT_THAT(r.output, HasSubstr("porosity (bulk)"));
+  EXPECT_EQ(entries(), 1u) << "temporary folder left behind";
+}
+
+TEST_F(Cli, SameSceneSamePackingByteForByte) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("a")).code, 0);
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("b")).code, 0);
+  EXPECT_EQ(slurp(dir_ / "a" / "packing.csv"), slurp(dir_ / "b" / "packing.csv"));
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("c") + " --set packing.seed=6").code, 0);
+  EXPECT_NE(slurp(dir_ / "a" / "packing.csv"), slurp(dir_ / "c" / "packing.csv"));
+}
+
+TEST_F(Cli, ResolvedSceneReproducesThePacking) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("a") + " --set packing.initial_porosity=0.5").code, 0);
+  ASSERT_EQ(run("pack " + out("a") + "/scene.toml -o " + out("b")).code, 0);
+  EXPECT_EQ(slurp(dir_ / "a" / "packing.csv"), slurp(dir_ / "b" / "packing.csv"));
+}
+
+TEST_F(Cli, RefusesToOverwriteUnlessForced) {
+  fs::create_directories(dir_ / "p");
+  std::ofstream(dir_ / "p" / "mine.txt") << "keep";
+  const auto r = run("pack " + scene() + " -o " + out("p"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("exists and is not empty; give --force"));
+  EXPECT_TRUE(fs::exists(dir_ / "p" / "mine.txt"));
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p") + " --force").code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "p" / "mine.txt"));
+  EXPECT_TRUE(fs::exists(dir_ / "p" / "packing.csv"));
+}
+
+TEST_F(Cli, BadSceneIsExitThreeWithFileAndLine) {
+  std::ofstream(dir_ / "bad.toml") << "[domain]\nsize = [1e-3, 1e-3]\n[sizes]\nmedian_radius = 1e-4\nsigmma = 0.2\n[packing]\ncount = 10\n";
+  const auto r = run("pack " + out("bad.toml") + " -o " + out("p"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("bad.toml:5:1: [sizes] unknown key 'sigmma' (did you mean 'sigma'?)"));
+  EXPECT_FALSE(fs::exists(dir_ / "p"));
+}
+
+TEST_F(Cli, FailureLeavesNothingBehind) {
+  // A margin too wide for the packing fails after placement, inside the output stage.
+  const auto r = run("pack " + scene() + " -o " + out("p") + " --set analysis.margin=500");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("[analysis] the packing is"));
+  EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(Cli, UsageErrorsAreExitTwo) {
+  EXPECT_EQ(run("pack " + scene()).code, 2);  // no -o
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("pack " + scene() + " -o " + out("p") + " --set nodot").code, 2);
+  EXPECT_EQ(run("--help").code, 0);
+}
+
+TEST_F(Cli, AnalyzeReproducesTheMeasurements) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const auto r = run("analyze " + out("p"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto again = nlohmann::json::parse(r.output);
+  const auto first = nlohmann::json::parse(slurp(dir_ / "p" / "stats.json"));
+  for (const char* k : {"porosity", "coordination_mean", "coordination_histogram", "max_overlap_relative", "porosity_window"})
+    EXPECT_EQ(again[k], first[k]) << k;
+  // With an override and an output folder.
+  ASSERT_EQ(run("analyze " + out("p") + "/packing.csv --set analysis.margin=1 -o " + out("a")).code, 0);
+  const auto wider = nlohmann::json::parse(slurp(dir_ / "a" / "stats.json"));
+  EXPECT_GT(wider["coordination_spheres"].get<int>(), first["coordination_spheres"].get<int>());
+}
+
+TEST_F(Cli, AnalyzeNeedsAScene) {
+  fs::create_directories(dir_ / "bare");
+  std::ofstream(dir_ / "bare" / "packing.csv") << "x,y,z,r\n0,0,1,0.5\n";
+  const auto r = run("analyze " + out("bare") + "/packing.csv");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("give --scene FILE"));
+}
+
+TEST_F(Cli, CtrlCLeavesNothingHalfWritten) {
+  const std::string cmd = std::string(POREPACK_BINARY) + " --quiet pack " + scene() + " -o " + out("big") +
+                          " --set packing.count=3000000 >/dev/null 2>&1 & pid=$!; sleep 1; kill -INT $pid; wait $pid";
+  const int status = std::system(("bash -c '" + cmd + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(entries(), 0u) << "output or temporary folder left behind";
+}
+
+}  // namespace

@@ -1,0 +1,75 @@
+// Initial placement (Sec. III.A, Eq. 3.3).
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "packer/initial_placement.hpp"
+
+namespace porepack::packer {
+namespace {
+
+const SizeDistribution kSand(LognormalSizes{1.0, 0.3, 0.005});
+
+TEST(InitialPlacement, CountModeMeetsEquation33WithEquality) {
+  PlacementSpec s{10, 12, std::nullopt, 5000, 0.4, 9};
+  const auto p = place_initial(s, kSand);
+  ASSERT_EQ(p.spheres.size(), 5000u);
+  EXPECT_NEAR(initial_porosity_eq_3_3(p), 0.4, 1e-12);
+  EXPECT_EQ(p.domain.size_x, 10);
+  EXPECT_EQ(p.domain.size_y, 12);
+}
+
+TEST(InitialPlacement, HeightModeAddsSpheresWhileEquation33Holds) {
+  PlacementSpec s{10, 10, 30.0, std::nullopt, 0.45, 3};
+  const auto p = place_initial(s, kSand);
+  const double phi = initial_porosity_eq_3_3(p);
+  EXPECT_GE(phi, 0.45);  // Eq. 3.3 holds ...
+  // ... and one more sphere of the largest radius would break it: the count is the largest that fits.
+  const double r = kSand.max_radius();
+  EXPECT_LT(phi - 4.0 / 3.0 * std::numbers::pi * r * r * r / (10 * 10 * 30), 0.45);
+  EXPECT_EQ(p.domain.height, 30.0);
+}
+
+TEST(InitialPlacement, CentresLieInTheDomain) {
+  const auto p = place_initial({3, 4, std::nullopt, 2000, 0.5, 1}, kSand);
+  for (const auto& s : p.spheres) {
+    ASSERT_GE(s.centre.x(), 0);
+    ASSERT_LT(s.centre.x(), 3);
+    ASSERT_GE(s.centre.y(), 0);
+    ASSERT_LT(s.centre.y(), 4);
+    ASSERT_GE(s.centre.z(), 0);
+    ASSERT_LT(s.centre.z(), p.domain.height);
+  }
+}
+
+TEST(InitialPlacement, SameSeedSamePackingOtherSeedOtherPacking) {
+  const PlacementSpec s{5, 5, std::nullopt, 500, 0.45, 17};
+  const auto a = place_initial(s, kSand), b = place_initial(s, kSand);
+  auto s2 = s;
+  s2.seed = 18;
+  const auto c = place_initial(s2, kSand);
+  for (std::size_t i = 0; i < a.spheres.size(); ++i) {
+    ASSERT_EQ(a.spheres[i].centre, b.spheres[i].centre);
+    ASSERT_EQ(a.spheres[i].radius, b.spheres[i].radius);
+  }
+  EXPECT_NE(a.spheres[0].centre, c.spheres[0].centre);
+}
+
+TEST(InitialPlacement, RadiiDoNotDependOnHowTheCountIsGiven) {
+  // The radii stream is separate from the positions stream: the first spheres have the same radii
+  // whether N or Z fixes the count.
+  const auto by_count = place_initial({5, 5, std::nullopt, 300, 0.45, 2}, kSand);
+  const auto by_height = place_initial({5, 5, by_count.domain.height, std::nullopt, 0.45, 2}, kSand);
+  ASSERT_GE(by_height.spheres.size(), 290u);
+  for (std::size_t i = 0; i < 290; ++i) EXPECT_EQ(by_count.spheres[i].radius, by_height.spheres[i].radius);
+}
+
+TEST(InitialPlacement, RejectsInconsistentSpecs) {
+  EXPECT_THROW(place_initial({5, 5, 3.0, 10, 0.45, 1}, kSand), std::invalid_argument);
+  EXPECT_THROW(place_initial({5, 5, std::nullopt, std::nullopt, 0.45, 1}, kSand), std::invalid_argument);
+  EXPECT_THROW(place_initial({5, 5, std::nullopt, 10, 1.0, 1}, kSand), std::invalid_argument);
+  EXPECT_THROW(place_initial({0, 5, std::nullopt, 10, 0.45, 1}, kSand), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace porepack::packer

@@ -1,0 +1,174 @@
+// Scene parsing: defaults, strictness (unknown keys, types, ranges, with file:line), overrides,
+// and the resolved echo parsing back to the same scene.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "scene/scene.hpp"
+
+namespace porepack::scene {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Line 2 is [domain]; line 9 is the count; an appended line is line 10.
+const std::string kMinimal = R"(
+[domain]
+size = [1e-2, 2e-2]
+
+[sizes]
+median_radius = 2.5e-4
+
+[packing]
+count = 100
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scene(text, "s.toml", overrides);
+  } catch (const common::InputError& e) {
+    return e.what();
+  } catch (const common::UsageError& e) {
+    return std::string("usage: ") + e.what();
+  }
+  return "no error";
+}
+
+TEST(Scene, DefaultsAreFilledIn) {
+  const auto s = parse_scene(kMinimal, "s.toml");
+  EXPECT_EQ(s.domain.size_x, 1e-2);
+  EXPECT_EQ(s.domain.size_y, 2e-2);
+  EXPECT_FALSE(s.domain.height);
+  EXPECT_EQ(s.sizes.distribution, "lognormal");
+  EXPECT_EQ(s.sizes.sigma, 0.3);
+  EXPECT_EQ(s.sizes.truncation, 0.005);
+  EXPECT_EQ(*s.packing.count, 100u);
+  EXPECT_EQ(s.packing.initial_porosity, 0.45);
+  EXPECT_EQ(s.packing.porosity_index, 1);
+  EXPECT_EQ(s.packing.stable_sites, 1);
+  EXPECT_EQ(s.packing.seed, 1u);
+  EXPECT_EQ(s.analysis.margin, 3.0);
+  EXPECT_TRUE(s.analysis.rdf);
+  EXPECT_EQ(s.analysis.contact_tolerance, 1e-6);
+}
+
+TEST(Scene, UnknownKeyNamesFileLineAndSuggests) {
+  const auto e = error_of(kMinimal + "cout = 5\n");
+  EXPECT_THAT(e, HasSubstr("s.toml:10:1: [packing] unknown key 'cout'"));
+  EXPECT_THAT(e, HasSubstr("did you mean 'count'?"));
+  EXPECT_THAT(e, HasSubstr("allowed: count, initial_porosity"));
+}
+
+TEST(Scene, UnknownSectionIsRejected) {
+  EXPECT_THAT(error_of(kMinimal + "[sises]\nsigma = 1\n"), HasSubstr("unknown section or key 'sises' (did you mean 'sizes'?)"));
+}
+
+TEST(Scene, WrongTypeQuotesTheValue) {
+  const auto e = error_of(R"([domain]
+size = [1e-2, 1e-2]
+[sizes]
+median_radius = "big"
+[packing]
+count = 10
+)");
+  EXPECT_THAT(e, HasSubstr("s.toml:4:17: [sizes] median_radius: expected a number, got a string \"big\""));
+}
+
+TEST(Scene, IntegerWhereAnIntegerIsNeeded) {
+  EXPECT_THAT(error_of(kMinimal + "seed = 1.5\n"), HasSubstr("[packing] seed: expected an integer, got a number 1.5"));
+}
+
+TEST(Scene, OutOfRangeSaysWhatIsAllowed) {
+  EXPECT_THAT(error_of(kMinimal + "initial_porosity = 1.2\n"), HasSubstr("[packing] initial_porosity: must be in (0, 1), got 1.2"));
+  EXPECT_THAT(error_of(kMinimal + "porosity_index = 3\n"), HasSubstr("porosity_index I = 3 must be <= stable_sites N_s = 1"));
+  EXPECT_THAT(error_of(R"([domain]
+size = [1e-2, -1]
+[sizes]
+median_radius = 1e-3
+[packing]
+count = 10
+)"), HasSubstr("s.toml:2:8: [domain] size: both lengths must be > 0"));
+}
+
+TEST(Scene, HeightAndCountAreExclusive) {
+  EXPECT_THAT(error_of(R"([domain]
+size = [1e-2, 1e-2]
+height = 1e-2
+[sizes]
+median_radius = 1e-3
+[packing]
+count = 10
+)"), HasSubstr("give exactly one of [domain] height"));
+  EXPECT_THAT(error_of("[domain]\nsize = [1, 1]\n[sizes]\nmedian_radius = 0.1\n"), HasSubstr("neither is given"));
+}
+
+TEST(Scene, KeysOfAnotherDistributionAreRejected) {
+  EXPECT_THAT(error_of(kMinimal, {"sizes.distribution=uniform", "sizes.sigma=0.5"}),
+              HasSubstr("--set sizes.sigma=0.5: [sizes] sigma: applies to distribution = \"lognormal\" only"));
+}
+
+TEST(Scene, TableIsCheckedRowByRow) {
+  const std::string head = "[domain]\nsize = [1e-2, 1e-2]\n[packing]\ncount = 10\n[sizes]\ndistribution = \"table\"\n";
+  EXPECT_THAT(error_of(head + "table = [[1e-3, 0.0], [2e-3]]\n"), HasSubstr("row 2 must be [diameter (m), cumulative fraction]"));
+  EXPECT_THAT(error_of(head + "table = [[1e-3, 0.0], [2e-3, 0.5]]\n"), HasSubstr("must run from 0 to 1"));
+  const auto s = parse_scene(head + "table = [[1e-3, 0.0], [2e-3, 0.3], [4e-3, 1.0]]\ntable_basis = \"number\"\n", "s.toml");
+  EXPECT_NEAR(s.size_distribution().cdf(1e-3), 0.3, 1e-12);
+}
+
+TEST(Scene, OverridesApplyBeforeValidation) {
+  const auto s = parse_scene(kMinimal, "s.toml", {"packing.count=2500", "sizes.sigma=0.5", "analysis.rdf=false", "packing.seed=7"});
+  EXPECT_EQ(*s.packing.count, 2500u);
+  EXPECT_EQ(s.sizes.sigma, 0.5);
+  EXPECT_FALSE(s.analysis.rdf);
+  EXPECT_EQ(s.packing.seed, 7u);
+  // A bare word is a string.
+  EXPECT_EQ(parse_scene(kMinimal, "s.toml", {"sizes.distribution=uniform"}).sizes.distribution, "uniform");
+}
+
+TEST(Scene, BadOverridesNameTheOverride) {
+  EXPECT_THAT(error_of(kMinimal, {"packing.count=-4"}), HasSubstr("--set packing.count=-4: [packing] count: must be an integer"));
+  EXPECT_THAT(error_of(kMinimal, {"packing.cont=4"}), HasSubstr("--set packing.cont=4: [packing] unknown key 'cont'"));
+  EXPECT_THAT(error_of(kMinimal, {"pack.count=4"}), HasSubstr("unknown section [pack] (did you mean 'packing'?)"));
+  EXPECT_THAT(error_of(kMinimal, {"count=4"}), HasSubstr("usage: --set 'count=4': expected section.key=value"));
+}
+
+TEST(Scene, InvalidTomlGivesLineAndColumn) {
+  EXPECT_THAT(error_of("[domain]\nsize = [1, \n"), HasSubstr("s.toml:2:13"));
+  EXPECT_THAT(error_of("[domain]\nsize = [1, \n"), HasSubstr("not valid TOML"));
+}
+
+TEST(Scene, ResolvedEchoParsesToTheSameScene) {
+  const auto a = parse_scene(kMinimal, "s.toml", {"analysis.radius_class_edges=[1e-4, 2e-4, 3.5e-4]", "packing.initial_porosity=0.4"});
+  const auto text = to_toml(a, {"a note"});
+  const auto b = parse_scene(text, "s.toml");
+  EXPECT_EQ(to_toml(b), to_toml(parse_scene(to_toml(b), "s.toml")));
+  EXPECT_EQ(b.domain.size_x, a.domain.size_x);
+  EXPECT_EQ(b.sizes.median_radius, a.sizes.median_radius);
+  EXPECT_EQ(b.sizes.sigma, a.sizes.sigma);
+  EXPECT_EQ(b.packing.count, a.packing.count);
+  EXPECT_EQ(b.packing.initial_porosity, a.packing.initial_porosity);
+  EXPECT_EQ(b.analysis.radius_class_edges, a.analysis.radius_class_edges);
+  EXPECT_EQ(b.analysis.contact_tolerance, a.analysis.contact_tolerance);
+  EXPECT_THAT(text, HasSubstr("# a note"));
+  EXPECT_THAT(text, HasSubstr("with --set analysis.radius_class_edges"));
+}
+
+TEST(Scene, ResolvedEchoKeepsFloatsFloats) {
+  // size = [1, 1] written back as integers would still parse, but margin = 3 must stay 3.0 for TOML readers.
+  const auto a = parse_scene("[domain]\nsize = [1, 1]\n[sizes]\nmedian_radius = 0.1\n[packing]\ncount = 10\n", "s.toml");
+  EXPECT_THAT(to_toml(a), HasSubstr("size = [1.0, 1.0]"));
+  EXPECT_THAT(to_toml(a), HasSubstr("margin = 3.0"));
+}
+
+TEST(Scene, JsonEchoIsTheResolvedScene) {
+  const auto j = to_json(parse_scene(kMinimal, "s.toml"));
+  EXPECT_THAT(j, HasSubstr("\"median_radius\""));
+  EXPECT_THAT(j, HasSubstr("\"stable_sites\""));
+}
+
+TEST(Scene, MissingFileIsAnInputError) {
+  EXPECT_THROW(load_scene("/nonexistent/scene.toml"), common::InputError);
+}
+
+}  // namespace
+}  // namespace porepack::scene
