@@ -41,13 +41,22 @@ int run_pack(const PackOptions& opt) {
   }
   info.timings["placement"] = clock.seconds();
   info.stage = "initial_placement";
+  info.initial_porosity_eq_3_3 = packer::initial_porosity_eq_3_3(packing);
+  if (p.rearrange) {
+    clock = {};
+    try {
+      info.rearrangement = packer::rearrange(packing, sc.rearrangement());
+    } catch (const std::invalid_argument& e) {
+      throw common::InputError(fmt::format("{}: [packing] {}", sc.source, e.what()));
+    }
+    info.timings["rearrangement"] = clock.seconds();
+    info.stage = "packed";
+  }
   info.seed = p.seed;
   info.domain = packing.domain;
-  info.initial_porosity_eq_3_3 = packer::initial_porosity_eq_3_3(packing);
   info.scene_json = scene::to_json(sc);
-  fmt::print(stderr,
-             "note: this packing is the initial, overlapping placement of Sec. III.A; the rearrangement of "
-             "Sec. III.B is not implemented yet, so the spheres overlap\n");
+  if (!p.rearrange)
+    fmt::print(stderr, "note: [packing] rearrange = false: this is the initial, overlapping placement of Sec. III.A\n");
 
   const auto m = measure_for_scene(packing, sc);
 

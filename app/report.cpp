@@ -26,6 +26,15 @@ void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
   fmt::print("coordination (bulk)     {:.4f} over {} spheres, tolerance {:g}\n", c.mean, c.spheres, m.contacts.tolerance);
   fmt::print("max overlap             {:.4g} of the radii sum ({} overlapping pairs)\n", m.contacts.max_overlap_relative,
              m.contacts.overlapping_pairs);
+  if (const auto& r = info.rearrangement) {
+    std::string kinds;
+    for (const auto& [k, v] : r->registered) kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", v, k);
+    fmt::print("registered              {}\n", kinds);
+    fmt::print("rearrangement           {} moves, {} kicks, {} spheres shrunk ({:.3g}% of the volume)\n", r->moves, r->kicks,
+               r->shrunk_spheres, 100 * r->volume_lost_fraction);
+    fmt::print("stability check         {} spheres break their rule{}\n", r->stability_violations,
+               r->removed ? fmt::format(", {} spheres removed", r->removed) : std::string());
+  }
   if (m.rdf) fmt::print("rdf                     {} bins to {:.3g} mean diameters\n", m.rdf->r.size(), m.rdf->max_used);
   double total = 0;
   for (const auto& [k, v] : info.timings) total += v;

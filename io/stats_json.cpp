@@ -55,6 +55,20 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
     j["rdf"] = {{"file", "rdf.csv"}, {"unit", "mean_diameter"}, {"bin", m.rdf->bin}, {"max", m.rdf->max_used},
                 {"reference_spheres", m.rdf->reference_spheres}};
   }
+  if (const auto& r = info.rearrangement) {
+    ordered_json reg = ordered_json::object();
+    for (const auto& [k, v] : r->registered) reg[k] = v;
+    j["rearrangement"] = {{"registered", reg},
+                          {"moves", r->moves},
+                          {"kicks", r->kicks},
+                          {"shrunk_spheres", r->shrunk_spheres},
+                          {"shrinks", r->shrinks},
+                          {"volume_lost_fraction", r->volume_lost_fraction},
+                          {"failed_descents", r->failed_descents},
+                          {"sites_found", r->sites_found},
+                          {"removed_spheres", r->removed},
+                          {"stability_violations", r->stability_violations}};
+  }
   ordered_json t = ordered_json::object();
   for (const auto& [k, v] : info.timings) t[k] = v;
   for (const auto& [k, v] : m.timings) t[k] = v;

@@ -2,10 +2,12 @@
 // stats.json and the CSV files beside it: what `measure` found, with the scene it was run with.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "analysis/measurements.hpp"
 #include "packer/packing.hpp"
+#include "packer/rearrangement.hpp"
 
 namespace porepack::io {
 
@@ -17,6 +19,7 @@ struct RunInfo {
   double initial_porosity_eq_3_3 = 0;  ///< right-hand side of Eq. 3.3 for the placed spheres
   std::string scene_json;            ///< the resolved scene (scene::to_json)
   std::map<std::string, double> timings;  ///< seconds per stage, merged with the measurement timings
+  std::optional<packer::RearrangementStats> rearrangement;  ///< set when the spheres were rearranged
 };
 
 /// stats.json text: count, porosity, porosity_window, coordination_mean, coordination_histogram,

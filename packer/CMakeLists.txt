@@ -3,7 +3,10 @@ add_library(porepack_packer
   random_stream.cpp
   size_distribution.cpp
   initial_placement.cpp
-  cell_grid.cpp)
+  cell_grid.cpp
+  stability.cpp
+  rolling.cpp
+  rearrangement.cpp)
 add_library(porepack::packer ALIAS porepack_packer)
 target_link_libraries(porepack_packer PUBLIC porepack::common Eigen3::Eigen GSL::gsl)
 porepack_target(porepack_packer)

@@ -3,6 +3,7 @@
 // sphere that can overlap a given one lies in the 27 cells around it.
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "packer/packing.hpp"
@@ -12,12 +13,12 @@ namespace porepack::packer {
 /// A uniform grid of cells, periodic in x and y, bounded (clamped) in z, holding sphere ids.
 ///
 /// Cells along x number n_x = max(1, floor(X / min_edge)), so each cell edge is X / n_x >= min_edge
-/// (likewise y; z uses min_edge over [z_lo, z_hi]). A neighbour query with cutoff c visits
-/// ceil(c / edge) cells either side along each axis and reports each periodic image of a candidate
-/// once, with the shift that brings it next to the query point. That stays right for periods of only
+/// (likewise y; z uses min_edge over [z_lo, z_hi]). A query visits the cells that meet a box about
+/// the query point and reports each periodic image of a candidate once, with the shift that brings it
+/// next to the query point. That stays right for periods of only
 /// one or two cells, where the same cell is visited with different shifts. Centres outside
 /// [z_lo, z_hi] go to the end cells; clamping never separates two points closer than an edge.
-/// Ids are dense indices 0..capacity-1; storage is 12 bytes a sphere plus 4 bytes a cell.
+/// Ids are dense indices 0..capacity-1; storage is 16 bytes a sphere plus 4 bytes a cell.
 class CellGrid {
  public:
   /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m).
@@ -34,13 +35,20 @@ class CellGrid {
   void move(std::uint32_t id, const Vec3& centre);
   bool contains(std::uint32_t id) const { return id < cell_of_.size() && cell_of_[id] != kNone; }
 
-  /// Calls f(id, shift) for every held sphere id and every periodic image of it whose cell lies
-  /// within `cutoff` (m) of the cell of p. The image's centre is centre[id] + shift, shift being a
+  /// Calls f(id, shift) for every held sphere id and every periodic image of it whose cell meets the
+  /// cube of half-width `cutoff` (m) about p. The image's centre is centre[id] + shift, shift being a
   /// multiple of X along x and of Y along y. Candidates may be farther than the cutoff: test the
   /// distance. Every image within the cutoff is reported exactly once.
   template <class F>
   void for_each_candidate(const Vec3& p, double cutoff, F&& f) const;
 
+  /// Calls f(id, shift) for every held sphere image whose cell meets the box [lo, hi] (m). The box
+  /// may extend beyond [0, X) x [0, Y) or be wider than a period: each image is reported once.
+  template <class F>
+  void for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const;
+
+  double period_x() const { return size_x_; }  ///< X (m)
+  double period_y() const { return size_y_; }  ///< Y (m)
   int cells_x() const { return nx_; }
   int cells_y() const { return ny_; }
   int cells_z() const { return nz_; }
@@ -73,26 +81,27 @@ class CellGrid {
 
 template <class F>
 void CellGrid::for_each_candidate(const Vec3& p, double cutoff, F&& f) const {
-  const int cx = cell_x(p.x()), cy = cell_y(p.y()), cz = cell_z(p.z());
-  const int kx = std::max(1, static_cast<int>(std::ceil(cutoff / ex_)));
-  const int ky = std::max(1, static_cast<int>(std::ceil(cutoff / ey_)));
-  const int kz = std::max(1, static_cast<int>(std::ceil(cutoff / ez_)));
-  // p's own image offset: a query point outside [0,X) sees shifts relative to its wrapped cell.
-  const double base_x = p.x() - wrap_periodic(p.x(), size_x_);
-  const double base_y = p.y() - wrap_periodic(p.y(), size_y_);
-  for (int dz = -kz; dz <= kz; ++dz) {
-    const int iz = cz + dz;
-    if (iz < 0 || iz >= nz_) continue;
-    for (int dy = -ky; dy <= ky; ++dy) {
-      const int raw_y = cy + dy;
-      const int wy = ((raw_y % ny_) + ny_) % ny_;
-      const double shift_y = base_y + size_y_ * static_cast<double>((raw_y - wy) / ny_);
-      for (int dx = -kx; dx <= kx; ++dx) {
-        const int raw_x = cx + dx;
-        const int wx = ((raw_x % nx_) + nx_) % nx_;
-        const double shift_x = base_x + size_x_ * static_cast<double>((raw_x - wx) / nx_);
+  for_each_in_box(p - Vec3::Constant(cutoff), p + Vec3::Constant(cutoff), std::forward<F>(f));
+}
+
+template <class F>
+void CellGrid::for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const {
+  // Raw (unwrapped) cell indices along x and y: cell k covers [k e, (k+1) e); a raw index maps to the
+  // stored cell k mod n with the image shift floor(k / n) * period. A hair of slack covers rounding
+  // at cell faces.
+  const double slack_x = 1e-9 * ex_, slack_y = 1e-9 * ey_;
+  const long x0 = static_cast<long>(std::floor((lo.x() - slack_x) / ex_)), x1 = static_cast<long>(std::floor((hi.x() + slack_x) / ex_));
+  const long y0 = static_cast<long>(std::floor((lo.y() - slack_y) / ey_)), y1 = static_cast<long>(std::floor((hi.y() + slack_y) / ey_));
+  const int z0 = cell_z(lo.z() - 1e-9 * ez_), z1 = cell_z(hi.z() + 1e-9 * ez_);
+  for (int iz = z0; iz <= z1; ++iz) {
+    for (long ry = y0; ry <= y1; ++ry) {
+      const long wy = ((ry % ny_) + ny_) % ny_;
+      const double shift_y = size_y_ * static_cast<double>((ry - wy) / ny_);
+      for (long rx = x0; rx <= x1; ++rx) {
+        const long wx = ((rx % nx_) + nx_) % nx_;
+        const double shift_x = size_x_ * static_cast<double>((rx - wx) / nx_);
         const Vec3 shift(shift_x, shift_y, 0.0);
-        for (std::uint32_t id = head_[cell_index(wx, wy, iz)]; id != kNone; id = next_[id]) f(id, shift);
+        for (std::uint32_t id = head_[cell_index(static_cast<int>(wx), static_cast<int>(wy), iz)]; id != kNone; id = next_[id]) f(id, shift);
       }
     }
   }

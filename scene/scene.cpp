@@ -230,6 +230,18 @@ std::map<std::string, std::string> apply_overrides(toml::table& root, const std:
   return where;
 }
 
+struct Preset {
+  double initial_porosity;
+  int stable_sites, porosity_index;
+};
+
+// The ends of the paper's Fig. 8 curves: RLP at the loosest start (phi_0 in (0.45, 0.50], I = 1) and
+// RCP at the densest (phi_0 = 0.30, I = 5: one index step per 0.05 of phi_0), each with N_s = I.
+Preset preset_values(const std::string& name) {
+  if (name == "rlp") return {0.50, 1, 1};
+  return {0.30, 5, 5};
+}
+
 std::string toml_number(double v) {
   std::string s = fmt::format("{}", v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML tells floats from integers
@@ -256,6 +268,22 @@ packer::SizeDistribution Scene::size_distribution() const {
   }
   const double sigma = sizes.distribution == "uniform" ? 0.0 : sizes.sigma;
   return packer::SizeDistribution(packer::LognormalSizes{*sizes.median_radius, sigma, sizes.truncation});
+}
+
+packer::RearrangementSpec Scene::rearrangement() const {
+  const double r_o = size_distribution().median_radius();
+  packer::RearrangementSpec r;
+  r.stable_sites = packing.stable_sites;
+  r.porosity_index = packing.porosity_index;
+  r.max_moves = packing.max_moves;
+  r.max_step = packing.max_step * r_o;
+  r.small_radius = packing.small_radius * r_o;
+  r.bridging = packing.bridging;
+  r.kicks_before_shrink = packing.kicks_before_shrink;
+  r.shrink = packing.shrink;
+  r.site_spread = packing.site_spread;
+  r.seed = packing.seed;
+  return r;
 }
 
 packer::PlacementSpec Scene::placement() const {
@@ -356,12 +384,30 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [packing]
   const SectionReader packing(section_table(root, "packing", loc), "packing", loc,
-                              {"count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed"});
-  if (auto c = packing.integer("count", 1, 1'000'000'000)) sc.packing.count = static_cast<std::uint64_t>(*c);
-  sc.packing.initial_porosity =
-      packing.number("initial_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(0.45);
-  sc.packing.stable_sites = static_cast<int>(packing.integer("stable_sites", 1, 1000).value_or(1));
-  sc.packing.porosity_index = static_cast<int>(packing.integer("porosity_index", 1, 1000).value_or(1));
+                              {"preset", "count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed",
+                               "rearrange", "max_step", "small_radius", "bridging", "kicks_before_shrink", "shrink",
+                               "site_spread"});
+  auto& pk = sc.packing;
+  pk.preset = packing.choice("preset", {"rcp", "rlp"}).value_or("");
+  double phi0 = 0.45;
+  int ns = 1, index = 1;
+  if (!pk.preset.empty()) {
+    for (const char* key : {"initial_porosity", "stable_sites", "porosity_index"})
+      if (packing.has(key)) packing.fail(key, fmt::format("is set by preset = \"{}\"; give one or the other", pk.preset));
+    const auto p = preset_values(pk.preset);
+    phi0 = p.initial_porosity, ns = p.stable_sites, index = p.porosity_index;
+  }
+  if (auto c = packing.integer("count", 1, 1'000'000'000)) pk.count = static_cast<std::uint64_t>(*c);
+  pk.initial_porosity = packing.number("initial_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(phi0);
+  pk.stable_sites = static_cast<int>(packing.integer("stable_sites", 1, 1000).value_or(ns));
+  pk.porosity_index = static_cast<int>(packing.integer("porosity_index", 1, 1000).value_or(index));
+  pk.rearrange = packing.boolean("rearrange").value_or(true);
+  pk.max_step = packing.number("max_step", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] (units of r_o)").value_or(1.0);
+  pk.small_radius = packing.number("small_radius", [](double v) { return v >= 0 && v <= 100; }, "in [0, 100] (units of r_o)").value_or(0.2);
+  pk.bridging = packing.boolean("bridging").value_or(true);
+  pk.kicks_before_shrink = static_cast<int>(packing.integer("kicks_before_shrink", 1, 1'000'000).value_or(10));
+  pk.shrink = packing.number("shrink", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(0.1);
+  pk.site_spread = packing.number("site_spread", [](double v) { return v >= 0 && v <= 100; }, "in [0, 100] (units of d_c)").value_or(1.0);
   if (sc.packing.porosity_index > sc.packing.stable_sites)
     packing.fail(packing.has("porosity_index") ? "porosity_index" : "stable_sites",
                  fmt::format("porosity_index I = {} must be <= stable_sites N_s = {}", sc.packing.porosity_index, sc.packing.stable_sites));
@@ -430,8 +476,17 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   const auto& p = sc.packing;
   out += "\n[packing]\n";
   if (p.count) out += fmt::format("count = {}\n", *p.count);
-  out += fmt::format("initial_porosity = {}\nporosity_index = {}\nstable_sites = {}\nmax_moves = {}\nseed = {}\n",
-                     toml_number(p.initial_porosity), p.porosity_index, p.stable_sites, p.max_moves, p.seed);
+  if (!p.preset.empty()) {
+    out += fmt::format("preset = {}  # initial_porosity = {}, stable_sites = {}, porosity_index = {}\n", toml_string(p.preset),
+                       toml_number(p.initial_porosity), p.stable_sites, p.porosity_index);
+  } else {
+    out += fmt::format("initial_porosity = {}\nstable_sites = {}\nporosity_index = {}\n", toml_number(p.initial_porosity),
+                       p.stable_sites, p.porosity_index);
+  }
+  out += fmt::format("max_moves = {}\nseed = {}\nrearrange = {}\nmax_step = {}\nsmall_radius = {}\nbridging = {}\n"
+                     "kicks_before_shrink = {}\nshrink = {}\nsite_spread = {}\n",
+                     p.max_moves, p.seed, p.rearrange, toml_number(p.max_step), toml_number(p.small_radius), p.bridging,
+                     p.kicks_before_shrink, toml_number(p.shrink), toml_number(p.site_spread));
 
   const auto& a = sc.analysis;
   out += fmt::format("\n[analysis]\nmargin = {}\nrdf = {}\nrdf_max = {}\nrdf_bin = {}\nprofile_bin = {}\ncontact_tolerance = {}\n",

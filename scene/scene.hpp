@@ -12,6 +12,7 @@
 
 #include "analysis/measurements.hpp"
 #include "packer/initial_placement.hpp"
+#include "packer/rearrangement.hpp"
 #include "packer/size_distribution.hpp"
 
 namespace porepack::scene {
@@ -34,12 +35,20 @@ struct SizesSection {
 
 /// [packing]: placement (Eq. 3.3) and the rearrangement controls of Sec. III.B.
 struct PackingSection {
+  std::string preset;                  ///< "", "rcp" or "rlp": sets initial_porosity, stable_sites, porosity_index
   std::optional<std::uint64_t> count;  ///< N; else spheres are added until Eq. 3.3 holds
   double initial_porosity = 0.45;      ///< phi_0 (Eq. 3.3)
   int porosity_index = 1;              ///< I, 1 <= I <= N_s
   int stable_sites = 1;                ///< N_s
   int max_moves = 100;                 ///< N_m
   std::uint64_t seed = 1;              ///< seed of every random stream
+  bool rearrange = true;               ///< false: stop after the initial placement
+  double max_step = 1.0;               ///< O_t,m in units of r_o
+  double small_radius = 0.2;           ///< r_c in units of r_o
+  bool bridging = true;                ///< register bridged spheres
+  int kicks_before_shrink = 10;        ///< kicks before a sphere counts as locked in
+  double shrink = 0.1;                 ///< radius fraction lost per shrink
+  double site_spread = 1.0;            ///< offsets of the starting points of sites 2..N_s, in d_c
 };
 
 /// A parsed, validated scene with every default filled in.
@@ -56,6 +65,8 @@ struct Scene {
   packer::SizeDistribution size_distribution() const;
   /// The placement parameters the scene describes.
   packer::PlacementSpec placement() const;
+  /// The rearrangement parameters the scene describes (lengths made absolute with r_o).
+  packer::RearrangementSpec rearrangement() const;
 };
 
 /// Parses scene text. `source` names it in messages; `overrides` are "section.key=value" expressions

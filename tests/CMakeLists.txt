@@ -16,6 +16,9 @@ endfunction()
 porepack_test(packer_tests
   SOURCES packer/size_distribution_test.cpp packer/cell_grid_test.cpp packer/initial_placement_test.cpp
   LIBS porepack::packer LABELS unit)
+porepack_test(engine_tests
+  SOURCES packer/rolling_test.cpp packer/rearrangement_test.cpp
+  LIBS porepack::packer porepack::analysis LABELS unit)
 porepack_test(analysis_tests
   SOURCES analysis/porosity_test.cpp analysis/contacts_test.cpp analysis/rdf_test.cpp
   LIBS porepack::analysis LABELS unit)

@@ -56,7 +56,29 @@ TEST(Scene, UnknownKeyNamesFileLineAndSuggests) {
   const auto e = error_of(kMinimal + "cout = 5\n");
   EXPECT_THAT(e, HasSubstr("s.toml:10:1: [packing] unknown key 'cout'"));
   EXPECT_THAT(e, HasSubstr("did you mean 'count'?"));
-  EXPECT_THAT(e, HasSubstr("allowed: count, initial_porosity"));
+  EXPECT_THAT(e, HasSubstr("allowed: preset, count, initial_porosity"));
+}
+
+TEST(Scene, PresetsSetTheRearrangementControls) {
+  const auto rcp = parse_scene(kMinimal + "preset = \"rcp\"\n", "s.toml");
+  const auto rlp = parse_scene(kMinimal + "preset = \"rlp\"\n", "s.toml");
+  EXPECT_GT(rcp.packing.stable_sites, 1);
+  EXPECT_EQ(rcp.packing.porosity_index, rcp.packing.stable_sites);  // the lowest of the N_s sites
+  EXPECT_EQ(rlp.packing.stable_sites, 1);
+  EXPECT_EQ(rlp.packing.initial_porosity, 0.5);
+  EXPECT_THAT(error_of(kMinimal + "preset = \"rcp\"\nstable_sites = 3\n"), HasSubstr("is set by preset = \"rcp\""));
+  EXPECT_THAT(error_of(kMinimal + "preset = \"dense\"\n"), HasSubstr("must be one of \"rcp\", \"rlp\""));
+  // The echo keeps the preset and parses back to the same controls.
+  const auto back = parse_scene(to_toml(rcp), "s.toml");
+  EXPECT_EQ(back.packing.preset, "rcp");
+  EXPECT_EQ(back.packing.stable_sites, rcp.packing.stable_sites);
+}
+
+TEST(Scene, RearrangementLengthsAreInUnitsOfTheMedianRadius) {
+  const auto s = parse_scene(kMinimal + "max_step = 0.5\nsmall_radius = 0.3\n", "s.toml");
+  const auto r = s.rearrangement();
+  EXPECT_NEAR(r.max_step, 0.5 * 2.5e-4, 1e-18);
+  EXPECT_NEAR(r.small_radius, 0.3 * 2.5e-4, 1e-18);
 }
 
 TEST(Scene, UnknownSectionIsRejected) {

@@ -1,0 +1,199 @@
+#include "packer/rearrangement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "common/progress.hpp"
+#include "packer/cell_grid.hpp"
+#include "packer/random_stream.hpp"
+#include "packer/rolling.hpp"
+
+namespace porepack::packer {
+namespace {
+
+// A move has removed an overlap when the gap is above -kOverlapTol of the radii sum; the rolling stage
+// then treats the pair as a contact.
+constexpr double kOverlapTol = 1e-10;
+constexpr int kMaxAttempts = 1000;
+
+class Rearranger {
+ public:
+  Rearranger(Packing& packing, const RearrangementSpec& spec)
+      : packing_(packing),
+        spec_(spec),
+        rng_(spec.seed, Stream::rearrangement),
+        r_max_(max_radius(packing)),
+        d_c_(2 * r_max_ * (1 + 1e-6)),
+        grid_(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), d_c_, packing.spheres.size()),
+        roller_(packing.spheres, grid_, r_max_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
+
+  RearrangementStats run(std::vector<SupportKind>* kinds) {
+    auto& sp = packing_.spheres;
+    const std::size_t n = sp.size();
+    std::vector<SupportKind> kind(n, SupportKind::none);
+    // Lowest first (Fig. 1); registered spheres never move, so one sort gives the whole order.
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return sp[a].centre.z() < sp[b].centre.z(); });
+
+    double volume0 = 0, volume1 = 0;
+    std::vector<bool> removed(n, false);
+    common::Progress progress("pack", n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = order[k];
+      volume0 += cube(sp[i].radius);
+      if (!settle(i, kind[i])) {
+        removed[i] = true;
+        ++stats_.removed;
+      } else {
+        volume1 += cube(sp[i].radius);
+      }
+      progress.update(k + 1);
+    }
+    progress.finish();
+    stats_.volume_lost_fraction = volume0 > 0 ? 1 - volume1 / volume0 : 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!removed[i]) ++stats_.registered[std::string(to_string(kind[i]))];
+    if (stats_.removed) {
+      std::size_t w = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!removed[i]) sp[w] = sp[i], kind[w++] = kind[i];
+      sp.resize(w);
+      kind.resize(w);
+    }
+    stats_.stability_violations = unstable_spheres(packing_, kind, StabilityRules{spec_.small_radius, spec_.bridging}).size();
+    if (kinds) *kinds = std::move(kind);
+    return stats_;
+  }
+
+ private:
+  static double cube(double r) { return r * r * r; }
+  static double max_radius(const Packing& p) {
+    double r = 0;
+    for (const auto& s : p.spheres) r = std::max(r, s.radius);
+    if (!(r > 0)) throw std::invalid_argument("rearrangement needs spheres with radius > 0");
+    return r;
+  }
+  static double top(const Packing& p) {
+    double z = 0;
+    for (const auto& s : p.spheres) z = std::max(z, s.centre.z() + s.radius);
+    return z;
+  }
+
+  Vec3 wrapped(const Vec3& p) const {
+    return Vec3(wrap_periodic(p.x(), packing_.domain.size_x), wrap_periodic(p.y(), packing_.domain.size_y), p.z());
+  }
+
+  // Eqs. 3.9-3.10: x += delta_1 d_c, y += delta_2 d_c, delta uniform on [-1, 1]. The paper writes one
+  // delta_1 for both; independent values kick in every horizontal direction, not only diagonally.
+  void kick(Vec3& p, double scale) {
+    const double dx = (2 * rng_.uniform() - 1) * scale * d_c_;
+    const double dy = (2 * rng_.uniform() - 1) * scale * d_c_;
+    p = wrapped(p + Vec3(dx, dy, 0));
+  }
+
+  // Moves p along O_t (Eqs. 3.4-3.8) until it overlaps no registered sphere and not the floor.
+  bool remove_overlaps(Vec3& p, double r) {
+    for (int move = 0; move <= spec_.max_moves; ++move) {
+      Vec3 o = Vec3::Zero();
+      bool overlapping = false;
+      if (p.z() - r < -kOverlapTol * r) {
+        o.z() += r - p.z();
+        overlapping = true;
+      }
+      const Vec3 margin = Vec3::Constant(r + r_max_);
+      grid_.for_each_in_box(p - margin, p + margin, [&](std::uint32_t j, const Vec3& shift) {
+        const Vec3 delta = p - (packing_.spheres[j].centre + shift);
+        const double sum = r + packing_.spheres[j].radius;
+        const double d2 = delta.squaredNorm();
+        if (d2 >= sum * sum * (1 - kOverlapTol) * (1 - kOverlapTol)) return;
+        const double d = std::sqrt(d2);
+        overlapping = true;
+        // Coincident centres have no overlap direction: push straight up, which the descent undoes.
+        const Vec3 dir = d > 1e-12 * sum ? Vec3(delta / d) : Vec3(0, 0, 1);
+        o += (sum - d) * dir;
+      });
+      if (!overlapping) return true;
+      if (move == spec_.max_moves) break;
+      const double len = o.norm();
+      if (len > spec_.max_step) o *= spec_.max_step / len;
+      if (!(len > 0)) o = Vec3(0, 0, spec_.max_step);  // opposed overlaps cancel exactly: step up
+      p = wrapped(p + o);
+      ++stats_.moves;
+    }
+    return false;
+  }
+
+  // Finds N_s stable sites for sphere i, registers it at site I; false if it had to be given up.
+  bool settle(std::uint32_t i, SupportKind& kind_out) {
+    auto& s = packing_.spheres[i];
+    Vec3 p = wrapped(s.centre);
+    double r = s.radius;
+    int kicks = 0;
+    bool shrunk = false;
+    std::vector<RollResult> sites;
+    for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
+      if (remove_overlaps(p, r)) {
+        sites.clear();
+        for (int t = 0; t < spec_.stable_sites; ++t) {
+          Vec3 q = p;
+          if (t > 0) {
+            kick(q, spec_.site_spread);
+            if (!remove_overlaps(q, r)) continue;
+          }
+          const auto site = roller_.roll(q, r, rng_);
+          if (site.kind == SupportKind::none) {
+            ++stats_.failed_descents;
+            continue;
+          }
+          sites.push_back(site);
+        }
+        if (!sites.empty()) {
+          stats_.sites_found += sites.size();
+          std::stable_sort(sites.begin(), sites.end(), [](const RollResult& a, const RollResult& b) { return a.centre.z() > b.centre.z(); });
+          const auto& chosen = sites[std::min<std::size_t>(spec_.porosity_index, sites.size()) - 1];
+          s.centre = chosen.centre;
+          s.radius = r;
+          kind_out = chosen.kind;
+          grid_.insert(i, s.centre);
+          return true;
+        }
+      }
+      kick(p, 1.0);
+      ++stats_.kicks;
+      if (++kicks % spec_.kicks_before_shrink == 0) {  // locked in (Fig. 2)
+        r *= 1 - spec_.shrink;
+        ++stats_.shrinks;
+        if (!shrunk) ++stats_.shrunk_spheres;
+        shrunk = true;
+      }
+    }
+    return false;
+  }
+
+  Packing& packing_;
+  const RearrangementSpec& spec_;
+  RandomStream rng_;
+  double r_max_, d_c_;
+  CellGrid grid_;
+  Roller roller_;
+  RearrangementStats stats_;
+};
+
+}  // namespace
+
+RearrangementStats rearrange(Packing& packing, const RearrangementSpec& spec, std::vector<SupportKind>* kinds) {
+  if (spec.stable_sites < 1 || spec.porosity_index < 1 || spec.porosity_index > spec.stable_sites)
+    throw std::invalid_argument(fmt::format("need 1 <= I <= N_s, got I = {}, N_s = {}", spec.porosity_index, spec.stable_sites));
+  if (spec.max_moves < 1 || !(spec.max_step > 0) || spec.kicks_before_shrink < 1 || !(spec.shrink > 0 && spec.shrink < 1))
+    throw std::invalid_argument("need N_m >= 1, O_t,m > 0, kicks_before_shrink >= 1 and 0 < shrink < 1");
+  if (packing.spheres.empty()) return {};
+  return Rearranger(packing, spec).run(kinds);
+}
+
+}  // namespace porepack::packer

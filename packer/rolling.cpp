@@ -1,0 +1,308 @@
+#include "packer/rolling.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include <Eigen/Dense>
+
+#include "packer/random_stream.hpp"
+
+namespace porepack::packer {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
+// A gap below this fraction of the radii sum is a contact.
+constexpr double kContactTol = 1e-9;
+// Arc events closer than this (radians) to the start are the start itself.
+constexpr double kPhiMin = 1e-12;
+
+const Vec3 kUp(0, 0, 1);
+
+// A registered sphere as seen from the rolling one: the image centre next to it and R = r + r_j.
+struct Obstacle {
+  Vec3 centre;
+  double reach;  // R = r_i + r_j, the centre distance at contact
+  double radius;
+};
+
+// First phi in [0, end] where F(phi) = a cos(phi) + b sin(phi) + c enters F <= 0 (F' < 0 there).
+// A start already at F = 0 with F' <= 0 and F'' < 0 (a tangent contact that the arc curves into)
+// counts as an entry at phi = 0. Returns +inf when there is none.
+double first_entry(double a, double b, double c, double end) {
+  const double f0 = a + c;
+  const double scale = std::abs(a) + std::abs(b) + std::abs(c);
+  if (std::abs(f0) <= 1e-12 * scale && b <= 1e-12 * scale && (b < 0 || a > 0)) return 0.0;
+  const double rho = std::hypot(a, b);
+  if (!(rho > 0)) return kInf;
+  const double x = -c / rho;
+  if (x > 1 || x < -1) return kInf;
+  const double psi = std::atan2(b, a), alpha = std::acos(x);
+  double best = kInf;
+  for (double phi : {psi + alpha, psi - alpha}) {
+    phi = std::fmod(phi, 2 * kPi);
+    if (phi < 0) phi += 2 * kPi;
+    if (phi < kPhiMin || phi > end) continue;
+    if (-a * std::sin(phi) + b * std::cos(phi) > 0) continue;  // leaving, not entering
+    best = std::min(best, phi);
+  }
+  return best;
+}
+
+// An arc p(phi) = m + rho (cos(phi) e1 + sin(phi) e2), phi in [0, end].
+struct Arc {
+  Vec3 m, e1, e2;
+  double rho = 0, end = 0;
+  Vec3 at(double phi) const { return m + rho * (std::cos(phi) * e1 + std::sin(phi) * e2); }
+  // Axis-aligned bounds of the arc.
+  void bounds(Vec3& lo, Vec3& hi) const {
+    lo = hi = at(0);
+    auto take = [&](double phi) {
+      const Vec3 q = at(phi);
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    };
+    take(end);
+    for (int k = 0; k < 3; ++k) {
+      const double phi0 = std::atan2(e2[k], e1[k]);
+      for (double phi : {phi0, phi0 + kPi, phi0 - kPi, phi0 + 2 * kPi})
+        if (phi > 0 && phi < end) take(phi);
+    }
+  }
+};
+
+class Descent {
+ public:
+  Descent(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, const RollingSpec& spec, double r,
+          RandomStream& rng)
+      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng) {}
+
+  RollResult run(Vec3 p) {
+    RollResult out;
+    std::vector<Obstacle> forced;  // contacts a curved path would enter at once: roll on them too
+    for (out.events = 0; out.events < spec_.max_events; ++out.events) {
+      const bool on_floor = p.z() - r_ <= kContactTol * r_;
+      const auto touching = contacts(p);
+      std::vector<Contact> cs;
+      for (const auto& o : touching) cs.push_back({o.centre, o.radius});
+      out.kind = stable_kind(p, r_, cs, on_floor, spec_.rules);
+      if (out.kind != SupportKind::none) break;
+
+      // Which contacts to keep: gravity projected onto the cone of feasible directions.
+      std::vector<Obstacle> active = project(p, touching);
+      for (const auto& f : forced)
+        if (std::none_of(active.begin(), active.end(), [&](const Obstacle& a) { return same(a, f); })) active.push_back(f);
+      forced.clear();
+      if (active.size() >= 3) {
+        // Pinned by three contacts that no rule names: a frictionless equilibrium, or a lock that no
+        // descent can leave; the caller kicks the sphere if it gives up here.
+        out.kind = frictionless_equilibrium(p, cs) ? SupportKind::equilibrium : SupportKind::none;
+        break;
+      }
+
+      std::optional<Obstacle> blocked;
+      if (active.empty()) {
+        p = fall(p);
+      } else if (active.size() == 1) {
+        if (!roll_on_one(p, active[0], blocked)) break;
+      } else {
+        const auto r = roll_on_two(p, active[0], active[1], blocked);
+        if (r == Step::stuck) break;
+        if (r == Step::resting) {
+          out.kind = SupportKind::equilibrium;
+          break;
+        }
+      }
+      if (blocked) {
+        forced = active;
+        forced.push_back(*blocked);
+      }
+    }
+    if (out.events >= spec_.max_events) out.kind = SupportKind::none;
+    out.centre = Vec3(wrap_periodic(p.x(), grid_.period_x()), wrap_periodic(p.y(), grid_.period_y()), p.z());
+    return out;
+  }
+
+ private:
+  enum class Step { moved, resting, stuck };
+
+  static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
+
+  // Registered sphere images whose centres lie within `reach` of the box [lo, hi].
+  void gather(const Vec3& lo, const Vec3& hi, std::vector<Obstacle>& out) const {
+    out.clear();
+    const Vec3 margin = Vec3::Constant(r_ + r_max_);
+    grid_.for_each_in_box(lo - margin, hi + margin, [&](std::uint32_t j, const Vec3& shift) {
+      const Vec3 c = spheres_[j].centre + shift;
+      const double reach = r_ + spheres_[j].radius;
+      if ((c.array() < lo.array() - reach).any() || (c.array() > hi.array() + reach).any()) return;
+      out.push_back({c, reach, spheres_[j].radius});
+    });
+  }
+
+  std::vector<Obstacle> contacts(const Vec3& p) const {
+    std::vector<Obstacle> near, out;
+    gather(p, p, near);
+    for (const auto& o : near)
+      if ((p - o.centre).norm() <= o.reach * (1 + kContactTol)) out.push_back(o);
+    return out;
+  }
+
+  // The contacts with a positive multiplier in the projection of -e_z onto {d : d.n_j >= 0}.
+  std::vector<Obstacle> project(const Vec3& p, const std::vector<Obstacle>& touching) const {
+    const std::size_t n = touching.size();
+    std::vector<Vec3> normals(n);
+    for (std::size_t j = 0; j < n; ++j) normals[j] = (p - touching[j].centre).normalized();
+    auto feasible = [&](const Vec3& d) {
+      for (const auto& nj : normals)
+        if (d.dot(nj) < -1e-12) return false;
+      return true;
+    };
+    if (feasible(-kUp)) return {};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double mu = normals[i].z();
+      if (mu > 0 && feasible(-kUp + mu * normals[i])) return {touching[i]};
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double c = normals[i].dot(normals[j]);
+        if (1 - c * c < 1e-14) continue;
+        const double mi = (normals[i].z() - c * normals[j].z()) / (1 - c * c);
+        const double mj = (normals[j].z() - c * normals[i].z()) / (1 - c * c);
+        if (mi > 0 && mj > 0 && feasible(-kUp + mi * normals[i] + mj * normals[j])) return {touching[i], touching[j]};
+      }
+    // No subset of one or two keeps descending: three or more contacts hold it.
+    return touching.size() >= 3 ? touching : std::vector<Obstacle>{};
+  }
+
+  // Vertical drop to the first contact or the floor, searched one cell layer at a time.
+  Vec3 fall(const Vec3& p) const {
+    double best = p.z() - r_;  // drop to the floor
+    const double layer = 2 * r_max_ + 2 * r_;
+    std::vector<Obstacle> near;
+    for (double s0 = 0; s0 < best; s0 += layer) {
+      const double s1 = std::min(best, s0 + layer);
+      gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0), near);
+      for (const auto& o : near) {
+        const double h2 = (p.head<2>() - o.centre.head<2>()).squaredNorm();
+        if (h2 >= o.reach * o.reach) continue;
+        const double top = o.centre.z() + std::sqrt(o.reach * o.reach - h2);  // centre height at contact
+        if (top > p.z() + kContactTol * o.reach) continue;                    // below it already, or beside
+        best = std::min(best, std::max(0.0, p.z() - top));
+      }
+    }
+    return Vec3(p.x(), p.y(), p.z() - best);
+  }
+
+  // Moves p along the arc to its first event; returns the angle moved (0 when `blocked` is set).
+  double advance(Vec3& p, const Arc& arc, const std::vector<Obstacle>& rolling,
+                 const std::vector<std::array<double, 3>>& releases, std::optional<Obstacle>& blocked) const {
+    Vec3 lo, hi;
+    arc.bounds(lo, hi);
+    std::vector<Obstacle> near;
+    gather(lo, hi, near);
+    double best = arc.end;
+    // The floor: z(phi) - r = 0.
+    best = std::min(best, first_entry(arc.rho * arc.e1.z(), arc.rho * arc.e2.z(), arc.m.z() - r_, best));
+    for (const auto& o : near) {
+      if (std::any_of(rolling.begin(), rolling.end(), [&](const Obstacle& r) { return same(r, o); })) continue;
+      // |p(phi) - c|^2 - R^2 = |w|^2 + rho^2 - R^2 + 2 rho (w.e1 cos + w.e2 sin), w = m - c; scaled by 1/(2 rho R).
+      const Vec3 w = arc.m - o.centre;
+      const double s = 1.0 / (2 * arc.rho * o.reach);
+      const double phi = first_entry(2 * arc.rho * w.dot(arc.e1) * s, 2 * arc.rho * w.dot(arc.e2) * s,
+                                     (w.squaredNorm() + arc.rho * arc.rho - o.reach * o.reach) * s, best);
+      if (phi < kPhiMin) {
+        blocked = o;
+        return 0.0;
+      }
+      best = std::min(best, phi);
+    }
+    for (const auto& f : releases) {
+      if (f[0] + f[2] <= 0) continue;  // the multiplier starts at zero: the projection already decided
+      best = std::min(best, std::max(kPhiMin, first_entry(f[0], f[1], f[2], best)));
+    }
+    p = arc.at(best);
+    return best;
+  }
+
+  bool roll_on_one(Vec3& p, const Obstacle& a, std::optional<Obstacle>& blocked) {
+    Vec3 n = (p - a.centre).normalized();
+    const double nh = n.head<2>().norm();
+    if (!(n.z() > 0)) return false;
+    Vec3 h;
+    if (nh < 1e-12) {  // balanced on top: roll off in a random direction
+      const double t = 2 * kPi * rng_.uniform();
+      h = Vec3(std::cos(t), std::sin(t), 0);
+    } else {
+      h = Vec3(n.x() / nh, n.y() / nh, 0);
+    }
+    Arc arc;
+    arc.m = a.centre;
+    arc.rho = a.reach;
+    arc.e1 = n;
+    arc.e2 = n.z() * h - nh * kUp;
+    arc.end = std::atan2(n.z(), nh);  // down to the equator, where it leaves the sphere
+    advance(p, arc, {a}, {}, blocked);
+    return true;
+  }
+
+  Step roll_on_two(Vec3& p, const Obstacle& a, const Obstacle& b, std::optional<Obstacle>& blocked) {
+    const Vec3 axis = b.centre - a.centre;
+    const double len = axis.norm();
+    if (!(len > 0)) return Step::stuck;
+    const Vec3 u = axis / len;
+    const double along = (a.reach * a.reach - b.reach * b.reach + len * len) / (2 * len);
+    const double rho2 = a.reach * a.reach - along * along;
+    if (!(rho2 > 1e-18 * a.reach * a.reach)) return Step::stuck;  // the contacts pinch it on their axis
+    Arc arc;
+    arc.rho = std::sqrt(rho2);
+    arc.m = a.centre + along * u;
+    Vec3 w = p - arc.m;
+    w -= w.dot(u) * u;
+    if (!(w.norm() > 1e-12 * arc.rho)) return Step::stuck;
+    arc.e1 = w.normalized();
+    arc.e2 = u.cross(arc.e1);
+    const double tilt = arc.e2.z();
+    if (std::abs(tilt) < 1e-14) {
+      if (arc.e1.z() < 0) return Step::resting;  // at the bottom of the circle: a two-contact minimum
+      if (rng_.uniform() < 0.5) arc.e2 = -arc.e2;  // balanced at the top: either way down
+    } else if (tilt > 0) {
+      arc.e2 = -arc.e2;
+    }
+    // Down to the bottom of the circle: z(phi) ~ cos(phi - psi) has its minimum at phi = pi + psi.
+    const double psi = std::atan2(arc.e2.z(), arc.e1.z());
+    arc.end = std::clamp(kPi + psi, 0.0, kPi);
+    // Multipliers along the circle: mu_a ~ n_a.z - c n_b.z with c = n_a . n_b constant on the circle.
+    const double c = (a.reach * a.reach + b.reach * b.reach - len * len) / (2 * a.reach * b.reach);
+    auto release = [&](const Obstacle& x, const Obstacle& y) {
+      const double k = arc.rho * (1 / x.reach - c / y.reach);
+      return std::array<double, 3>{k * arc.e1.z(), k * arc.e2.z(),
+                                   (arc.m.z() - x.centre.z()) / x.reach - c * (arc.m.z() - y.centre.z()) / y.reach};
+    };
+    p = arc.at(0);  // onto the circle exactly
+    advance(p, arc, {a, b}, {release(a, b), release(b, a)}, blocked);
+    return Step::moved;
+  }
+
+  const std::vector<Sphere>& spheres_;
+  const CellGrid& grid_;
+  double r_max_;
+  const RollingSpec& spec_;
+  double r_;
+  RandomStream& rng_;
+};
+
+}  // namespace
+
+Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec)
+    : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec) {}
+
+RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng) const {
+  return Descent(spheres_, grid_, r_max_, spec_, r, rng).run(start);
+}
+
+}  // namespace porepack::packer

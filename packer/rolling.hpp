@@ -1,0 +1,56 @@
+#pragma once
+// Where a sphere rolls: the descent of Sec. III.B from an overlap-free position to a stable site.
+//
+// The sphere moves under gravity over the registered spheres, which do not move, as a frictionless
+// rigid body in slow motion: it falls until it touches something, rolls on one sphere, then in the
+// groove of two, until one of the stability rules (packer/stability.hpp) holds. Every path is exact
+// geometry: a vertical drop, an arc of a great circle about one sphere, or an arc of the circle of
+// centres that keep contact with two spheres. Along an arc every event (a new contact, the floor, the
+// equator of the sphere rolled on, a contact force falling to zero) solves a cos(phi) + b sin(phi) = c
+// in closed form, so the sphere stops exactly at contact and never passes through anything.
+//
+// Which contacts it rolls on is decided at each step by projecting gravity onto the cone of directions
+// that do not enter any contact (a non-negative least-squares over at most three contact normals): the
+// contacts with a positive multiplier are the ones it keeps. A zero projection is a static equilibrium.
+#include <cstdint>
+#include <vector>
+
+#include "packer/cell_grid.hpp"
+#include "packer/packing.hpp"
+#include "packer/stability.hpp"
+
+namespace porepack::packer {
+
+class RandomStream;
+
+/// Parameters of the descent.
+struct RollingSpec {
+  StabilityRules rules;
+  int max_events = 1000;  ///< motions tried before giving up (degenerate configurations); then kind = none
+};
+
+/// Where the descent ended.
+struct RollResult {
+  Vec3 centre;                          ///< final centre, x and y wrapped into the period
+  SupportKind kind = SupportKind::none;  ///< rule that holds there; none if the descent gave up
+  int events = 0;                       ///< motions made (drops and arcs)
+};
+
+/// Rolls spheres over the registered spheres held in `grid` (ids index `spheres`).
+class Roller {
+ public:
+  /// `r_max`: largest radius of any sphere the grid may hold (sets the search margins).
+  Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec);
+
+  /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
+  /// tolerance) to a stable site. `rng` breaks exact symmetries (a sphere balanced on top of another).
+  RollResult roll(const Vec3& start, double r, RandomStream& rng) const;
+
+ private:
+  const std::vector<Sphere>& spheres_;
+  const CellGrid& grid_;
+  double r_max_;
+  RollingSpec spec_;
+};
+
+}  // namespace porepack::packer

@@ -1,0 +1,163 @@
+// The descent on hand-built beds with analytic answers, and its degenerate cases.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "packer/cell_grid.hpp"
+#include "packer/random_stream.hpp"
+#include "packer/rolling.hpp"
+
+namespace porepack::packer {
+namespace {
+
+// Registered spheres in a 10 x 10 periodic box, and a roller over them.
+class Bed {
+ public:
+  explicit Bed(std::vector<Sphere> spheres, double small_radius = 0.2, double period = 10)
+      : spheres_(std::move(spheres)), grid_(period, period, 0, 20, 2.0 * (1 + 1e-6), spheres_.size() + 1),
+        roller_(spheres_, grid_, 1.0, RollingSpec{StabilityRules{small_radius, true}}), rng_(1, Stream::rearrangement) {
+    for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
+      spheres_[i].centre.x() = wrap_periodic(spheres_[i].centre.x(), period);
+      spheres_[i].centre.y() = wrap_periodic(spheres_[i].centre.y(), period);
+      grid_.insert(i, spheres_[i].centre);
+    }
+  }
+  RollResult drop(const Vec3& from, double r) { return roller_.roll(from, r, rng_); }
+  // Smallest gap to any bed sphere (any image), relative to the radii sum.
+  double min_gap(const Vec3& p, double r, double period = 10) const {
+    double g = 1e300;
+    for (const auto& s : spheres_)
+      for (int kx = -1; kx <= 1; ++kx)
+        for (int ky = -1; ky <= 1; ++ky) {
+          const double d = (p - s.centre - Vec3(kx * period, ky * period, 0)).norm();
+          g = std::min(g, (d - r - s.radius) / (r + s.radius));
+        }
+    return g;
+  }
+
+ private:
+  std::vector<Sphere> spheres_;
+  CellGrid grid_;
+  Roller roller_;
+  RandomStream rng_;
+};
+
+// Three unit spheres touching in a triangle on the floor, centred on (cx, cy).
+std::vector<Sphere> triangle(double cx, double cy) {
+  const double h = std::sqrt(3.0);
+  const Vec3 centroid(1, h / 3, 0);
+  std::vector<Sphere> s = {{Vec3(0, 0, 1), 1}, {Vec3(2, 0, 1), 1}, {Vec3(1, h, 1), 1}};
+  for (auto& x : s) x.centre += Vec3(cx, cy, 0) - centroid;
+  return s;
+}
+const double kNest = 1 + std::sqrt(8.0 / 3.0);  // centre height of a unit sphere nested on the triangle
+
+TEST(Rolling, FallsToTheFloor) {
+  Bed bed({});
+  const auto r = bed.drop(Vec3(3, 4, 7.5), 0.5);
+  EXPECT_EQ(r.kind, SupportKind::floor);
+  EXPECT_NEAR(r.centre.z(), 0.5, 1e-15);
+  EXPECT_EQ(r.centre.x(), 3);
+}
+
+TEST(Rolling, DroppedOnTheNestLandsInIt) {
+  Bed bed(triangle(5, 5));
+  const auto r = bed.drop(Vec3(5, 5, 9), 1.0);
+  EXPECT_EQ(r.kind, SupportKind::three_point);
+  EXPECT_NEAR(r.centre.z(), kNest, 1e-12);
+  EXPECT_NEAR(r.centre.x(), 5, 1e-12);
+  EXPECT_NEAR(r.centre.y(), 5, 1e-12);
+}
+
+TEST(Rolling, RollsFromOneSphereIntoTheGrooveAndTheNest) {
+  Bed bed(triangle(5, 5));
+  // Above the first sphere, off the nest: it drops onto one sphere, rolls into the groove of two and
+  // along it into the nest, by exact arcs.
+  const auto r = bed.drop(Vec3(4.3, 4.6, 9), 1.0);
+  EXPECT_EQ(r.kind, SupportKind::three_point);
+  EXPECT_NEAR(r.centre.z(), kNest, 1e-10);
+  EXPECT_NEAR(r.centre.x(), 5, 1e-10);
+  EXPECT_NEAR(r.centre.y(), 5, 1e-10);
+  EXPECT_GE(r.events, 3);
+  EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+}
+
+TEST(Rolling, NestAcrossThePeriodicCorner) {
+  Bed bed(triangle(0, 0));  // the nest sits exactly on the corner (0, 0) = (X, Y)
+  for (const Vec3& from : {Vec3(0, 0, 9), Vec3(9.9, 9.8, 9), Vec3(0.2, 9.9, 9)}) {
+    const auto r = bed.drop(from, 1.0);
+    EXPECT_EQ(r.kind, SupportKind::three_point);
+    EXPECT_NEAR(r.centre.z(), kNest, 1e-10);
+    EXPECT_NEAR(std::min(r.centre.x(), 10 - r.centre.x()), 0, 1e-10);
+    EXPECT_NEAR(std::min(r.centre.y(), 10 - r.centre.y()), 0, 1e-10);
+    EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+  }
+}
+
+TEST(Rolling, SmallSphereNestsInTheSaddleOfTwo) {
+  Bed bed({{Vec3(4, 5, 1), 1}, {Vec3(6, 5, 1), 1}}, 0.2);
+  const auto r = bed.drop(Vec3(5.05, 5.3, 6), 0.1);
+  EXPECT_EQ(r.kind, SupportKind::saddle);
+  EXPECT_NEAR((r.centre - Vec3(4, 5, 1)).norm(), 1.1, 1e-10);
+  EXPECT_NEAR((r.centre - Vec3(6, 5, 1)).norm(), 1.1, 1e-10);
+}
+
+TEST(Rolling, LargerSphereRollsOutOfTheSaddle) {
+  Bed bed({{Vec3(4, 5, 1), 1}, {Vec3(6, 5, 1), 1}}, 0.2);
+  const auto r = bed.drop(Vec3(5.05, 5.3, 6), 0.5);  // not below r_c: the groove is no rest
+  EXPECT_EQ(r.kind, SupportKind::floor);
+  EXPECT_NEAR(r.centre.z(), 0.5, 1e-12);
+  EXPECT_GT(bed.min_gap(r.centre, 0.5), -1e-12);
+}
+
+TEST(Rolling, FallsThroughAWideGap) {
+  Bed bed({{Vec3(3, 5, 1), 1}, {Vec3(7, 5, 1), 1}});
+  const auto r = bed.drop(Vec3(5, 5, 9), 0.5);
+  EXPECT_EQ(r.kind, SupportKind::floor);
+  EXPECT_NEAR(r.centre.z(), 0.5, 1e-15);
+}
+
+TEST(Rolling, BalancedOnTopRollsOff) {
+  Bed bed({{Vec3(5, 5, 1), 1}});
+  const auto r = bed.drop(Vec3(5, 5, 9), 1.0);  // lands exactly on the top: an unstable balance
+  EXPECT_EQ(r.kind, SupportKind::floor);
+  EXPECT_NEAR(r.centre.z(), 1.0, 1e-12);
+  EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+}
+
+TEST(Rolling, SymmetricLandingOnTwoAtOnce) {
+  Bed bed({{Vec3(4, 5, 1), 1}, {Vec3(6, 5, 1), 1}});
+  const auto r = bed.drop(Vec3(5, 5, 9), 1.0);  // touches both at the same instant, at the groove's top
+  EXPECT_EQ(r.kind, SupportKind::floor);
+  EXPECT_TRUE(std::isfinite(r.centre.x()) && std::isfinite(r.centre.y()) && std::isfinite(r.centre.z()));
+  EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+}
+
+TEST(Rolling, CollinearSupportsDoNotStall) {
+  Bed bed({{Vec3(3, 5, 1), 1}, {Vec3(5, 5, 1), 1}, {Vec3(7, 5, 1), 1}});
+  for (double y : {5.0, 5.0 + 1e-13, 5.4}) {
+    const auto r = bed.drop(Vec3(5, y, 9), 1.0);
+    EXPECT_NE(r.kind, SupportKind::none);
+    EXPECT_TRUE(std::isfinite(r.centre.z()));
+    EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+  }
+}
+
+TEST(Rolling, BridgeOnALateralContact) {
+  // A unit sphere rolling off a low sphere into a tall one that stands beside it.
+  Bed bed({{Vec3(4, 5, 1), 1}, {Vec3(5.6, 6.2, 1), 1}, {Vec3(5.9, 4.1, 2.6), 1}, {Vec3(5.9, 4.1, 1), 0.6}});
+  const auto r = bed.drop(Vec3(5.0, 5.0, 9), 1.0);
+  EXPECT_NE(r.kind, SupportKind::none);
+  EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+}
+
+TEST(Xy, TriangleContainmentAndDegenerateTriangles) {
+  const Vec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
+  EXPECT_TRUE(xy_in_triangle(Vec3(0.5, 0.5, 7), a, b, c));
+  EXPECT_TRUE(xy_in_triangle(Vec3(1, 0, 0), a, b, c));  // on an edge
+  EXPECT_FALSE(xy_in_triangle(Vec3(1.5, 1.5, 0), a, b, c));
+  EXPECT_FALSE(xy_in_triangle(Vec3(1, 0, 0), a, b, Vec3(3, 0, 1)));  // collinear: holds nothing
+}
+
+}  // namespace
+}  // namespace porepack::packer
