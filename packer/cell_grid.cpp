@@ -57,6 +57,7 @@ void CellGrid::insert(std::uint32_t id, const Vec3& centre) {
   if (head_[c] != kNone) prev_[head_[c]] = id;
   head_[c] = id;
   cell_of_[id] = c;
+  ++version_;
 }
 
 void CellGrid::remove(std::uint32_t id) {
@@ -65,6 +66,7 @@ void CellGrid::remove(std::uint32_t id) {
   if (prev_[id] != kNone) next_[prev_[id]] = next_[id]; else head_[c] = next_[id];
   if (next_[id] != kNone) prev_[next_[id]] = prev_[id];
   next_[id] = prev_[id] = cell_of_[id] = kNone;
+  ++version_;
 }
 
 void CellGrid::move(std::uint32_t id, const Vec3& centre) {

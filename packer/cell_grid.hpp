@@ -47,6 +47,8 @@ class CellGrid {
   template <class F>
   void for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const;
 
+  /// Counts insertions, removals and moves: a cache of the grid's contents is stale when it changed.
+  std::uint64_t version() const { return version_; }
   double period_x() const { return size_x_; }  ///< X (m)
   double period_y() const { return size_y_; }  ///< Y (m)
   int cells_x() const { return nx_; }
@@ -77,6 +79,7 @@ class CellGrid {
   std::vector<std::uint32_t> next_;     // next id in the same cell
   std::vector<std::uint32_t> prev_;     // previous id in the same cell (kNone for the head)
   std::vector<std::uint32_t> cell_of_;  // cell of each id (kNone if not held)
+  std::uint64_t version_ = 0;
 };
 
 template <class F>

@@ -77,17 +77,17 @@ struct Arc {
 
 class Descent {
  public:
-  Descent(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, const RollingSpec& spec, double r,
-          RandomStream& rng)
-      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng) {}
+  Descent(Neighbourhood& hood, const CellGrid& grid, double r_max, const RollingSpec& spec, double r, RandomStream& rng)
+      : hood_(hood), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng) {}
 
   RollResult run(Vec3 p) {
     RollResult out;
     std::vector<Obstacle> forced;  // contacts a curved path would enter at once: roll on them too
+    std::vector<Contact> cs;
     for (out.events = 0; out.events < spec_.max_events; ++out.events) {
       const bool on_floor = p.z() - r_ <= kContactTol * r_;
-      const auto touching = contacts(p);
-      std::vector<Contact> cs;
+      const auto touching = contacts(p);  // a copy: the buffers are reused by the motion below
+      cs.clear();
       for (const auto& o : touching) cs.push_back({o.centre, o.radius});
       out.kind = stable_kind(p, r_, cs, on_floor, spec_.rules);
       if (out.kind != SupportKind::none) break;
@@ -132,24 +132,22 @@ class Descent {
 
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
-  // Registered sphere images whose centres lie within `reach` of the box [lo, hi].
-  void gather(const Vec3& lo, const Vec3& hi, std::vector<Obstacle>& out) const {
+  // Registered sphere images whose centres lie within their reach of the box [lo, hi].
+  void gather(const Vec3& lo, const Vec3& hi, std::vector<Obstacle>& out) {
     out.clear();
-    const Vec3 margin = Vec3::Constant(r_ + r_max_);
-    grid_.for_each_in_box(lo - margin, hi + margin, [&](std::uint32_t j, const Vec3& shift) {
-      const Vec3 c = spheres_[j].centre + shift;
-      const double reach = r_ + spheres_[j].radius;
-      if ((c.array() < lo.array() - reach).any() || (c.array() > hi.array() + reach).any()) return;
-      out.push_back({c, reach, spheres_[j].radius});
-    });
+    for (const auto& e : hood_.around(lo, hi, r_ + r_max_)) {
+      const double reach = r_ + e.radius;
+      if ((e.centre.array() < lo.array() - reach).any() || (e.centre.array() > hi.array() + reach).any()) continue;
+      out.push_back({e.centre, reach, e.radius});
+    }
   }
 
-  std::vector<Obstacle> contacts(const Vec3& p) const {
-    std::vector<Obstacle> near, out;
-    gather(p, p, near);
-    for (const auto& o : near)
-      if ((p - o.centre).norm() <= o.reach * (1 + kContactTol)) out.push_back(o);
-    return out;
+  const std::vector<Obstacle>& contacts(const Vec3& p) {
+    gather(p, p, near_);
+    touching_.clear();
+    for (const auto& o : near_)
+      if ((p - o.centre).squaredNorm() <= o.reach * o.reach * (1 + kContactTol) * (1 + kContactTol)) touching_.push_back(o);
+    return touching_;
   }
 
   // The contacts with a positive multiplier in the projection of -e_z onto {d : d.n_j >= 0}.
@@ -180,14 +178,13 @@ class Descent {
   }
 
   // Vertical drop to the first contact or the floor, searched one cell layer at a time.
-  Vec3 fall(const Vec3& p) const {
+  Vec3 fall(const Vec3& p) {
     double best = p.z() - r_;  // drop to the floor
     const double layer = 2 * r_max_ + 2 * r_;
-    std::vector<Obstacle> near;
     for (double s0 = 0; s0 < best; s0 += layer) {
       const double s1 = std::min(best, s0 + layer);
-      gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0), near);
-      for (const auto& o : near) {
+      gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0), near_);
+      for (const auto& o : near_) {
         const double h2 = (p.head<2>() - o.centre.head<2>()).squaredNorm();
         if (h2 >= o.reach * o.reach) continue;
         const double top = o.centre.z() + std::sqrt(o.reach * o.reach - h2);  // centre height at contact
@@ -200,18 +197,19 @@ class Descent {
 
   // Moves p along the arc to its first event; returns the angle moved (0 when `blocked` is set).
   double advance(Vec3& p, const Arc& arc, const std::vector<Obstacle>& rolling,
-                 const std::vector<std::array<double, 3>>& releases, std::optional<Obstacle>& blocked) const {
+                 const std::vector<std::array<double, 3>>& releases, std::optional<Obstacle>& blocked) {
     Vec3 lo, hi;
     arc.bounds(lo, hi);
-    std::vector<Obstacle> near;
-    gather(lo, hi, near);
+    gather(lo, hi, near_);
     double best = arc.end;
     // The floor: z(phi) - r = 0.
     best = std::min(best, first_entry(arc.rho * arc.e1.z(), arc.rho * arc.e2.z(), arc.m.z() - r_, best));
-    for (const auto& o : near) {
-      if (std::any_of(rolling.begin(), rolling.end(), [&](const Obstacle& r) { return same(r, o); })) continue;
+    for (const auto& o : near_) {
       // |p(phi) - c|^2 - R^2 = |w|^2 + rho^2 - R^2 + 2 rho (w.e1 cos + w.e2 sin), w = m - c; scaled by 1/(2 rho R).
       const Vec3 w = arc.m - o.centre;
+      const double reach_all = arc.rho + o.reach;
+      if (w.squaredNorm() > reach_all * reach_all) continue;  // cannot touch any point of the circle
+      if (std::any_of(rolling.begin(), rolling.end(), [&](const Obstacle& r) { return same(r, o); })) continue;
       const double s = 1.0 / (2 * arc.rho * o.reach);
       const double phi = first_entry(2 * arc.rho * w.dot(arc.e1) * s, 2 * arc.rho * w.dot(arc.e2) * s,
                                      (w.squaredNorm() + arc.rho * arc.rho - o.reach * o.reach) * s, best);
@@ -288,21 +286,39 @@ class Descent {
     return Step::moved;
   }
 
-  const std::vector<Sphere>& spheres_;
+  Neighbourhood& hood_;
   const CellGrid& grid_;
   double r_max_;
   const RollingSpec& spec_;
   double r_;
   RandomStream& rng_;
+  std::vector<Obstacle> near_, touching_;  // reused buffers
 };
 
 }  // namespace
 
-Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec)
-    : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec) {}
+const std::vector<Neighbourhood::Entry>& Neighbourhood::around(const Vec3& lo, const Vec3& hi, double margin) {
+  const Vec3 need_lo = lo - Vec3::Constant(margin), need_hi = hi + Vec3::Constant(margin);
+  if (valid_ && version_ == grid_.version() && (need_lo.array() >= lo_.array()).all() && (need_hi.array() <= hi_.array()).all())
+    return entries_;
+  // Refill with some room around the query: the next events of a descent are close by.
+  const Vec3 room = Vec3::Constant(margin);
+  lo_ = need_lo - room;
+  hi_ = need_hi + room;
+  entries_.clear();
+  grid_.for_each_in_box(lo_, hi_, [&](std::uint32_t j, const Vec3& shift) {
+    entries_.push_back({spheres_[j].centre + shift, spheres_[j].radius});
+  });
+  version_ = grid_.version();
+  valid_ = true;
+  return entries_;
+}
 
-RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng) const {
-  return Descent(spheres_, grid_, r_max_, spec_, r, rng).run(start);
+Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec)
+    : grid_(grid), r_max_(r_max), spec_(spec), near_(spheres, grid) {}
+
+RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng) {
+  return Descent(near_, grid_, r_max_, spec_, r, rng).run(start);
 }
 
 }  // namespace porepack::packer
