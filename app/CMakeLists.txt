@@ -1,5 +1,5 @@
 # The `porepack` command: a thin main over the modules.
-add_executable(porepack main.cpp pack_command.cpp analyze_command.cpp report.cpp)
+add_executable(porepack main.cpp pack_command.cpp analyze_command.cpp report.cpp calibration.cpp)
 target_link_libraries(porepack PRIVATE porepack::scene porepack::io CLI11::CLI11)
 target_compile_definitions(porepack PRIVATE POREPACK_VERSION="${PROJECT_VERSION}")
 porepack_target(porepack)

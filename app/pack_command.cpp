@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "common/progress.hpp"
@@ -16,7 +17,7 @@
 namespace porepack::app {
 
 int run_pack(const PackOptions& opt) {
-  const auto sc = scene::load_scene(opt.scene, opt.overrides);
+  auto sc = scene::load_scene(opt.scene, opt.overrides);
   io::OutputDir out(opt.output, opt.force);  // refuses an existing folder before any work
 
   // Say what this run is, MFEM-style, before it starts.
@@ -33,6 +34,18 @@ int run_pack(const PackOptions& opt) {
 
   io::RunInfo info;
   common::Stopwatch clock;
+  if (sc.packing.target_porosity && sc.packing.rearrange) {
+    fmt::print("  calibrating the porosity index for target porosity {} on {}-sphere pilots\n", *sc.packing.target_porosity,
+               sc.packing.pilot_count);
+    const auto cal = calibrate_porosity_index(sc);
+    sc.packing.porosity_index = cal.porosity_index;
+    io::RunInfo::Calibration c{cal.target, {}, cal.porosity_index};
+    for (const auto& pilot : cal.pilots) c.pilots.emplace_back(pilot.porosity_index, pilot.porosity);
+    info.calibration = c;
+    info.timings["calibration"] = clock.seconds();
+    fmt::print("  chose porosity_index = {} (pilot porosity {:.4f})\n", cal.porosity_index, cal.pilot_porosity);
+    clock = {};
+  }
   packer::Packing packing;
   try {
     packing = packer::place_initial(sc.placement(), sc.size_distribution());
@@ -66,6 +79,7 @@ int run_pack(const PackOptions& opt) {
   std::vector<std::string> notes = {
       fmt::format("stage: {}; {} spheres; initial height Z = {} m{}", info.stage, packing.spheres.size(), packing.domain.height,
                   sc.domain.height ? "" : " (from [packing] count by Eq. 3.3)")};
+  if (info.calibration) notes.push_back(fmt::format("target_porosity chose porosity_index = {}", sc.packing.porosity_index));
   std::ofstream(out.path() / "scene.toml") << scene::to_toml(sc, notes);
   info.timings["write"] = clock.seconds();
   io::write_measurement_files(out.path(), m, info);

@@ -21,7 +21,9 @@ void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
   fmt::print("mean diameter           {:.6g} m (Sauter d32 {:.6g} m)\n", m.mean_diameter, m.sauter_diameter);
   fmt::print("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters)\n", m.window.z_lo, m.window.z_hi,
              m.window.thickness() / m.mean_diameter);
-  fmt::print("porosity (bulk)         {:.5f}\n", m.porosity);
+  fmt::print("porosity (bulk)         {:.5f}", m.porosity);
+  if (info.calibration) fmt::print(" (target {}, porosity_index {})", info.calibration->target, info.calibration->porosity_index);
+  fmt::print("\n");
   fmt::print("porosity (0 to top)     {:.5f}\n", m.porosity_whole);
   fmt::print("coordination (bulk)     {:.4f} over {} spheres, tolerance {:g}\n", c.mean, c.spheres, m.contacts.tolerance);
   fmt::print("max overlap             {:.4g} of the radii sum ({} overlapping pairs)\n", m.contacts.max_overlap_relative,

@@ -24,6 +24,8 @@ FIGURES = DOCS / "figures"
 MAP_PHI0 = [0.30, 0.35, 0.40, 0.45, 0.50]
 MAP_SITES = [1, 2, 5, 10, 20]
 MAP_N = 20000
+INDEX_I = [1, 2, 3, 5, 8, 12, 16, 20]
+INDEX_SIGMAS = [0.0, 0.3, 0.5]
 SIZE_N = [100, 300, 1000, 3000, 10000, 30000, 100000, 300000]
 SIZE_SEEDS = {100: 5, 300: 5, 1000: 5, 3000: 5, 10000: 3, 30000: 3, 100000: 2, 300000: 1}
 SIGMAS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]
@@ -52,6 +54,16 @@ def run_map(cache, rerun):
                         "analysis.rdf=false"]
                 print(key, flush=True)
                 pr.run(cache, key, scene(MAP_N, sigma), over, rerun=rerun)
+
+
+def run_index(cache, rerun):
+    for sigma in INDEX_SIGMAS:
+        for index in INDEX_I:
+            key = f"index sigma={sigma} phi0=0.5 Ns=20 I={index} N={MAP_N}"
+            over = ["packing.initial_porosity=0.5", "packing.stable_sites=20", f"packing.porosity_index={index}",
+                    "analysis.rdf=false"]
+            print(key, flush=True)
+            pr.run(cache, key, scene(MAP_N, sigma), over, rerun=rerun)
 
 
 def run_size(cache, rerun):
@@ -126,6 +138,35 @@ def report_map(cache, out):
     fig.tight_layout()
     fig.savefig(FIGURES / "porosity_map.png", dpi=110)
     out.append("\n![porosity map](figures/porosity_map.png)\n")
+
+
+def report_index(cache, out):
+    out.append("| sigma | I | porosity | C_n | bridges | spheres shrunk | time (s) |")
+    out.append("|---|---|---|---|---|---|---|")
+    p = plt()
+    fig, ax = p.subplots(figsize=(6, 4))
+    for sigma in INDEX_SIGMAS:
+        pts = []
+        for index in INDEX_I:
+            rec = cache.data.get(f"index sigma={sigma} phi0=0.5 Ns=20 I={index} N={MAP_N}")
+            if not rec:
+                continue
+            n = stat(rec, "count")
+            out.append(f"| {sigma} | {index} | {stat(rec, 'porosity'):.4f} | {stat(rec, 'coordination_mean'):.3f} | "
+                       f"{100 * stat(rec, 'rearrangement', 'registered').get('bridge', 0) / n:.1f}% | {100 * shrunk(rec):.2f}% | "
+                       f"{rec['wall_seconds']:.1f} |")
+            pts.append((index, stat(rec, "porosity")))
+        if pts:
+            ax.plot(*zip(*pts), "o-", label=f"sigma = {sigma}")
+    ax.axhspan(0.445, 0.45, color="tab:red", alpha=0.25, label="RLP, Onoda & Liniger 1990")
+    ax.axhspan(0.3634, 0.3635, color="k", alpha=0.4, label="the paper's RCP")
+    ax.set_xlabel("porosity index I (of N_s = 20 sites)")
+    ax.set_ylabel("bulk porosity")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(FIGURES / "porosity_index.png", dpi=110)
+    out.append("\n![porosity against I](figures/porosity_index.png)\n")
 
 
 def report_size(cache, out):
@@ -275,6 +316,8 @@ def write_report(cache):
     out.append("## Porosity against initial porosity and porosity index (Fig. 8)\n")
     out.append(f"N = {MAP_N} spheres, seed 1, the lowest of N_s sites taken (I = N_s).")
     report_map(cache, out)
+    out.append(f"\n## Porosity against the porosity index at N_s = 20 (Fig. 8, and the presets)\n\nphi_0 = 0.5, N = {MAP_N}, seed 1.\n")
+    report_index(cache, out)
     out.append("\n## Porosity and coordination against the number of spheres, uniform spheres (Fig. 3)\n")
     report_size(cache, out)
     out.append("\n## Radial distribution function of uniform RCP (Fig. 4)\n")
@@ -288,13 +331,13 @@ def write_report(cache):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--only", default="map,size,sigma", help="experiments to run: map, size, sigma")
+    ap.add_argument("--only", default="map,index,size,sigma", help="experiments to run: map, index, size, sigma")
     ap.add_argument("--rerun", action="store_true", help="measure cached runs again")
     ap.add_argument("--report-only", action="store_true", help="only write the report from the cache")
     args = ap.parse_args()
     cache = pr.Cache(RESULTS)
     if not args.report_only:
-        runs = {"map": run_map, "size": run_size, "sigma": run_sigma}
+        runs = {"map": run_map, "index": run_index, "size": run_size, "sigma": run_sigma}
         for name in args.only.split(","):
             runs[name](cache, args.rerun)
     write_report(cache)

@@ -69,6 +69,12 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
                           {"removed_spheres", r->removed},
                           {"stability_violations", r->stability_violations}};
   }
+  if (const auto& cal = info.calibration) {
+    ordered_json pilots = ordered_json::array();
+    for (const auto& [index, porosity] : cal->pilots) pilots.push_back({{"porosity_index", index}, {"porosity", porosity}});
+    j["calibration"] = {{"target_porosity", cal->target}, {"porosity_index", cal->porosity_index}, {"achieved_porosity", m.porosity},
+                        {"pilots", pilots}};
+  }
   ordered_json t = ordered_json::object();
   for (const auto& [k, v] : info.timings) t[k] = v;
   for (const auto& [k, v] : m.timings) t[k] = v;

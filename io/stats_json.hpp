@@ -20,6 +20,13 @@ struct RunInfo {
   std::string scene_json;            ///< the resolved scene (scene::to_json)
   std::map<std::string, double> timings;  ///< seconds per stage, merged with the measurement timings
   std::optional<packer::RearrangementStats> rearrangement;  ///< set when the spheres were rearranged
+  /// target_porosity: the pilots (porosity index, bulk porosity) and the index chosen.
+  struct Calibration {
+    double target = 0;
+    std::vector<std::pair<int, double>> pilots;
+    int porosity_index = 0;
+  };
+  std::optional<Calibration> calibration;
 };
 
 /// stats.json text: count, porosity, porosity_window, coordination_mean, coordination_histogram,

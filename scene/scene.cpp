@@ -235,11 +235,11 @@ struct Preset {
   int stable_sites, porosity_index;
 };
 
-// The ends of the paper's Fig. 8 curves: RLP at the loosest start (phi_0 in (0.45, 0.50], I = 1) and
-// RCP at the densest (phi_0 = 0.30, I = 5: one index step per 0.05 of phi_0), each with N_s = I.
+// Measured (docs/validation.md): with phi_0 >= 0.45 the porosity index alone spans the range, from the
+// highest of N_s = 20 sites (RLP) to the lowest (RCP); lower phi_0 densifies only by shrinking spheres.
 Preset preset_values(const std::string& name) {
-  if (name == "rlp") return {0.50, 1, 1};
-  return {0.30, 5, 5};
+  if (name == "rlp") return {0.50, 20, 1};
+  return {0.50, 20, 20};
 }
 
 std::string toml_number(double v) {
@@ -384,7 +384,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [packing]
   const SectionReader packing(section_table(root, "packing", loc), "packing", loc,
-                              {"preset", "count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed",
+                              {"preset", "target_porosity", "pilot_count", "count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed",
                                "rearrange", "max_step", "small_radius", "bridging", "kicks_before_shrink", "shrink",
                                "site_spread"});
   auto& pk = sc.packing;
@@ -397,6 +397,14 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const auto p = preset_values(pk.preset);
     phi0 = p.initial_porosity, ns = p.stable_sites, index = p.porosity_index;
   }
+  pk.target_porosity = packing.number("target_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
+  if (pk.target_porosity) {
+    if (!pk.preset.empty()) packing.fail("target_porosity", "cannot be combined with preset; give one or the other");
+    if (packing.has("porosity_index")) packing.fail("porosity_index", "is chosen by target_porosity; give one or the other");
+    phi0 = 0.50, ns = 20, index = 1;  // the calibration varies I over N_s = 20 sites (docs/algorithm.md)
+  }
+  pk.pilot_count = static_cast<std::uint64_t>(packing.integer("pilot_count", 500, 10'000'000).value_or(4000));
+  if (packing.has("pilot_count") && !pk.target_porosity) packing.fail("pilot_count", "applies only with target_porosity");
   if (auto c = packing.integer("count", 1, 1'000'000'000)) pk.count = static_cast<std::uint64_t>(*c);
   pk.initial_porosity = packing.number("initial_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(phi0);
   pk.stable_sites = static_cast<int>(packing.integer("stable_sites", 1, 1000).value_or(ns));
@@ -479,6 +487,10 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   if (!p.preset.empty()) {
     out += fmt::format("preset = {}  # initial_porosity = {}, stable_sites = {}, porosity_index = {}\n", toml_string(p.preset),
                        toml_number(p.initial_porosity), p.stable_sites, p.porosity_index);
+  } else if (p.target_porosity) {
+    out += fmt::format("target_porosity = {}  # porosity_index is calibrated on pilot packings\npilot_count = {}\n"
+                       "initial_porosity = {}\nstable_sites = {}\n",
+                       toml_number(*p.target_porosity), p.pilot_count, toml_number(p.initial_porosity), p.stable_sites);
   } else {
     out += fmt::format("initial_porosity = {}\nstable_sites = {}\nporosity_index = {}\n", toml_number(p.initial_porosity),
                        p.stable_sites, p.porosity_index);

@@ -36,6 +36,8 @@ struct SizesSection {
 /// [packing]: placement (Eq. 3.3) and the rearrangement controls of Sec. III.B.
 struct PackingSection {
   std::string preset;                  ///< "", "rcp" or "rlp": sets initial_porosity, stable_sites, porosity_index
+  std::optional<double> target_porosity;  ///< bulk porosity wanted: porosity_index is calibrated on pilot packings
+  std::uint64_t pilot_count = 4000;    ///< spheres in each pilot packing
   std::optional<std::uint64_t> count;  ///< N; else spheres are added until Eq. 3.3 holds
   double initial_porosity = 0.45;      ///< phi_0 (Eq. 3.3)
   int porosity_index = 1;              ///< I, 1 <= I <= N_s

@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages porepack builds with (skipping those already installed) and
 # builds it in Release (build/release). Safe to run again: it installs and rebuilds only what changed.
+#   scripts/setup.sh           build and test dependencies
+#   scripts/setup.sh --bench   also what the bench/ scripts need (python3-matplotlib, linux-perf)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+bench=0
+for arg in "$@"; do
+  case "$arg" in
+    --bench) bench=1 ;;
+    *) echo "setup.sh: unknown option '$arg'; allowed: --bench" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   g++ cmake ninja-build pkg-config          # toolchain
@@ -11,6 +20,7 @@ packages=(
   libvtk9-dev                               # packing.vtp
   libgtest-dev libgmock-dev                 # tests
 )
+((bench)) && packages+=(python3-matplotlib python3-numpy time linux-perf)
 
 missing=()
 for p in "${packages[@]}"; do

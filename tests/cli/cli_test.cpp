@@ -68,8 +68,37 @@ TEST_F(Cli, PackWritesEveryOutput) {
                         "timings", "scene"})
     EXPECT_TRUE(stats.contains(k)) << k;
   EXPECT_NEAR(stats["initial_porosity_eq_3_3"].get<double>(), 0.45, 1e-12);
+  EXPECT_EQ(stats["stage"], "packed");
+  EXPECT_LT(stats["max_overlap_relative"].get<double>(), 1e-9);
+  EXPECT_EQ(stats["rearrangement"]["stability_violations"], 0);
+  EXPECT_GT(stats["coordination_mean"].get<double>(), 4.0);
   EXPECT_THAT(r.output, HasSubstr("porosity (bulk)"));
   EXPECT_EQ(entries(), 1u) << "temporary folder left behind";
+}
+
+TEST_F(Cli, RearrangeFalseStopsAtThePlacement) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p") + " --set packing.rearrange=false").code, 0);
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "p" / "stats.json"));
+  EXPECT_EQ(stats["stage"], "initial_placement");
+  EXPECT_FALSE(stats.contains("rearrangement"));
+  EXPECT_GT(stats["max_overlap_relative"].get<double>(), 0.1);  // placed spheres overlap
+}
+
+TEST_F(Cli, TargetPorosityIsCalibratedAndReported) {
+  const std::string sets = " --set packing.count=3000 --set packing.pilot_count=1500 --set domain.size=[6e-3,6e-3]";
+  const auto r = run("pack " + scene() + " -o " + out("p") + sets + " --set packing.target_porosity=0.43");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "p" / "stats.json"));
+  const auto& cal = stats["calibration"];
+  EXPECT_EQ(cal["target_porosity"], 0.43);
+  EXPECT_GE(cal["pilots"].size(), 5u);
+  EXPECT_NEAR(cal["achieved_porosity"].get<double>(), 0.43, 0.012);
+  EXPECT_EQ(cal["achieved_porosity"], stats["porosity"]);
+  // Out of reach: refused with the range the index spans.
+  const auto far = run("pack " + scene() + " -o " + out("q") + sets + " --set packing.target_porosity=0.30");
+  EXPECT_EQ(far.code, 3);
+  EXPECT_THAT(far.output, HasSubstr("target_porosity = 0.3 is outside what the porosity index reaches"));
+  EXPECT_FALSE(fs::exists(dir_ / "q"));
 }
 
 TEST_F(Cli, SameSceneSamePackingByteForByte) {

@@ -56,7 +56,7 @@ TEST(Scene, UnknownKeyNamesFileLineAndSuggests) {
   const auto e = error_of(kMinimal + "cout = 5\n");
   EXPECT_THAT(e, HasSubstr("s.toml:10:1: [packing] unknown key 'cout'"));
   EXPECT_THAT(e, HasSubstr("did you mean 'count'?"));
-  EXPECT_THAT(e, HasSubstr("allowed: preset, count, initial_porosity"));
+  EXPECT_THAT(e, HasSubstr("allowed: preset, target_porosity, pilot_count, count, initial_porosity"));
 }
 
 TEST(Scene, PresetsSetTheRearrangementControls) {
@@ -64,7 +64,8 @@ TEST(Scene, PresetsSetTheRearrangementControls) {
   const auto rlp = parse_scene(kMinimal + "preset = \"rlp\"\n", "s.toml");
   EXPECT_GT(rcp.packing.stable_sites, 1);
   EXPECT_EQ(rcp.packing.porosity_index, rcp.packing.stable_sites);  // the lowest of the N_s sites
-  EXPECT_EQ(rlp.packing.stable_sites, 1);
+  EXPECT_EQ(rlp.packing.porosity_index, 1);  // the highest
+  EXPECT_EQ(rlp.packing.stable_sites, rcp.packing.stable_sites);
   EXPECT_EQ(rlp.packing.initial_porosity, 0.5);
   EXPECT_THAT(error_of(kMinimal + "preset = \"rcp\"\nstable_sites = 3\n"), HasSubstr("is set by preset = \"rcp\""));
   EXPECT_THAT(error_of(kMinimal + "preset = \"dense\"\n"), HasSubstr("must be one of \"rcp\", \"rlp\""));

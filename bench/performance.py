@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""Time per sphere and peak memory of `porepack pack` against N; writes docs/performance.md.
+
+    /usr/bin/python3 bench/performance.py [--max-n 1000000] [--repeats 3] [--rerun]
+
+Cases: uniform and sigma = 0.5, presets rcp and rlp, N = 10^4, 10^5, 10^6 (cubic domains). The time
+is the rearrangement's own (stats.json timings.rearrangement), the median of the repeats; the memory
+is the peak resident set of the whole process (/usr/bin/time %M) less that of a 100-sphere run (the
+libraries), per sphere. Runs are cached in bench/results/performance.json like validation.py's.
+"""
+import argparse
+import pathlib
+import statistics
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import porepack_runs as pr  # noqa: E402
+
+RESULTS = pr.ROOT / "bench" / "results" / "performance.json"
+CASES = [(0.0, "rlp"), (0.0, "rcp"), (0.5, "rlp"), (0.5, "rcp")]
+
+
+def scene(n, sigma):
+    return pr.scene_text(n, sigma, pr.cube_width(n, sigma))
+
+
+def measure(cache, n, sigma, preset, repeats, rerun):
+    recs = []
+    for k in range(repeats):
+        key = f"perf N={n} sigma={sigma} preset={preset} repeat={k}"
+        print(key, flush=True)
+        recs.append(pr.run(cache, key, scene(n, sigma), [f"packing.preset={preset}", "analysis.rdf=false"], rerun=rerun))
+    return recs
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--max-n", type=int, default=1_000_000)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--rerun", action="store_true")
+    args = ap.parse_args()
+    cache = pr.Cache(RESULTS)
+    base = pr.run(cache, "perf baseline N=100", scene(100, 0.0), ["packing.preset=rlp", "analysis.rdf=false"], rerun=args.rerun)
+    rows = []
+    for n in (10_000, 100_000, 1_000_000):
+        if n > args.max_n:
+            continue
+        for sigma, preset in CASES:
+            recs = measure(cache, n, sigma, preset, 1 if n >= 1_000_000 else args.repeats, args.rerun)
+            t = statistics.median(r["stats"]["timings"]["rearrangement"] for r in recs)
+            mem = max(r["peak_kB"] for r in recs) - base["peak_kB"]
+            s = recs[0]["stats"]
+            rows.append((n, sigma, preset, len(recs), t, t / n * 1e6, mem * 1024 / n, s["porosity"],
+                         s["rearrangement"]["shrunk_spheres"] / n))
+    out = ["# Performance", "",
+           "Made by `/usr/bin/python3 bench/performance.py` (runs cached in `bench/results/performance.json`, each",
+           "with its command). One core of the 2-core development machine, which is shared and noisy: compare",
+           "ratios within this table. Time: the rearrangement's wall time (stats.json `timings.rearrangement`),",
+           "median of the repeats. Memory: peak resident set of the process less that of a 100-sphere run "
+           f"({base['peak_kB'] / 1024:.0f} MB, the libraries), per sphere.", "",
+           "| N | sigma | preset | runs | time (s) | time per sphere (us) | memory per sphere (bytes) | porosity | spheres shrunk |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for n, sigma, preset, k, t, us, b, por, shr in rows:
+        out.append(f"| {n} | {sigma} | {preset} | {k} | {t:.2f} | {us:.1f} | {b:.0f} | {por:.4f} | {100 * shr:.2f}% |")
+    out.append("")
+    scaling = []
+    for sigma, preset in CASES:
+        per = {r[0]: r[5] for r in rows if r[1] == sigma and r[2] == preset}
+        if 10_000 in per and max(per) > 10_000:
+            big = max(per)
+            scaling.append(f"- sigma = {sigma}, {preset}: time per sphere at N = {big} is {per[big] / per[10_000]:.2f} x that at 10^4.")
+    out += ["## Scaling", ""] + scaling + [""]
+    intro = pr.ROOT / "docs" / "performance_notes.md"
+    if intro.exists():
+        out.append(intro.read_text())
+    (pr.ROOT / "docs" / "performance.md").write_text("\n".join(out) + "\n")
+    print("wrote docs/performance.md")
+
+
+if __name__ == "__main__":
+    main()
