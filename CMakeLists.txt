@@ -19,8 +19,9 @@ find_package(fmt 9 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(tomlplusplus REQUIRED IMPORTED_TARGET tomlplusplus>=3.3)
+pkg_check_modules(fftw3 REQUIRED IMPORTED_TARGET fftw3>=3.3)
 find_package(CLI11 2.1 REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 
 # ---- modules, in pipeline order -------------------------------------------------------------
 add_subdirectory(common)    # errors, progress, interrupts

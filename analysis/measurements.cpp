@@ -52,6 +52,12 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   m.coordination = coordination(packing, m.contacts, m.window, edges);
   m.timings["contacts"] = clock.seconds();
 
+  if (spec.correlation_max_lag > 0) {
+    clock = {};
+    m.radius_correlation =
+        radius_correlation(packing, m.window, d, spec.correlation_max_lag, spec.correlation_fit_x, spec.correlation_fit_z);
+    m.timings["radius_correlation"] = clock.seconds();
+  }
   if (spec.rdf) {
     clock = {};
     m.rdf = radial_distribution(packing, m.window, d, spec.rdf_max, spec.rdf_bin);

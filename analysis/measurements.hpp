@@ -7,6 +7,7 @@
 
 #include "analysis/contacts.hpp"
 #include "analysis/porosity.hpp"
+#include "analysis/radius_correlation.hpp"
 #include "analysis/rdf.hpp"
 #include "packer/packing.hpp"
 
@@ -21,6 +22,8 @@ struct AnalysisSpec {
   double profile_bin = 0.1;         ///< slab thickness of the porosity profile, in D
   double contact_tolerance = 1e-6;  ///< relative gap that still counts as contact
   std::vector<double> radius_class_edges;  ///< m; empty: default_radius_class_edges
+  double correlation_max_lag = 0;   ///< m; > 0: measure the correlation of ln r up to this lag
+  double correlation_fit_x = 0, correlation_fit_z = 0;  ///< m: lags its exponential fits reach
 };
 
 /// What `measure` found. All lengths in metres unless named otherwise.
@@ -38,6 +41,7 @@ struct Measurements {
   Coordination coordination;
   std::uint64_t floor_contacts = 0;
   std::optional<Rdf> rdf;
+  std::optional<RadiusCorrelation> radius_correlation;
   std::map<std::string, double> timings;  ///< seconds per stage
 };
 

@@ -9,38 +9,49 @@
 #include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
 #include "io/packing_vtp.hpp"
+#include "io/slices_png.hpp"
 
 namespace porepack::app {
 namespace fs = std::filesystem;
 
-int run_analyze(const AnalyzeOptions& opt) {
+LoadedPacking load_packing(const fs::path& input, const fs::path& scene_file_given, const std::vector<std::string>& overrides) {
   std::error_code ec;
-  const bool is_dir = fs::is_directory(opt.input, ec);
-  const fs::path csv = is_dir ? opt.input / "packing.csv" : opt.input;
-  if (!fs::exists(csv, ec))
-    throw common::InputError(fmt::format("'{}' does not exist; give a `porepack pack` output folder or a packing.csv", csv.string()));
-  const fs::path scene_file = !opt.scene.empty() ? opt.scene : csv.parent_path() / "scene.toml";
+  const bool is_dir = fs::is_directory(input, ec);
+  LoadedPacking out{scene::Scene{}, packer::Packing{}, is_dir ? input / "packing.csv" : input, 0};
+  if (!fs::exists(out.csv, ec))
+    throw common::InputError(fmt::format("'{}' does not exist; give a `porepack pack` output folder or a packing.csv", out.csv.string()));
+  const fs::path scene_file = !scene_file_given.empty() ? scene_file_given : out.csv.parent_path() / "scene.toml";
   if (!fs::exists(scene_file, ec))
     throw common::InputError(fmt::format("no scene for '{}': '{}' does not exist; give --scene FILE (it sets the lateral period)",
-                                         csv.string(), scene_file.string()));
-  const auto sc = scene::load_scene(scene_file, opt.overrides);
+                                         out.csv.string(), scene_file.string()));
+  out.scene = scene::load_scene(scene_file, overrides);
+  const auto& sc = out.scene;
+  auto& packing = out.packing;
+  packing.domain.size_x = sc.domain.size_x;
+  packing.domain.size_y = sc.domain.size_y;
+  packing.spheres = io::read_packing_csv(out.csv);
+  // A periodic packing's centres are defined modulo the period; the cell grid wants them in [0, X).
+  for (auto& s : packing.spheres) {
+    s.centre.x() = packer::wrap_periodic(s.centre.x(), packing.domain.size_x);
+    s.centre.y() = packer::wrap_periodic(s.centre.y(), packing.domain.size_y);
+    out.solid_volume += 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+  }
+  packing.domain.height =
+      sc.domain.height.value_or(out.solid_volume / (sc.domain.size_x * sc.domain.size_y * (1 - sc.packing.initial_porosity)));
+  return out;
+}
+
+int run_analyze(const AnalyzeOptions& opt) {
+  common::Stopwatch clock;
+  const auto loaded = load_packing(opt.input, opt.scene, opt.overrides);
+  const auto& sc = loaded.scene;
+  const auto& packing = loaded.packing;
+  const auto& csv = loaded.csv;
+  const double volume = loaded.solid_volume;
   std::optional<io::OutputDir> out;
   if (!opt.output.empty()) out.emplace(opt.output, opt.force);
 
   io::RunInfo info;
-  common::Stopwatch clock;
-  packer::Packing packing;
-  packing.domain.size_x = sc.domain.size_x;
-  packing.domain.size_y = sc.domain.size_y;
-  packing.spheres = io::read_packing_csv(csv);
-  // A periodic packing's centres are defined modulo the period; the cell grid wants them in [0, X).
-  double volume = 0;
-  for (auto& s : packing.spheres) {
-    s.centre.x() = packer::wrap_periodic(s.centre.x(), packing.domain.size_x);
-    s.centre.y() = packer::wrap_periodic(s.centre.y(), packing.domain.size_y);
-    volume += 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
-  }
-  packing.domain.height = sc.domain.height.value_or(volume / (sc.domain.size_x * sc.domain.size_y * (1 - sc.packing.initial_porosity)));
   info.timings["read"] = clock.seconds();
   info.stage = "analyzed";
   info.seed = sc.packing.seed;
@@ -58,6 +69,28 @@ int run_analyze(const AnalyzeOptions& opt) {
   out->commit();
   print_summary(m, info);
   fmt::print("wrote {}/stats.json and its CSV files\n", out->target().string());
+  return 0;
+}
+
+int run_slices(const SlicesOptions& opt) {
+  const auto loaded = load_packing(opt.input, opt.scene, {});
+  const auto& packing = loaded.packing;
+  POREPACK_CHECK(opt.every > 0, common::UsageError, "--every must be > 0, got {}", opt.every);
+  POREPACK_CHECK(opt.width >= 16 && opt.width <= 20000, common::UsageError, "--width must be in [16, 20000] pixels, got {}", opt.width);
+  const fs::path target = opt.output.empty() ? fs::path(opt.input.string() + "-slices") : opt.output;
+  io::OutputDir out(target, opt.force);
+  const auto m = measure_for_scene(packing, loaded.scene);
+  double r_lo = packing.spheres[0].radius, r_hi = r_lo;
+  for (const auto& s : packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);
+  std::vector<double> heights;
+  for (double z = m.window.z_lo; z <= m.window.z_hi; z += opt.every * 2 * r_hi) heights.push_back(z);
+  io::write_slices_png(out.path(), packing, heights, opt.width, r_lo, r_hi);
+  std::string index = "slice,z\n";
+  for (std::size_t k = 0; k < heights.size(); ++k) index += fmt::format("slice_{:03d}.png,{}\n", k, heights[k]);
+  std::ofstream(out.path() / "slices.csv") << index;
+  out.commit();
+  fmt::print("wrote {} slices {:.3g} m apart ({} largest diameters) into {}; colour: ln r from {:.4g} m (dark) to {:.4g} m (yellow)\n",
+             heights.size(), opt.every * 2 * r_hi, opt.every, out.target().string(), r_lo, r_hi);
   return 0;
 }
 

@@ -26,14 +26,39 @@ struct AnalyzeOptions {
   bool force = false;
 };
 
+struct SlicesOptions {
+  std::filesystem::path input;   ///< a pack output folder or a packing.csv
+  std::filesystem::path scene;   ///< scene for a bare packing.csv
+  std::filesystem::path output;  ///< default: INPUT-slices
+  double every = 2.0;            ///< spacing of the slices in largest diameters
+  int width = 800;               ///< pixels across X
+  bool force = false;
+};
+
+/// A packing read back from disk with the scene beside it.
+struct LoadedPacking {
+  scene::Scene scene;
+  packer::Packing packing;
+  std::filesystem::path csv;
+  double solid_volume = 0;  ///< sum of sphere volumes (m^3)
+};
+/// Reads `input` (a pack output folder or a packing.csv) and its scene; centres wrapped into the period.
+LoadedPacking load_packing(const std::filesystem::path& input, const std::filesystem::path& scene,
+                           const std::vector<std::string>& overrides);
+
 /// `porepack pack SCENE -o DIR`: place the spheres of a scene and measure them.
 int run_pack(const PackOptions& options);
 /// `porepack analyze DIR|packing.csv`: measure an existing packing again.
 int run_analyze(const AnalyzeOptions& options);
+/// `porepack slices DIR|packing.csv`: horizontal slices as PNG pictures (the paper's Fig. 14).
+int run_slices(const SlicesOptions& options);
 
 /// Measures with the scene's [analysis] settings; a window that does not fit is an InputError naming
 /// [analysis] margin.
 analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene);
+/// The same with other analysis settings than the scene's (e.g. adding the radius correlation).
+analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene,
+                                         const analysis::AnalysisSpec& spec);
 /// The human-readable summary printed at the end of pack and analyze.
 void print_summary(const analysis::Measurements& m, const io::RunInfo& info);
 

@@ -2,6 +2,7 @@
 //
 //   porepack pack SCENE -o DIR [--set section.key=value ...] [--force] [--quiet]
 //   porepack analyze DIR|packing.csv [--scene FILE] [-o DIR] [--set ...] [--force] [--quiet]
+//   porepack slices DIR|packing.csv [--scene FILE] [-o DIR] [--every K] [--width PX] [--force]
 //
 // Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 130 interrupted.
 #include <exception>
@@ -37,6 +38,15 @@ int main(int argc, char** argv) {
   an_cmd->add_option("--set", an.overrides, "override a scene key, e.g. analysis.margin=2 (repeatable)");
   an_cmd->add_flag("--force", an.force, "replace an existing output folder");
 
+  app::SlicesOptions sl;
+  auto* sl_cmd = cli.add_subcommand("slices", "draw horizontal slices of a packing as PNG (the paper's Fig. 14)");
+  sl_cmd->add_option("input", sl.input, "pack output folder or packing.csv")->required();
+  sl_cmd->add_option("--scene", sl.scene, "scene for a packing.csv (default: scene.toml beside it)");
+  sl_cmd->add_option("-o,--output", sl.output, "folder for the pictures (default: INPUT-slices)");
+  sl_cmd->add_option("--every", sl.every, "slice spacing in largest diameters (default 2)");
+  sl_cmd->add_option("--width", sl.width, "pixels across the period X (default 800)");
+  sl_cmd->add_flag("--force", sl.force, "replace an existing output folder");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,6 +57,7 @@ int main(int argc, char** argv) {
   common::install_interrupt_handlers();
   try {
     if (*pack_cmd) return app::run_pack(pack);
+    if (*sl_cmd) return app::run_slices(sl);
     return app::run_analyze(an);
   } catch (const common::Error& e) {
     fmt::print(stderr, "porepack: error: {}\n", e.what());

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -5,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "analysis/radius_correlation.hpp"
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
@@ -47,10 +49,36 @@ int run_pack(const PackOptions& opt) {
     clock = {};
   }
   packer::Packing packing;
+  const auto correlated = sc.correlated_radii();
+  packer::CorrelationReport field_report;
   try {
-    packing = packer::place_initial(sc.placement(), sc.size_distribution());
+    packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr, &field_report);
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: {}", sc.source, e.what()));
+  }
+  auto analysis_spec = sc.analysis;
+  if (correlated) {
+    const auto& f = correlated->field;
+    info.correlation = io::RunInfo::Correlation{field_report, f.length_x, f.length_y, f.length_z, std::nullopt};
+    analysis_spec.correlation_max_lag =
+        std::min({0.5 * sc.domain.size_x, 0.5 * sc.domain.size_y, 4 * std::max({f.length_x, f.length_y, f.length_z})});
+    analysis_spec.correlation_fit_x = 2 * f.length_x;
+    analysis_spec.correlation_fit_z = 2 * f.length_z;
+    // The correlation as placed, before gravity acts on it.
+    const double d = 2 * sc.size_distribution().moment(1);  // expected mean diameter
+    const analysis::Slab initial_window{sc.analysis.margin * d, packing.domain.height - sc.analysis.margin * d};
+    if (initial_window.thickness() > 0)
+      info.correlation->initial = analysis::radius_correlation(packing, initial_window, d, analysis_spec.correlation_max_lag,
+                                                               analysis_spec.correlation_fit_x, analysis_spec.correlation_fit_z);
+    fmt::print("  correlated radii: field {} x {} x {} nodes (embedded in {} along z), {:.2f} s\n", field_report.nodes_x,
+               field_report.nodes_y, field_report.nodes_z, field_report.embedded_nz, field_report.seconds);
+    if (std::abs(field_report.z_stretch - 1) > 0.1) {
+      fmt::print(stderr,
+                 "warning: the correlated radii drawn have a mean volume {:.3g} times the distribution's, as a domain only "
+                 "{:.3g} correlation lengths wide allows; to keep [packing] count at phi_0 the initial depth, and l_cz with "
+                 "it, were stretched by {:.3g}. Give [domain] height instead of [packing] count to keep l_cz exact.\n",
+                 field_report.z_stretch, sc.domain.size_x / f.length_x, field_report.z_stretch);
+    }
   }
   info.timings["placement"] = clock.seconds();
   info.stage = "initial_placement";
@@ -71,7 +99,7 @@ int run_pack(const PackOptions& opt) {
   if (!p.rearrange)
     fmt::print(stderr, "note: [packing] rearrange = false: this is the initial, overlapping placement of Sec. III.A\n");
 
-  const auto m = measure_for_scene(packing, sc);
+  const auto m = measure_for_scene(packing, sc, analysis_spec);
 
   clock = {};
   io::write_packing_csv(out.path() / "packing.csv", packing.spheres);

@@ -8,8 +8,13 @@
 namespace porepack::app {
 
 analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene) {
+  return measure_for_scene(packing, scene, scene.analysis);
+}
+
+analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene,
+                                         const analysis::AnalysisSpec& spec) {
   try {
-    return analysis::measure(packing, scene.analysis, scene.size_distribution().median_radius());
+    return analysis::measure(packing, spec, scene.size_distribution().median_radius());
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: [analysis] {}", scene.source, e.what()));
   }
@@ -36,6 +41,16 @@ void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
                r->shrunk_spheres, 100 * r->volume_lost_fraction);
     fmt::print("stability check         {} spheres break their rule{}\n", r->stability_violations,
                r->removed ? fmt::format(", {} spheres removed", r->removed) : std::string());
+  }
+  if (const auto& rc = m.radius_correlation) {
+    fmt::print("ln r correlation        {:.3g} exp(-h / {:.4g} m) along x, {:.3g} exp(-h / {:.4g} m) along z", rc->fit_x.amplitude,
+               rc->fit_x.length, rc->fit_z.amplitude, rc->fit_z.length);
+    if (info.correlation && info.correlation->initial) {
+      const auto& i = *info.correlation->initial;
+      fmt::print("\n  as placed             {:.3g} exp(-h / {:.4g} m) along x, {:.3g} exp(-h / {:.4g} m) along z", i.fit_x.amplitude,
+                 i.fit_x.length, i.fit_z.amplitude, i.fit_z.length);
+    }
+    fmt::print("\n");
   }
   if (m.rdf) fmt::print("rdf                     {} bins to {:.3g} mean diameters\n", m.rdf->r.size(), m.rdf->max_used);
   double total = 0;

@@ -31,6 +31,10 @@ SIZE_SEEDS = {100: 5, 300: 5, 1000: 5, 3000: 5, 10000: 3, 30000: 3, 100000: 2, 3
 SIGMAS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]
 SIGMA_N = 20000
 CLASS_SIGMAS = [0.3, 0.5, 0.7]
+CORR_SIZE_N = [3000, 10000, 30000]
+CORR_SIZE_SEEDS = 2
+CORR_LC = [0.02, 0.05, 0.1, 0.2, 0.3]
+CORR_N = 20000
 PAPER_RDF_PEAKS = [1.70, 1.98, 2.65, 3.60]
 
 
@@ -75,6 +79,34 @@ def run_size(cache, rerun):
                 keep = ("rdf.csv",) if (preset == "rcp" and n == max(SIZE_N)) else ()
                 over = [f"packing.preset={preset}", f"packing.seed={seed}"] + ([] if keep else ["analysis.rdf=false"])
                 pr.run(cache, key, scene(n, 0.0, margin_for(n)), over, keep=keep, rerun=rerun)
+
+
+def correlated_scene(count, sigma, lc):
+    """The paper's Sec. IV.C geometry: l_cx / X = l_cy / Y = lc and l_cz / Z = 0.05, Z the initial depth."""
+    import math
+    width = pr.cube_width(count, sigma) * 2 * 5e-4  # metres
+    mean_r3 = (5e-4 ** 3) * math.exp(4.5 * sigma * sigma)
+    depth = count * 4.0 / 3.0 * math.pi * mean_r3 / (width * width * 0.55)  # Eq. 3.3 with phi_0 = 0.45
+    # The depth is given, not the count (the paper's way): Z and l_cz stay exact, N is about `count`.
+    text = pr.scene_text(count, sigma, pr.cube_width(count, sigma)).replace(f"count = {count}\n", "")
+    text = text.replace("[sizes]", f"height = {depth!r}\n[sizes]")
+    return text + f"[correlation]\nlengths = [{lc * width!r}, {lc * width!r}, {0.05 * depth!r}]\n"
+
+
+def run_corr(cache, rerun):
+    for preset in ("rcp", "rlp"):
+        for sigma in (0.3, 0.5):
+            for n in CORR_SIZE_N:
+                for seed in range(1, CORR_SIZE_SEEDS + 1):
+                    key = f"corr preset={preset} sigma={sigma} Lc=0.1 N={n} seed={seed}"
+                    print(key, flush=True)
+                    pr.run(cache, key, correlated_scene(n, sigma, 0.1), [f"packing.preset={preset}", f"packing.seed={seed}",
+                                                                          "analysis.rdf=false"], rerun=rerun)
+        for lc in CORR_LC:
+            key = f"corr preset={preset} sigma=0.3 Lc={lc} N={CORR_N} seed=1"
+            print(key, flush=True)
+            pr.run(cache, key, correlated_scene(CORR_N, 0.3, lc), [f"packing.preset={preset}", "analysis.rdf=false"],
+                   keep=("radius_correlation.csv",) if lc == 0.1 else (), rerun=rerun)
 
 
 def run_sigma(cache, rerun):
@@ -301,6 +333,81 @@ def report_classes(cache, out):
     out.append("\n![coordination by radius class](figures/coordination_by_radius.png)\n")
 
 
+def report_corr(cache, out):
+    p = plt()
+    out.append("### Against the number of spheres, L_c = 0.1 (Fig. 11)\n")
+    out.append("| preset | sigma | N | seeds | porosity (mean +- sd) | C_n (mean +- sd) | uncorrelated porosity (same N, sigma) |")
+    out.append("|---|---|---|---|---|---|---|")
+    fig, axes = p.subplots(1, 2, figsize=(10, 4))
+    for preset in ("rcp", "rlp"):
+        for sigma in (0.3, 0.5):
+            xs, ph, phs, cn, cns = [], [], [], [], []
+            for n in CORR_SIZE_N:
+                recs = [cache.data[k] for k in (f"corr preset={preset} sigma={sigma} Lc=0.1 N={n} seed={s}"
+                                                for s in range(1, CORR_SIZE_SEEDS + 1)) if k in cache.data]
+                if not recs:
+                    continue
+                por = [stat(r, "porosity") for r in recs]
+                coo = [stat(r, "coordination_mean") for r in recs]
+                sd = lambda v: statistics.stdev(v) if len(v) > 1 else 0.0
+                plain = cache.data.get(f"sigma preset={preset} sigma={sigma} N={SIGMA_N}")
+                plain_txt = f"{stat(plain, 'porosity'):.4f} (N = {SIGMA_N})" if plain else "-"
+                out.append(f"| {preset} | {sigma} | {n} | {len(recs)} | {statistics.mean(por):.4f} +- {sd(por):.4f} | "
+                           f"{statistics.mean(coo):.3f} +- {sd(coo):.3f} | {plain_txt} |")
+                xs.append(n), ph.append(statistics.mean(por)), phs.append(sd(por)), cn.append(statistics.mean(coo)), cns.append(sd(coo))
+            if xs:
+                axes[0].errorbar(xs, ph, yerr=phs, fmt="o-", capsize=3, label=f"{preset}, sigma {sigma}")
+                axes[1].errorbar(xs, cn, yerr=cns, fmt="o-", capsize=3, label=f"{preset}, sigma {sigma}")
+    for ax, label in zip(axes, ("bulk porosity", "mean coordination number")):
+        ax.set_xscale("log"), ax.set_xlabel("spheres N"), ax.set_ylabel(label), ax.grid(alpha=0.3), ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(FIGURES / "correlated_size.png", dpi=110)
+    out.append("\n![correlated packings against N](figures/correlated_size.png)\n")
+
+    out.append("### Against the correlation length L_c = l_cx / X, sigma = 0.3 (Figs. 12, 13)\n")
+    out.append(f"N = {CORR_N}, l_cz / Z = 0.05. rho(l): correlation of ln r at a lag of one correlation length (the field itself: exp(-1) = 0.37), "
+               "as placed and after packing.\n")
+    out.append("| preset | L_c | porosity | C_n | rho(l_cx) placed | rho(l_cx) packed | rho(l_cz) placed | rho(l_cz) packed | packed depth / Z |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
+    fig, axes = p.subplots(1, 2, figsize=(10, 4))
+    for preset in ("rcp", "rlp"):
+        pts = []
+        for lc in CORR_LC:
+            rec = cache.data.get(f"corr preset={preset} sigma=0.3 Lc={lc} N={CORR_N} seed=1")
+            if not rec:
+                continue
+            c = stat(rec, "correlation")
+            f = lambda v: "-" if v is None else f"{v:.3f}"
+            out.append(f"| {preset} | {lc} | {stat(rec, 'porosity'):.4f} | {stat(rec, 'coordination_mean'):.3f} | "
+                       f"{f(c.get('placed_fit', {}).get('x', {}).get('rho_at_l'))} | {f(c.get('packed_fit', {}).get('x', {}).get('rho_at_l'))} | "
+                       f"{f(c.get('placed_fit', {}).get('z', {}).get('rho_at_l'))} | {f(c.get('packed_fit', {}).get('z', {}).get('rho_at_l'))} | "
+                       f"{c.get('depth_ratio', float('nan')):.3f} |")
+            pts.append((lc, stat(rec, "porosity"), stat(rec, "coordination_mean")))
+        if pts:
+            l, ph, cn = zip(*pts)
+            axes[0].plot(l, ph, "o-", label=preset)
+            axes[1].plot(l, cn, "o-", label=preset)
+    for ax, label in zip(axes, ("bulk porosity", "mean coordination number")):
+        ax.set_xlabel("L_c = l_cx / X"), ax.set_ylabel(label), ax.grid(alpha=0.3), ax.legend()
+    fig.tight_layout()
+    fig.savefig(FIGURES / "correlation_length.png", dpi=110)
+    out.append("\n![against the correlation length](figures/correlation_length.png)\n")
+
+    rec = cache.data.get(f"corr preset=rcp sigma=0.3 Lc=0.1 N={CORR_N} seed=1")
+    if rec and "radius_correlation.csv" in rec:
+        rows = [l.split(",") for l in rec["radius_correlation.csv"].strip().splitlines()[1:]]
+        lag = [float(r[0]) for r in rows]
+        fig, ax = p.subplots(figsize=(7, 4))
+        for col, label in ((5, "x, as placed"), (7, "z, as placed"), (1, "x, packed (rcp)"), (3, "z, packed (rcp)")):
+            ax.plot(lag, [float(r[col]) for r in rows], "o-" if "packed" in label else "--", ms=3, label=label)
+        ax.axhline(math.exp(-1), color="k", lw=0.6)
+        ax.set_xlabel("lag / mean diameter"), ax.set_ylabel("correlation of ln r"), ax.set_ylim(-0.1, 1.2)
+        ax.grid(alpha=0.3), ax.legend()
+        fig.tight_layout()
+        fig.savefig(FIGURES / "radius_correlation.png", dpi=110)
+        out.append("![correlation of ln r against lag](figures/radius_correlation.png)\n")
+
+
 def write_report(cache):
     FIGURES.mkdir(parents=True, exist_ok=True)
     intro = (DOCS / "validation_intro.md").read_text() if (DOCS / "validation_intro.md").exists() else ""
@@ -326,18 +433,20 @@ def write_report(cache):
     report_sigma(cache, out)
     out.append("\n## Coordination number by radius class, RCP (Fig. 7)\n")
     report_classes(cache, out)
+    out.append("\n## Spatially correlated packings (Sec. IV.C)\n")
+    report_corr(cache, out)
     (DOCS / "validation.md").write_text("\n".join(out) + "\n")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--only", default="map,index,size,sigma", help="experiments to run: map, index, size, sigma")
+    ap.add_argument("--only", default="map,index,size,sigma,corr", help="experiments to run: map, index, size, sigma, corr")
     ap.add_argument("--rerun", action="store_true", help="measure cached runs again")
     ap.add_argument("--report-only", action="store_true", help="only write the report from the cache")
     args = ap.parse_args()
     cache = pr.Cache(RESULTS)
     if not args.report_only:
-        runs = {"map": run_map, "index": run_index, "size": run_size, "sigma": run_sigma}
+        runs = {"map": run_map, "index": run_index, "size": run_size, "sigma": run_sigma, "corr": run_corr}
         for name in args.only.split(","):
             runs[name](cache, args.rerun)
     write_report(cache)

@@ -1,5 +1,6 @@
 #include "io/stats_json.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -75,6 +76,32 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
     j["calibration"] = {{"target_porosity", cal->target}, {"porosity_index", cal->porosity_index}, {"achieved_porosity", m.porosity},
                         {"pilots", pilots}};
   }
+  if (const auto& co = info.correlation) {
+    const auto& f = co->field;
+    ordered_json cj = {{"lengths", {co->length_x, co->length_y, co->length_z}},
+                      {"field", {{"nodes", {f.nodes_x, f.nodes_y, f.nodes_z}}, {"embedded_nodes_z", f.embedded_nz},
+                                 {"embeddings_tried", f.embeddings_tried}, {"min_eigenvalue_ratio", f.min_eigenvalue},
+                                 {"z_stretch", f.z_stretch}, {"seconds", f.seconds}}}};
+    auto fits = [&](const analysis::RadiusCorrelation& r) {
+      auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); };
+      return ordered_json{{"x", {{"amplitude", r.fit_x.amplitude}, {"length", r.fit_x.length}, {"rho_at_l", num(r.at(0, co->length_x))}}},
+                          {"z", {{"amplitude", r.fit_z.amplitude}, {"length", r.fit_z.length}, {"rho_at_l", num(r.at(2, co->length_z))}}}};
+    };
+    if (co->initial) cj["placed_fit"] = fits(*co->initial);
+    if (m.radius_correlation) {
+      cj["packed_fit"] = fits(*m.radius_correlation);
+      // How much of the placed correlation at one correlation length survives the rearrangement.
+      if (co->initial) {
+        const double rx = m.radius_correlation->at(0, co->length_x) / co->initial->at(0, co->length_x);
+        const double rz = m.radius_correlation->at(2, co->length_z) / co->initial->at(2, co->length_z);
+        cj["retained_at_l"] = {{"x", std::isfinite(rx) ? ordered_json(rx) : ordered_json()},
+                              {"z", std::isfinite(rz) ? ordered_json(rz) : ordered_json()}};
+        cj["depth_ratio"] = m.top / info.domain.height;  // packed top over the initial depth Z
+      }
+      cj["file"] = "radius_correlation.csv";
+    }
+    j["correlation"] = cj;
+  }
   ordered_json t = ordered_json::object();
   for (const auto& [k, v] : info.timings) t[k] = v;
   for (const auto& [k, v] : m.timings) t[k] = v;
@@ -102,6 +129,18 @@ void write_measurement_files(const std::filesystem::path& dir, const analysis::M
   for (const auto& rc : m.coordination.by_radius) row(rc.r_lo, rc.r_hi, rc.spheres, rc.mean, rc.histogram);
   write_text(dir / "coordination_by_radius.csv", classes);
 
+  if (const auto& rc = m.radius_correlation) {
+    const auto* init = info.correlation && info.correlation->initial ? &*info.correlation->initial : nullptr;
+    std::string text = "lag_over_mean_diameter,along_x,pairs_x,along_z,pairs_z";
+    text += init ? ",initial_along_x,initial_pairs_x,initial_along_z,initial_pairs_z\n" : "\n";
+    for (std::size_t k = 0; k < rc->lag.size(); ++k) {
+      text += fmt::format("{},{},{},{},{}", rc->lag[k], rc->along_x[k], rc->pairs_x[k], rc->along_z[k], rc->pairs_z[k]);
+      if (init && k < init->lag.size())
+        text += fmt::format(",{},{},{},{}", init->along_x[k], init->pairs_x[k], init->along_z[k], init->pairs_z[k]);
+      text += "\n";
+    }
+    write_text(dir / "radius_correlation.csv", text);
+  }
   if (m.rdf) {
     std::string rdf = "r_over_mean_diameter,g,pairs\n";
     for (std::size_t k = 0; k < m.rdf->r.size(); ++k) rdf += fmt::format("{},{},{}\n", m.rdf->r[k], m.rdf->g[k], m.rdf->pairs[k]);

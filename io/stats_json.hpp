@@ -6,6 +6,7 @@
 #include <string>
 
 #include "analysis/measurements.hpp"
+#include "packer/initial_placement.hpp"
 #include "packer/packing.hpp"
 #include "packer/rearrangement.hpp"
 
@@ -27,6 +28,13 @@ struct RunInfo {
     int porosity_index = 0;
   };
   std::optional<Calibration> calibration;
+  /// Correlated radii: the field and the correlation of ln r in the initial placement.
+  struct Correlation {
+    packer::CorrelationReport field;
+    double length_x = 0, length_y = 0, length_z = 0;  ///< l_c of Eq. 3.2 (m)
+    std::optional<analysis::RadiusCorrelation> initial;
+  };
+  std::optional<Correlation> correlation;
 };
 
 /// stats.json text: count, porosity, porosity_window, coordination_mean, coordination_histogram,

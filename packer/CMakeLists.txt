@@ -6,7 +6,8 @@ add_library(porepack_packer
   cell_grid.cpp
   stability.cpp
   rolling.cpp
-  rearrangement.cpp)
+  rearrangement.cpp
+  correlated_field.cpp)
 add_library(porepack::packer ALIAS porepack_packer)
-target_link_libraries(porepack_packer PUBLIC porepack::common Eigen3::Eigen GSL::gsl)
+target_link_libraries(porepack_packer PUBLIC porepack::common Eigen3::Eigen GSL::gsl PRIVATE PkgConfig::fftw3)
 porepack_target(porepack_packer)

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "packer/correlated_field.hpp"
 #include "packer/packing.hpp"
 #include "packer/size_distribution.hpp"
 
@@ -19,13 +20,33 @@ struct PlacementSpec {
   std::uint64_t seed = 1;              ///< scene seed for the radii and positions streams
 };
 
+/// Spatially correlated radii (Sec. III.A): the field to simulate over the initial domain. Its size is
+/// filled in by place_initial.
+struct Correlation {
+  FieldSpec field;  ///< lengths, spacing and seed; size_x, size_y, size_z are set by place_initial
+};
+
+/// What the correlated placement did.
+struct CorrelationReport {
+  int nodes_x = 0, nodes_y = 0, nodes_z = 0, embedded_nz = 0, embeddings_tried = 0;
+  double min_eigenvalue = 0;  ///< smallest over largest eigenvalue of the embedding
+  double z_stretch = 1;       ///< count mode: Z / (Z the field was simulated over), ~ 1 +- 1/sqrt(N)
+  double seconds = 0;         ///< time to simulate the field
+};
+
 /// Places spheres with radii from `sizes` and centres uniform in [0,X) x [0,Y) x [0,Z).
 ///
 /// Eq. 3.3, phi_0 <= 1 - (4 pi / 3 V_t) sum r_i^3, is read as: add spheres while it holds, so with a
 /// given Z the result has the largest N for which it holds. With a given N, Z is chosen so that it holds
 /// with equality. Radii and positions come from separate streams of the scene seed.
 /// Throws std::invalid_argument for an inconsistent spec (messages name the parameter).
-Packing place_initial(const PlacementSpec& spec, const SizeDistribution& sizes);
+///
+/// With `correlation`, each radius is instead F^-1(Phi(Y)) at the field node nearest the sphere's centre
+/// (the p field). With a given N the field is simulated over the depth that Eq. 3.3 gives for the
+/// distribution's E[r^3], and the centres' z are then stretched so that Eq. 3.3 holds with equality for
+/// the radii drawn (report->z_stretch).
+Packing place_initial(const PlacementSpec& spec, const SizeDistribution& sizes, const Correlation* correlation = nullptr,
+                      CorrelationReport* report = nullptr);
 
 /// 1 - (4 pi / 3 V_t) sum r_i^3 for the packing's domain: the right-hand side of Eq. 3.3.
 double initial_porosity_eq_3_3(const Packing& packing);

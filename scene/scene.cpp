@@ -21,7 +21,7 @@ namespace {
 
 using common::InputError;
 
-const std::vector<std::string> kSections = {"domain", "sizes", "packing", "analysis"};
+const std::vector<std::string> kSections = {"domain", "sizes", "packing", "correlation", "analysis"};
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -270,6 +270,17 @@ packer::SizeDistribution Scene::size_distribution() const {
   return packer::SizeDistribution(packer::LognormalSizes{*sizes.median_radius, sigma, sizes.truncation});
 }
 
+std::optional<packer::Correlation> Scene::correlated_radii() const {
+  if (!correlation) return std::nullopt;
+  packer::Correlation c;
+  c.field.length_x = correlation->length_x;
+  c.field.length_y = correlation->length_y;
+  c.field.length_z = correlation->length_z;
+  c.field.spacing = correlation->grid_spacing.value_or(2 * size_distribution().median_radius());
+  c.field.seed = correlation->seed.value_or(packing.seed);
+  return c;
+}
+
 packer::RearrangementSpec Scene::rearrangement() const {
   const double r_o = size_distribution().median_radius();
   packer::RearrangementSpec r;
@@ -428,6 +439,20 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                  source, sc.domain.height ? "both are given" : "neither is given"));
   }
 
+  // [correlation]
+  if (const auto* table = section_table(root, "correlation", loc)) {
+    const SectionReader co(table, "correlation", loc, {"model", "lengths", "grid_spacing", "seed"});
+    CorrelationSection c;
+    c.model = co.choice("model", {"exponential"}).value_or("exponential");
+    if (!co.has("lengths")) throw InputError(fmt::format("{}: [correlation] lengths = [l_cx, l_cy, l_cz] (metres) is required", source));
+    const auto l = *co.numbers("lengths", 3);
+    if (!(l[0] > 0 && l[1] > 0 && l[2] > 0)) co.fail("lengths", fmt::format("all three must be > 0 (metres), got [{}, {}, {}]", l[0], l[1], l[2]));
+    c.length_x = l[0], c.length_y = l[1], c.length_z = l[2];
+    c.grid_spacing = co.number("grid_spacing", [](double v) { return v > 0; }, "> 0 (metres)");
+    if (auto seed = co.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) c.seed = static_cast<std::uint64_t>(*seed);
+    sc.correlation = c;
+  }
+
   // [analysis]
   const SectionReader an(section_table(root, "analysis", loc), "analysis", loc,
                          {"margin", "rdf", "rdf_max", "rdf_bin", "profile_bin", "contact_tolerance", "radius_class_edges"});
@@ -499,6 +524,13 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
                      "kicks_before_shrink = {}\nshrink = {}\nsite_spread = {}\n",
                      p.max_moves, p.seed, p.rearrange, toml_number(p.max_step), toml_number(p.small_radius), p.bridging,
                      p.kicks_before_shrink, toml_number(p.shrink), toml_number(p.site_spread));
+
+  if (const auto& c = sc.correlation) {
+    out += fmt::format("\n[correlation]\nmodel = {}\nlengths = [{}, {}, {}]\n", toml_string(c->model), toml_number(c->length_x),
+                       toml_number(c->length_y), toml_number(c->length_z));
+    if (c->grid_spacing) out += fmt::format("grid_spacing = {}\n", toml_number(*c->grid_spacing));
+    if (c->seed) out += fmt::format("seed = {}\n", *c->seed);
+  }
 
   const auto& a = sc.analysis;
   out += fmt::format("\n[analysis]\nmargin = {}\nrdf = {}\nrdf_max = {}\nrdf_bin = {}\nprofile_bin = {}\ncontact_tolerance = {}\n",

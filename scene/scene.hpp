@@ -53,6 +53,14 @@ struct PackingSection {
   double site_spread = 1.0;            ///< offsets of the starting points of sites 2..N_s, in d_c
 };
 
+/// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.
+struct CorrelationSection {
+  std::string model = "exponential";      ///< Eq. 3.2, C(h) = exp(-|h / l_c|)
+  double length_x = 0, length_y = 0, length_z = 0;  ///< lengths = [l_cx, l_cy, l_cz] (m)
+  std::optional<double> grid_spacing;      ///< node spacing (m); default the median diameter 2 r_o
+  std::optional<std::uint64_t> seed;       ///< the field's own seed; default [packing] seed
+};
+
 /// A parsed, validated scene with every default filled in.
 struct Scene {
   std::string source;                  ///< where it came from (file path), for messages
@@ -62,11 +70,14 @@ struct Scene {
   SizesSection sizes;
   PackingSection packing;
   analysis::AnalysisSpec analysis;
+  std::optional<CorrelationSection> correlation;
 
   /// The size distribution the scene describes.
   packer::SizeDistribution size_distribution() const;
   /// The placement parameters the scene describes.
   packer::PlacementSpec placement() const;
+  /// The correlated field the scene describes, if it has a [correlation] section.
+  std::optional<packer::Correlation> correlated_radii() const;
   /// The rearrangement parameters the scene describes (lengths made absolute with r_o).
   packer::RearrangementSpec rearrangement() const;
 };

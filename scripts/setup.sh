@@ -15,7 +15,7 @@ done
 
 packages=(
   g++ cmake ninja-build pkg-config          # toolchain
-  libeigen3-dev libgsl-dev                  # packer: vectors, normal quantiles, MT19937
+  libeigen3-dev libgsl-dev libfftw3-dev     # packer: vectors, normal quantiles, MT19937, the correlated field
   libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev  # scene, command line, JSON
   libvtk9-dev                               # packing.vtp
   libgtest-dev libgmock-dev                 # tests

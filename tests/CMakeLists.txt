@@ -15,6 +15,7 @@ endfunction()
 
 porepack_test(packer_tests
   SOURCES packer/size_distribution_test.cpp packer/cell_grid_test.cpp packer/initial_placement_test.cpp
+          packer/correlated_field_test.cpp
   LIBS porepack::packer LABELS unit)
 porepack_test(engine_tests
   SOURCES packer/rolling_test.cpp packer/rearrangement_test.cpp

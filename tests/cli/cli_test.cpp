@@ -101,6 +101,31 @@ TEST_F(Cli, TargetPorosityIsCalibratedAndReported) {
   EXPECT_FALSE(fs::exists(dir_ / "q"));
 }
 
+TEST_F(Cli, CorrelatedSceneMeasuresItsCorrelation) {
+  const auto r = run("pack " + scene() + " -o " + out("c") + " --set correlation.lengths=[1e-3,1e-3,5e-4]");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "c" / "stats.json"));
+  ASSERT_TRUE(stats.contains("correlation"));
+  EXPECT_GE(stats["correlation"]["field"]["min_eigenvalue_ratio"].get<double>(), -1e-12);
+  EXPECT_TRUE(fs::exists(dir_ / "c" / "radius_correlation.csv"));
+  EXPECT_EQ(stats["scene"]["correlation"]["lengths"][2], 5e-4);
+  // Without the section no field is simulated and no correlation is measured.
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("u")).code, 0);
+  const auto plain = nlohmann::json::parse(slurp(dir_ / "u" / "stats.json"));
+  EXPECT_FALSE(plain.contains("correlation"));
+  EXPECT_FALSE(fs::exists(dir_ / "u" / "radius_correlation.csv"));
+}
+
+TEST_F(Cli, SlicesArePictures) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const auto r = run("slices " + out("p") + " -o " + out("s") + " --width 200");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "s" / "slice_000.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "s" / "slices.csv"));
+  EXPECT_EQ(run("slices " + out("p") + " -o " + out("s")).code, 3);  // exists: refused
+  EXPECT_EQ(run("slices " + out("p") + " -o " + out("t") + " --every 0").code, 2);
+}
+
 TEST_F(Cli, SameSceneSamePackingByteForByte) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("a")).code, 0);
   ASSERT_EQ(run("pack " + scene() + " -o " + out("b")).code, 0);

@@ -1,4 +1,5 @@
 // Initial placement (Sec. III.A, Eq. 3.3).
+#include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -62,6 +63,66 @@ TEST(InitialPlacement, RadiiDoNotDependOnHowTheCountIsGiven) {
   const auto by_height = place_initial({5, 5, by_count.domain.height, std::nullopt, 0.45, 2}, kSand);
   ASSERT_GE(by_height.spheres.size(), 290u);
   for (std::size_t i = 0; i < 290; ++i) EXPECT_EQ(by_count.spheres[i].radius, by_height.spheres[i].radius);
+}
+
+Correlation correlation(double lx, double lz, double spacing) {
+  Correlation c;
+  c.field.length_x = c.field.length_y = lx;
+  c.field.length_z = lz;
+  c.field.spacing = spacing;
+  c.field.seed = 3;
+  return c;
+}
+
+TEST(CorrelatedPlacement, EquationThreeThreeStillHolds) {
+  const auto corr = correlation(3, 1.5, 1);
+  CorrelationReport report;
+  const auto p = place_initial({30, 30, std::nullopt, 6000, 0.45, 2}, kSand, &corr, &report);
+  ASSERT_EQ(p.spheres.size(), 6000u);
+  EXPECT_NEAR(initial_porosity_eq_3_3(p), 0.45, 1e-12);
+  // The stretch is the field's own fluctuation of the domain mean of r^3: over seeds 1-8 of this setting
+  // it was 0.83 to 1.11 (mean 1.03, sd 0.09); 0.3 is over three standard deviations.
+  EXPECT_NEAR(report.z_stretch, 1.0, 0.3);
+  EXPECT_EQ(report.nodes_x, 30);
+  EXPECT_GE(report.min_eigenvalue, -1e-12);
+  for (const auto& s : p.spheres) {
+    ASSERT_GE(s.radius, kSand.min_radius());
+    ASSERT_LE(s.radius, kSand.max_radius());
+    ASSERT_LE(s.centre.z(), p.domain.height);
+  }
+}
+
+TEST(CorrelatedPlacement, NeighboursShareTheirSizeStrangersDoNot) {
+  // Pairs closer than half a correlation length have correlated ln r; pairs 7 lengths apart do not.
+  const auto corr = correlation(2, 2, 0.5);
+  const auto p = place_initial({40, 40, 10.0, std::nullopt, 0.5, 4}, kSand, &corr);
+  double near = 0, far = 0, mean = 0, var = 0;
+  std::size_t n_near = 0, n_far = 0;
+  for (const auto& s : p.spheres) mean += std::log(s.radius);
+  mean /= p.spheres.size();
+  for (const auto& s : p.spheres) var += std::pow(std::log(s.radius) - mean, 2);
+  var /= p.spheres.size();
+  for (std::size_t i = 0; i < p.spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < p.spheres.size(); ++j) {
+      Vec3 sep = p.spheres[i].centre - p.spheres[j].centre;
+      for (int k = 0; k < 2; ++k) sep[k] = std::min(std::abs(sep[k]), 40 - std::abs(sep[k]));  // nearest image
+      const double d = sep.norm();
+      const double prod = (std::log(p.spheres[i].radius) - mean) * (std::log(p.spheres[j].radius) - mean);
+      if (d < 1.0) near += prod, ++n_near;
+      if (d > 15) far += prod, ++n_far;
+    }
+  // Within half a correlation length exp(-h/l) >= 0.61; the radii's correlation is a little lower
+  // (nearest-node sampling, the truncated inverse CDF).
+  ASSERT_GT(n_near, 100u);
+  EXPECT_GT(near / n_near / var, 0.4);
+  EXPECT_LT(std::abs(far / n_far / var), 0.05);
+}
+
+TEST(CorrelatedPlacement, SameSeedSameRadii) {
+  const auto corr = correlation(2, 1, 1);
+  const auto a = place_initial({10, 10, std::nullopt, 500, 0.45, 2}, kSand, &corr);
+  const auto b = place_initial({10, 10, std::nullopt, 500, 0.45, 2}, kSand, &corr);
+  for (std::size_t i = 0; i < a.spheres.size(); ++i) ASSERT_EQ(a.spheres[i].radius, b.spheres[i].radius);
 }
 
 TEST(InitialPlacement, RejectsInconsistentSpecs) {

@@ -82,6 +82,26 @@ TEST(Scene, RearrangementLengthsAreInUnitsOfTheMedianRadius) {
   EXPECT_NEAR(r.small_radius, 0.3 * 2.5e-4, 1e-18);
 }
 
+TEST(Scene, CorrelationSection) {
+  EXPECT_FALSE(parse_scene(kMinimal, "s.toml").correlation);  // no section: uncorrelated
+  EXPECT_FALSE(parse_scene(kMinimal, "s.toml").correlated_radii());
+  const auto s = parse_scene(kMinimal + "[correlation]\nlengths = [2e-3, 2e-3, 1e-3]\n", "s.toml");
+  ASSERT_TRUE(s.correlation);
+  const auto c = *s.correlated_radii();
+  EXPECT_EQ(c.field.length_z, 1e-3);
+  EXPECT_EQ(c.field.spacing, 5e-4);  // default: the median diameter
+  EXPECT_EQ(c.field.seed, s.packing.seed);
+  EXPECT_THAT(error_of(kMinimal + "[correlation]\nmodel = \"gaussian\"\nlengths = [1, 1, 1]\n"),
+              HasSubstr("[correlation] model: must be one of \"exponential\""));
+  EXPECT_THAT(error_of(kMinimal + "[correlation]\nlengths = [1e-3, 0, 1e-3]\n"), HasSubstr("all three must be > 0"));
+  EXPECT_THAT(error_of(kMinimal + "[correlation]\nlengths = [1e-3, 1e-3]\n"), HasSubstr("expected an array of 3 numbers"));
+  EXPECT_THAT(error_of(kMinimal + "[correlation]\nseed = 3\n"), HasSubstr("[correlation] lengths = [l_cx, l_cy, l_cz] (metres) is required"));
+  // The echo keeps the section.
+  const auto back = parse_scene(to_toml(parse_scene(kMinimal + "[correlation]\nlengths = [2e-3, 2e-3, 1e-3]\nseed = 9\n", "s.toml")), "s.toml");
+  ASSERT_TRUE(back.correlation);
+  EXPECT_EQ(*back.correlation->seed, 9u);
+}
+
 TEST(Scene, UnknownSectionIsRejected) {
   EXPECT_THAT(error_of(kMinimal + "[sises]\nsigma = 1\n"), HasSubstr("unknown section or key 'sises' (did you mean 'sizes'?)"));
 }

@@ -1,0 +1,149 @@
+#include "packer/correlated_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <stdexcept>
+
+#include <fftw3.h>
+#include <fmt/format.h>
+#include <gsl/gsl_randist.h>
+
+#include "common/progress.hpp"
+#include "packer/random_stream.hpp"
+
+namespace porepack::packer {
+namespace {
+
+struct FftwFree {
+  void operator()(fftw_complex* p) const { fftw_free(p); }
+};
+using FftwBuffer = std::unique_ptr<fftw_complex[], FftwFree>;
+
+// In-place 3D complex DFT (unnormalised), dimensions given slowest first.
+void dft(fftw_complex* data, int n0, int n1, int n2, int sign) {
+  fftw_plan plan = fftw_plan_dft_3d(n0, n1, n2, data, data, sign, FFTW_ESTIMATE);
+  if (!plan) throw std::runtime_error("FFTW could not plan the transform");
+  fftw_execute(plan);
+  fftw_destroy_plan(plan);
+}
+
+// Squared (lag + image) / length along one axis for every lag of an n-node periodic axis, keeping the
+// images that lie within `cut` lengths.
+std::vector<std::vector<double>> axis_terms(int n, double spacing, double period, double length, double cut) {
+  std::vector<std::vector<double>> terms(n);
+  const int images = static_cast<int>(std::ceil(cut * length / period)) + 1;
+  for (int a = 0; a < n; ++a) {
+    const double h = a * spacing;
+    for (int k = -images; k <= images; ++k) {
+      const double t = (h + k * period) / length;
+      if (std::abs(t) <= cut) terms[a].push_back(t * t);
+    }
+  }
+  return terms;
+}
+
+}  // namespace
+
+double GaussianField::nearest(const Vec3& p) const {
+  const auto wrap = [](long i, int n) { return static_cast<int>(((i % n) + n) % n); };
+  const int i = wrap(std::lround(p.x() / dx), nx);
+  const int j = wrap(std::lround(p.y() / dy), ny);
+  const int k = dz > 0 ? static_cast<int>(std::clamp<long>(std::lround(p.z() / dz), 0, nz - 1)) : 0;
+  return at(i, j, k);
+}
+
+double periodised_covariance(const FieldSpec& s, double hx, double hy, double hz) {
+  constexpr double cut = 30;
+  const int kx = static_cast<int>(std::ceil(cut * s.length_x / s.size_x)) + 1;
+  const int ky = static_cast<int>(std::ceil(cut * s.length_y / s.size_y)) + 1;
+  const double tz = hz / s.length_z;
+  double c = 0;
+  for (int a = -kx; a <= kx; ++a)
+    for (int b = -ky; b <= ky; ++b) {
+      const double tx = (hx + a * s.size_x) / s.length_x, ty = (hy + b * s.size_y) / s.length_y;
+      const double d = std::sqrt(tx * tx + ty * ty + tz * tz);
+      if (d <= cut) c += std::exp(-d);
+    }
+  return c;
+}
+
+GaussianField simulate_gaussian_field(const FieldSpec& s) {
+  if (!(s.size_x > 0 && s.size_y > 0 && s.size_z > 0 && s.spacing > 0))
+    throw std::invalid_argument(fmt::format("field needs a domain and a spacing > 0, got [{}, {}, {}] and {}", s.size_x, s.size_y,
+                                            s.size_z, s.spacing));
+  if (!(s.length_x > 0 && s.length_y > 0 && s.length_z > 0))
+    throw std::invalid_argument(fmt::format("correlation lengths must be > 0, got [{}, {}, {}]", s.length_x, s.length_y, s.length_z));
+  GaussianField f;
+  f.nx = std::max(1, static_cast<int>(std::lround(s.size_x / s.spacing)));
+  f.ny = std::max(1, static_cast<int>(std::lround(s.size_y / s.spacing)));
+  f.nz = std::max(2, static_cast<int>(std::lround(s.size_z / s.spacing)) + 1);  // nodes on z = 0 and z = Z
+  f.dx = s.size_x / f.nx;
+  f.dy = s.size_y / f.ny;
+  f.dz = s.size_z / (f.nz - 1);
+  const double cells = static_cast<double>(f.nx) * f.ny * f.nz;
+  if (cells > 4e8) throw std::invalid_argument(fmt::format("a field of {:.3g} nodes is too large; use a larger grid_spacing", cells));
+
+  constexpr double cut = 30;
+  const auto tx = axis_terms(f.nx, f.dx, s.size_x, s.length_x, cut);
+  const auto ty = axis_terms(f.ny, f.dy, s.size_y, s.length_y, cut);
+
+  // Circulant embedding along z: m >= 2 (nz - 1), lengthened by a quarter until the eigenvalues are >= 0.
+  int m = 2 * (f.nz - 1);
+  FftwBuffer buf;
+  std::size_t total = 0;
+  for (;;) {
+    ++f.embeddings_tried;
+    total = static_cast<std::size_t>(f.nx) * f.ny * m;
+    buf.reset(fftw_alloc_complex(total));
+    if (!buf) throw std::bad_alloc();
+    common::Progress progress("field covariance", static_cast<std::size_t>(m));
+    for (int c = 0; c < m; ++c) {
+      const double hz = std::min(c, m - c) * f.dz / s.length_z;
+      const double hz2 = hz * hz;
+      for (int b = 0; b < f.ny; ++b)
+        for (int a = 0; a < f.nx; ++a) {
+          double cov = 0;
+          for (double x2 : tx[a])
+            for (double y2 : ty[b]) {
+              const double d2 = x2 + y2 + hz2;
+              if (d2 <= cut * cut) cov += std::exp(-std::sqrt(d2));
+            }
+          auto& e = buf[(static_cast<std::size_t>(c) * f.ny + b) * f.nx + a];
+          e[0] = cov;
+          e[1] = 0;
+        }
+      progress.update(static_cast<std::size_t>(c) + 1);
+    }
+    progress.finish();
+    dft(buf.get(), m, f.ny, f.nx, FFTW_FORWARD);
+    double lo = buf[0][0], hi = buf[0][0];
+    for (std::size_t q = 0; q < total; ++q) lo = std::min(lo, buf[q][0]), hi = std::max(hi, buf[q][0]);
+    f.min_eigenvalue = lo / hi;
+    if (f.min_eigenvalue >= -1e-12) break;
+    if (m >= 8 * f.nz)
+      throw std::runtime_error(fmt::format("circulant embedding not non-negative up to {} nodes along z (smallest eigenvalue {:.3g} of the largest)",
+                                           m, f.min_eigenvalue));
+    m += std::max(2, m / 4);
+  }
+  f.embedded_nz = m;
+
+  // W = DFT(sqrt(lambda / M) xi), xi complex standard normal: Re W has covariance C.
+  RandomStream rng(s.seed, Stream::field);
+  const double inv_total = 1.0 / static_cast<double>(total);
+  for (std::size_t q = 0; q < total; ++q) {
+    const double amp = std::sqrt(std::max(0.0, buf[q][0]) * inv_total);  // round-off below zero: |lambda| < 1e-12 max
+    buf[q][0] = amp * gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
+    buf[q][1] = amp * gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
+  }
+  dft(buf.get(), m, f.ny, f.nx, FFTW_BACKWARD);
+  f.values.resize(static_cast<std::size_t>(f.nx) * f.ny * f.nz);
+  for (int k = 0; k < f.nz; ++k)
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i)
+        f.values[(static_cast<std::size_t>(k) * f.ny + j) * f.nx + i] = buf[(static_cast<std::size_t>(k) * f.ny + j) * f.nx + i][0];
+  return f;
+}
+
+}  // namespace porepack::packer
