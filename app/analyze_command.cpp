@@ -58,6 +58,7 @@ int run_analyze(const AnalyzeOptions& opt) {
   info.domain = packing.domain;
   info.initial_porosity_eq_3_3 = 1.0 - volume / (sc.domain.size_x * sc.domain.size_y * packing.domain.height);
   info.scene_json = scene::to_json(sc);
+  if (const auto& c = sc.correlation) info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt};
 
   const auto m = measure_for_scene(packing, sc);
   if (!out) {

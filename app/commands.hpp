@@ -56,6 +56,9 @@ int run_slices(const SlicesOptions& options);
 /// Measures with the scene's [analysis] settings; a window that does not fit is an InputError naming
 /// [analysis] margin.
 analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene);
+/// The scene's analysis settings, with the correlation of ln r switched on for a correlated scene (lags
+/// up to 4 correlation lengths or half the period, fits to 2 lengths).
+analysis::AnalysisSpec analysis_spec_for(const scene::Scene& scene);
 /// The same with other analysis settings than the scene's (e.g. adding the radius correlation).
 analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene,
                                          const analysis::AnalysisSpec& spec);

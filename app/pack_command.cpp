@@ -56,14 +56,10 @@ int run_pack(const PackOptions& opt) {
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: {}", sc.source, e.what()));
   }
-  auto analysis_spec = sc.analysis;
+  const auto analysis_spec = analysis_spec_for(sc);
   if (correlated) {
     const auto& f = correlated->field;
     info.correlation = io::RunInfo::Correlation{field_report, f.length_x, f.length_y, f.length_z, std::nullopt};
-    analysis_spec.correlation_max_lag =
-        std::min({0.5 * sc.domain.size_x, 0.5 * sc.domain.size_y, 4 * std::max({f.length_x, f.length_y, f.length_z})});
-    analysis_spec.correlation_fit_x = 2 * f.length_x;
-    analysis_spec.correlation_fit_z = 2 * f.length_z;
     // The correlation as placed, before gravity acts on it.
     const double d = 2 * sc.size_distribution().moment(1);  // expected mean diameter
     const analysis::Slab initial_window{sc.analysis.margin * d, packing.domain.height - sc.analysis.margin * d};
@@ -99,7 +95,7 @@ int run_pack(const PackOptions& opt) {
   if (!p.rearrange)
     fmt::print(stderr, "note: [packing] rearrange = false: this is the initial, overlapping placement of Sec. III.A\n");
 
-  const auto m = measure_for_scene(packing, sc, analysis_spec);
+  const auto m = measure_for_scene(packing, sc);
 
   clock = {};
   io::write_packing_csv(out.path() / "packing.csv", packing.spheres);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -7,8 +8,19 @@
 
 namespace porepack::app {
 
+analysis::AnalysisSpec analysis_spec_for(const scene::Scene& sc) {
+  auto spec = sc.analysis;
+  if (const auto& c = sc.correlation) {
+    spec.correlation_max_lag =
+        std::min({0.5 * sc.domain.size_x, 0.5 * sc.domain.size_y, 4 * std::max({c->length_x, c->length_y, c->length_z})});
+    spec.correlation_fit_x = 2 * c->length_x;
+    spec.correlation_fit_z = 2 * c->length_z;
+  }
+  return spec;
+}
+
 analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene) {
-  return measure_for_scene(packing, scene, scene.analysis);
+  return measure_for_scene(packing, scene, analysis_spec_for(scene));
 }
 
 analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene,

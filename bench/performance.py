@@ -3,7 +3,9 @@
 
     /usr/bin/python3 bench/performance.py [--max-n 1000000] [--repeats 3] [--rerun]
 
-Cases: uniform and sigma = 0.5, presets rcp and rlp, N = 10^4, 10^5, 10^6 (cubic domains). The time
+Cases: uniform and sigma = 0.5; `single` (the scene defaults: phi_0 = 0.45, N_s = I = 1, one descent a
+sphere) and the presets rcp and rlp (20 descents a sphere); N = 10^4 (3 runs), 10^5 (1 run) and 10^6
+(single and rcp only: the rlp preset costs as much as rcp and more); cubic domains. The time
 is the rearrangement's own (stats.json timings.rearrangement), the median of the repeats; the memory
 is the peak resident set of the whole process (/usr/bin/time %M) less that of a 100-sphere run (the
 libraries), per sphere. Runs are cached in bench/results/performance.json like validation.py's.
@@ -17,7 +19,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import porepack_runs as pr  # noqa: E402
 
 RESULTS = pr.ROOT / "bench" / "results" / "performance.json"
-CASES = [(0.0, "rlp"), (0.0, "rcp"), (0.5, "rlp"), (0.5, "rcp")]
+CASES = [(0.0, "single"), (0.0, "rcp"), (0.0, "rlp"), (0.5, "single"), (0.5, "rcp"), (0.5, "rlp")]
 
 
 def scene(n, sigma):
@@ -29,7 +31,8 @@ def measure(cache, n, sigma, preset, repeats, rerun):
     for k in range(repeats):
         key = f"perf N={n} sigma={sigma} preset={preset} repeat={k}"
         print(key, flush=True)
-        recs.append(pr.run(cache, key, scene(n, sigma), [f"packing.preset={preset}", "analysis.rdf=false"], rerun=rerun))
+        over = ([] if preset == "single" else [f"packing.preset={preset}"]) + ["analysis.rdf=false"]
+        recs.append(pr.run(cache, key, scene(n, sigma), over, rerun=rerun))
     return recs
 
 
@@ -46,7 +49,9 @@ def main():
         if n > args.max_n:
             continue
         for sigma, preset in CASES:
-            recs = measure(cache, n, sigma, preset, 1 if n >= 1_000_000 else args.repeats, args.rerun)
+            if n >= 1_000_000 and preset == "rlp":
+                continue
+            recs = measure(cache, n, sigma, preset, args.repeats if n <= 10_000 else 1, args.rerun)
             t = statistics.median(r["stats"]["timings"]["rearrangement"] for r in recs)
             mem = max(r["peak_kB"] for r in recs) - base["peak_kB"]
             s = recs[0]["stats"]

@@ -133,6 +133,14 @@ def stat(rec, *path):
     return v
 
 
+def over_seeds(recs):
+    """Mean and standard deviation (0 for one run) of bulk porosity and coordination over runs."""
+    por = [stat(r, "porosity") for r in recs]
+    coo = [stat(r, "coordination_mean") for r in recs]
+    sd = lambda v: statistics.stdev(v) if len(v) > 1 else 0.0
+    return statistics.mean(por), sd(por), statistics.mean(coo), sd(coo)
+
+
 def shrunk(rec):
     r = rec["stats"]["rearrangement"]
     return r["shrunk_spheres"] / rec["stats"]["count"]
@@ -213,13 +221,10 @@ def report_size(cache, out):
                     if k in cache.data]
             if not recs:
                 continue
-            por = [stat(r, "porosity") for r in recs]
-            coo = [stat(r, "coordination_mean") for r in recs]
             t = statistics.median(stat(r, "timings", "rearrangement") / n * 1e6 for r in recs)
-            sd = lambda v: statistics.stdev(v) if len(v) > 1 else 0.0
-            out.append(f"| {preset} | {n} | {len(recs)} | {margin_for(n)} | {statistics.mean(por):.4f} +- {sd(por):.4f} | "
-                       f"{statistics.mean(coo):.3f} +- {sd(coo):.3f} | {t:.1f} |")
-            xs.append(n), ph.append(statistics.mean(por)), phs.append(sd(por)), cn.append(statistics.mean(coo)), cns.append(sd(coo))
+            mp, sp, mc, sc = over_seeds(recs)
+            out.append(f"| {preset} | {n} | {len(recs)} | {margin_for(n)} | {mp:.4f} +- {sp:.4f} | {mc:.3f} +- {sc:.3f} | {t:.1f} |")
+            xs.append(n), ph.append(mp), phs.append(sp), cn.append(mc), cns.append(sc)
         if xs:
             axes[0].errorbar(xs, ph, yerr=phs, fmt="o-", capsize=3, label=preset)
             axes[1].errorbar(xs, cn, yerr=cns, fmt="o-", capsize=3, label=preset)
@@ -347,14 +352,11 @@ def report_corr(cache, out):
                                                 for s in range(1, CORR_SIZE_SEEDS + 1)) if k in cache.data]
                 if not recs:
                     continue
-                por = [stat(r, "porosity") for r in recs]
-                coo = [stat(r, "coordination_mean") for r in recs]
-                sd = lambda v: statistics.stdev(v) if len(v) > 1 else 0.0
+                mp, sp, mc, sc = over_seeds(recs)
                 plain = cache.data.get(f"sigma preset={preset} sigma={sigma} N={SIGMA_N}")
                 plain_txt = f"{stat(plain, 'porosity'):.4f} (N = {SIGMA_N})" if plain else "-"
-                out.append(f"| {preset} | {sigma} | {n} | {len(recs)} | {statistics.mean(por):.4f} +- {sd(por):.4f} | "
-                           f"{statistics.mean(coo):.3f} +- {sd(coo):.3f} | {plain_txt} |")
-                xs.append(n), ph.append(statistics.mean(por)), phs.append(sd(por)), cn.append(statistics.mean(coo)), cns.append(sd(coo))
+                out.append(f"| {preset} | {sigma} | {n} | {len(recs)} | {mp:.4f} +- {sp:.4f} | {mc:.3f} +- {sc:.3f} | {plain_txt} |")
+                xs.append(n), ph.append(mp), phs.append(sp), cn.append(mc), cns.append(sc)
             if xs:
                 axes[0].errorbar(xs, ph, yerr=phs, fmt="o-", capsize=3, label=f"{preset}, sigma {sigma}")
                 axes[1].errorbar(xs, cn, yerr=cns, fmt="o-", capsize=3, label=f"{preset}, sigma {sigma}")
@@ -396,10 +398,10 @@ def report_corr(cache, out):
     rec = cache.data.get(f"corr preset=rcp sigma=0.3 Lc=0.1 N={CORR_N} seed=1")
     if rec and "radius_correlation.csv" in rec:
         rows = [l.split(",") for l in rec["radius_correlation.csv"].strip().splitlines()[1:]]
-        lag = [float(r[0]) for r in rows]
         fig, ax = p.subplots(figsize=(7, 4))
         for col, label in ((5, "x, as placed"), (7, "z, as placed"), (1, "x, packed (rcp)"), (3, "z, packed (rcp)")):
-            ax.plot(lag, [float(r[col]) for r in rows], "o-" if "packed" in label else "--", ms=3, label=label)
+            pts = [(float(r[0]), float(r[col])) for r in rows if len(r) > col]  # the placed curve may be shorter
+            ax.plot(*zip(*pts), "o-" if "packed" in label else "--", ms=3, label=label)
         ax.axhline(math.exp(-1), color="k", lw=0.6)
         ax.set_xlabel("lag / mean diameter"), ax.set_ylabel("correlation of ln r"), ax.set_ylim(-0.1, 1.2)
         ax.grid(alpha=0.3), ax.legend()
