@@ -28,7 +28,8 @@ double slab_porosity(const packer::Packing& packing, Slab slab) {
 
 std::vector<ProfileBin> porosity_profile(const packer::Packing& packing, double bin, double z_top) {
   if (!(bin > 0) || !(z_top > 0)) throw std::invalid_argument("porosity profile needs bin > 0 and z_top > 0");
-  const std::size_t n = static_cast<std::size_t>(std::ceil(z_top / bin));
+  std::size_t n = static_cast<std::size_t>(std::ceil(z_top / bin));
+  if (n > 1 && bin * static_cast<double>(n - 1) >= z_top) --n;  // z_top / bin rounded up past an integer
   std::vector<double> solid(n, 0.0);
   for (const auto& s : packing.spheres) {
     const double lo = std::max(0.0, s.centre.z() - s.radius), hi = std::min(z_top, s.centre.z() + s.radius);

@@ -1,5 +1,6 @@
 #include "analysis/radius_correlation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -47,20 +48,22 @@ RadiusCorrelation radius_correlation(const packer::Packing& packing, Slab window
 
   packer::Packing inside;
   inside.domain = packing.domain;
-  double mu = 0, m2 = 0;
+  double mu = 0;
   for (const auto& s : packing.spheres) {
     if (s.centre.z() < window.z_lo || s.centre.z() > window.z_hi) continue;
     inside.spheres.push_back(s);
-    const double l = std::log(s.radius);
-    mu += l, m2 += l * l;
+    mu += std::log(s.radius);
   }
   const double n = static_cast<double>(inside.spheres.size());
   if (n < 2 || nbins == 0) return out;
   mu /= n;
-  const double var = m2 / n - mu * mu;
+  double var = 0;  // two passes: nearly equal radii would cancel in m2 / n - mu^2
+  for (const auto& s : inside.spheres) var += (std::log(s.radius) - mu) * (std::log(s.radius) - mu);
+  var /= n;
   const auto grid = packer::CellGrid::for_packing(inside);
   const double half = 0.5 * d;  // half a mean diameter off the axis at most
-  for (std::uint32_t i = 0; i < inside.spheres.size(); ++i) {
+  const std::size_t stride = std::max<std::size_t>(1, inside.spheres.size() / 50000);
+  for (std::uint32_t i = 0; i < inside.spheres.size(); i += static_cast<std::uint32_t>(stride)) {
     const auto& a = inside.spheres[i];
     const double la = std::log(a.radius);
     // Pairs with the neighbour on the +x side (each unordered pair once), then on the +z side.

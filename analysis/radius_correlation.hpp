@@ -9,10 +9,11 @@
 
 namespace porepack::analysis {
 
-/// rho(h) = (mean of ln r_i ln r_j over pairs at lag h) - mu^2, over sigma^2, with mu and sigma^2 the
-/// mean and variance of ln r over the spheres in the window. A pair is "along x" when its separation's
+/// rho(h) = mean over pairs at lag h of (ln r_i - mu)(ln r_j - mu), over sigma^2, with mu and sigma^2
+/// the mean and variance of ln r over the spheres in the window. A pair is "along x" when its separation's
 /// y and z parts are both within half a mean diameter of zero (likewise along z); both centres lie in
-/// the window; periodic images count.
+/// the window; periodic images count. At most 50 000 spheres, every k-th in the window, serve as the
+/// first of a pair, which bounds the cost for very large packings.
 struct RadiusCorrelation {
   double unit = 0;                      ///< length unit of `lag` (m): the mean diameter
   double bin = 0.5;                     ///< bin width, in units of `unit`

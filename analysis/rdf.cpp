@@ -78,7 +78,7 @@ Rdf radial_distribution(const packer::Packing& packing, Slab window, double unit
       if (j == i && shift.isZero(0.0)) return;
       const double d = (inside.spheres[j].centre + shift - p).norm();
       if (d >= s_max) return;
-      ++out.pairs[static_cast<std::size_t>(d * inv_width)];
+      ++out.pairs[std::min(nbins - 1, static_cast<std::size_t>(d * inv_width))];  // d < s_max, but d / w may round up
     });
     progress.update(i + 1);
   }

@@ -37,7 +37,7 @@ def main():
     ap.add_argument("--rerun", action="store_true")
     args = ap.parse_args()
     cache = pr.Cache(RESULTS)
-    base = pr.run(cache, "field baseline N=100", pr.scene_text(100, 0.0, 5), ["packing.rearrange=false", "analysis.rdf=false"],
+    base = pr.run(cache, "field baseline N=100", pr.scene_text(100, 0.0, 5, margin=0.5), ["packing.rearrange=false", "analysis.rdf=false"],
                   rerun=args.rerun)
     perf = pr.Cache(PERF).data
     per_sphere = {}

@@ -16,7 +16,11 @@ namespace fs = std::filesystem;
 
 OutputDir::OutputDir(fs::path target, bool force) : target_(std::move(target)), force_(force) {
   if (target_.empty()) throw common::UsageError("output folder name is empty");
+  target_ = target_.lexically_normal();
   if (target_.filename().empty()) target_ = target_.parent_path();  // "out/" -> "out"
+  if (target_.filename() == "." || target_.filename() == ".." || target_.empty())
+    throw common::UsageError(fmt::format("output folder '{}' must name a folder to create, not the current or parent folder",
+                                         target_.string()));
   check_target();
   fs::path parent = target_.parent_path();
   if (parent.empty()) parent = ".";
@@ -64,7 +68,7 @@ void OutputDir::commit() {
   }
   fs::rename(temp_, target_, ec);
   if (ec) {
-    if (!old.empty()) fs::rename(old, target_);
+    if (!old.empty()) fs::rename(old, target_, ec);  // put the old folder back
     throw common::InternalError(fmt::format("cannot move output into '{}': {}", target_.string(), ec.message()));
   }
   committed_ = true;

@@ -71,7 +71,10 @@ void CellGrid::remove(std::uint32_t id) {
 
 void CellGrid::move(std::uint32_t id, const Vec3& centre) {
   const std::uint32_t c = cell_index(cell_x(centre.x()), cell_y(centre.y()), cell_z(centre.z()));
-  if (contains(id) && cell_of_[id] == c) return;
+  if (contains(id) && cell_of_[id] == c) {
+    ++version_;  // the centre moved even if the cell did not: caches of positions are stale
+    return;
+  }
   insert(id, centre);
 }
 

@@ -12,8 +12,9 @@ namespace porepack::packer {
 
 /// A uniform grid of cells, periodic in x and y, bounded (clamped) in z, holding sphere ids.
 ///
-/// Cells along x number n_x = max(1, floor(X / min_edge)), so each cell edge is X / n_x >= min_edge
-/// (likewise y; z uses min_edge over [z_lo, z_hi]). A query visits the cells that meet a box about
+/// Cells along x number n_x = max(1, floor(X / min_edge)), so each cell edge is X / n_x, at least
+/// min_edge unless X itself is smaller (likewise y; z uses min_edge over [z_lo, z_hi]); queries are
+/// boxes, so a short edge costs time, not correctness. A query visits the cells that meet a box about
 /// the query point and reports each periodic image of a candidate once, with the shift that brings it
 /// next to the query point. That stays right for periods of only
 /// one or two cells, where the same cell is visited with different shifts. Centres outside

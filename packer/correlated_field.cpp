@@ -54,7 +54,8 @@ double GaussianField::nearest(const Vec3& p) const {
   return at(i, j, k);
 }
 
-double periodised_covariance(const FieldSpec& s, double hx, double hy, double hz) {
+namespace {
+double image_sum(const FieldSpec& s, double hx, double hy, double hz) {
   constexpr double cut = 30;
   const int kx = static_cast<int>(std::ceil(cut * s.length_x / s.size_x)) + 1;
   const int ky = static_cast<int>(std::ceil(cut * s.length_y / s.size_y)) + 1;
@@ -67,6 +68,11 @@ double periodised_covariance(const FieldSpec& s, double hx, double hy, double hz
       if (d <= cut) c += std::exp(-d);
     }
   return c;
+}
+}  // namespace
+
+double periodised_covariance(const FieldSpec& s, double hx, double hy, double hz) {
+  return image_sum(s, hx, hy, hz) / image_sum(s, 0, 0, 0);
 }
 
 GaussianField simulate_gaussian_field(const FieldSpec& s) {
@@ -89,6 +95,8 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
   const auto tx = axis_terms(f.nx, f.dx, s.size_x, s.length_x, cut);
   const auto ty = axis_terms(f.ny, f.dy, s.size_y, s.length_y, cut);
 
+  // Unit variance: the images add to the covariance at zero lag too.
+  const double c0 = image_sum(s, 0, 0, 0);
   // Circulant embedding along z: m >= 2 (nz - 1), lengthened by a quarter until the eigenvalues are >= 0.
   int m = 2 * (f.nz - 1);
   FftwBuffer buf;
@@ -111,7 +119,7 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
               if (d2 <= cut * cut) cov += std::exp(-std::sqrt(d2));
             }
           auto& e = buf[(static_cast<std::size_t>(c) * f.ny + b) * f.nx + a];
-          e[0] = cov;
+          e[0] = cov / c0;
           e[1] = 0;
         }
       progress.update(static_cast<std::size_t>(c) + 1);

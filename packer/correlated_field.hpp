@@ -4,7 +4,8 @@
 //
 // The field lives on a regular grid over the initial domain and is simulated exactly by FFT (FFTW3):
 // along x and y the grid is periodic, like the packing, and the covariance is the periodised one,
-// sum over images of C(h + (k_x X, k_y Y, 0)), which is exactly positive semi-definite on the torus;
+// sum over images of C(h + (k_x X, k_y Y, 0)), which is exactly positive semi-definite on the torus,
+// divided by its value at zero lag so that Y has variance 1 and p = Phi(Y) is exactly uniform;
 // along z the grid is embedded in a longer periodic one (circulant embedding, Dietrich & Newsam 1993),
 // lengthened until every eigenvalue is non-negative. Nothing is clipped: a negative eigenvalue that
 // more padding cannot remove is an error. The p field is p = Phi(Y).
@@ -37,8 +38,9 @@ struct GaussianField {
   double nearest(const Vec3& p) const;
 };
 
-/// The periodised covariance of Eq. 3.2 at lag h: sum over the lateral images within 30 correlation
-/// lengths (the rest add less than 1e-13).
+/// The field's covariance at lag h: Eq. 3.2 summed over the lateral images within 30 correlation lengths
+/// (the rest add less than 1e-13), divided by the same sum at h = 0. It is 1 at h = 0 and, for
+/// correlation lengths well below the period, exp(-|h / l|) up to the images (2 exp(-X / l_x) and so on).
 double periodised_covariance(const FieldSpec& spec, double hx, double hy, double hz);
 
 /// Simulates the field. Throws std::invalid_argument for bad lengths and std::runtime_error if no

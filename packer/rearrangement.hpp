@@ -39,7 +39,7 @@ struct RearrangementStats {
   std::uint64_t kicks = 0;            ///< random horizontal kicks (Eqs. 3.9-3.10)
   std::uint64_t shrunk_spheres = 0;   ///< spheres that shrank at least once
   std::uint64_t shrinks = 0;          ///< shrinks in all
-  double volume_lost_fraction = 0;    ///< solid volume lost to shrinking / initial solid volume
+  double volume_lost_fraction = 0;    ///< solid volume lost to shrinking (and removal) / initial solid volume
   std::uint64_t failed_descents = 0;  ///< descents that gave up in a degenerate configuration (then kicked)
   std::uint64_t sites_found = 0;      ///< stable sites found (N_s per sphere when none fails)
   std::uint64_t removed = 0;          ///< spheres given up on after 1000 attempts (should stay 0)

@@ -31,12 +31,13 @@ struct Obstacle {
 };
 
 // First phi in [0, end] where F(phi) = a cos(phi) + b sin(phi) + c enters F <= 0 (F' < 0 there).
-// A start already at F = 0 with F' <= 0 and F'' < 0 (a tangent contact that the arc curves into)
-// counts as an entry at phi = 0. Returns +inf when there is none.
+// A start already at or inside F = 0 (a contact, or an overlap within the tolerance that overlap
+// removal leaves) that the arc goes into, F' < 0, or curves into, F' ~ 0 and F'' < 0, counts as an
+// entry at phi = 0. Returns +inf when there is none.
 double first_entry(double a, double b, double c, double end) {
   const double f0 = a + c;
   const double scale = std::abs(a) + std::abs(b) + std::abs(c);
-  if (std::abs(f0) <= 1e-12 * scale && b <= 1e-12 * scale && (b < 0 || a > 0)) return 0.0;
+  if (f0 <= 1e-12 * scale && (b < 0 || (b <= 1e-12 * scale && a > 0))) return 0.0;
   const double rho = std::hypot(a, b);
   if (!(rho > 0)) return kInf;
   const double x = -c / rho;
@@ -113,7 +114,8 @@ class Descent {
         const auto r = roll_on_two(p, active[0], active[1], blocked);
         if (r == Step::stuck) break;
         if (r == Step::resting) {
-          out.kind = SupportKind::equilibrium;
+          // The bottom of a groove is a rest only if both contact forces push (the pair may have been forced).
+          out.kind = frictionless_equilibrium(p, cs) ? SupportKind::equilibrium : SupportKind::none;
           break;
         }
       }

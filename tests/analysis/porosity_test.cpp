@@ -79,6 +79,17 @@ TEST(PorosityProfile, CubicLatticeProfileAndSum) {
   EXPECT_NEAR(profile[0].porosity, profile[1 * 4 - 1].porosity, 1e-12);
 }
 
+TEST(PorosityProfile, NoEmptySlabWhenTheTopIsAMultipleOfTheBin) {
+  // 1.1 / 0.1 is 11.000000000000002 in doubles: ceil would add a slab of zero thickness.
+  const auto p = cubic_lattice(2, 1, 0.5);
+  const auto profile = porosity_profile(p, 0.1, 1.1);
+  ASSERT_EQ(profile.size(), 11u);
+  for (const auto& b : profile) {
+    EXPECT_GT(b.z_hi, b.z_lo);
+    EXPECT_TRUE(std::isfinite(b.porosity));
+  }
+}
+
 TEST(PorosityProfile, LastSlabIsCutAtTheTop) {
   const auto p = cubic_lattice(2, 1, 0.5);
   const auto profile = porosity_profile(p, 0.3, 1.0);

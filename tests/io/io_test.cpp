@@ -110,6 +110,19 @@ TEST_F(OutputFolder, AcceptsAnEmptyFolderAndATrailingSlash) {
   EXPECT_TRUE(fs::exists(root_ / "empty" / "a.txt"));
 }
 
+TEST_F(OutputFolder, DotPathsAreNormalised) {
+  fs::create_directories(root_ / "empty");
+  {
+    OutputDir out(root_ / "empty" / ".", false);  // "empty/." is the folder "empty"
+    write(out.path() / "a.txt", "x");
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(root_ / "empty" / "a.txt"));
+  EXPECT_THROW(OutputDir(root_ / "empty" / "..", false), common::InputError);  // the parent: not empty
+  EXPECT_THROW(OutputDir(".", false), common::UsageError);
+  EXPECT_THROW(OutputDir("..", false), common::UsageError);
+}
+
 TEST_F(OutputFolder, MissingParentIsAnInputError) {
   EXPECT_THROW(OutputDir(root_ / "no" / "such" / "out", false), common::InputError);
 }

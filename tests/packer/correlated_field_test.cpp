@@ -118,6 +118,26 @@ TEST_F(Field, AnisotropyIsRespected) {
   EXPECT_GT(y.mean - z.mean, 4 * std::hypot(y.error, z.error));
 }
 
+TEST(FieldImages, VarianceStaysOneWhenTheImagesMatter) {
+  // A period of only two correlation lengths: the lateral images add about 0.6 to the unnormalised
+  // covariance at zero lag. The field must still have variance 1, or p = Phi(Y) is not uniform.
+  FieldSpec s;
+  s.size_x = s.size_y = 16, s.size_z = 15;
+  s.length_x = s.length_y = 8, s.length_z = 2;
+  s.spacing = 1;
+  std::vector<double> variances;
+  for (int r = 0; r < kRealisations; ++r) {
+    s.seed = 500 + r;
+    const auto f = simulate_gaussian_field(s);
+    double s2 = 0;
+    for (double v : f.values) s2 += v * v;
+    variances.push_back(s2 / f.values.size());
+  }
+  const auto v = over_realisations(variances);
+  EXPECT_NEAR(v.mean, 1.0, 4 * v.error);
+  EXPECT_DOUBLE_EQ(periodised_covariance(s, 0, 0, 0), 1.0);
+}
+
 TEST(FieldSeeds, SameSeedSameFieldOtherSeedOtherField) {
   auto s = anisotropic(7);
   s.size_x = s.size_y = 16, s.size_z = 15;
@@ -133,7 +153,8 @@ TEST(FieldSeeds, PeriodisedCovarianceAddsTheImages) {
   s.size_x = s.size_y = 10, s.size_z = 10, s.length_x = s.length_y = s.length_z = 5, s.spacing = 1;
   // At h_x = X/2 both images are equally near: the covariance is symmetric about it.
   EXPECT_NEAR(periodised_covariance(s, 4, 0, 0), periodised_covariance(s, 6, 0, 0), 1e-12);
-  EXPECT_GT(periodised_covariance(s, 5, 0, 0), 2 * std::exp(-1.0));
+  EXPECT_GT(periodised_covariance(s, 5, 0, 0), 2 * std::exp(-1.0) / periodised_covariance(s, 0, 0, 0) * 0.99);
+  EXPECT_LT(periodised_covariance(s, 5, 0, 0), 1.0);
 }
 
 TEST(FieldSeeds, NearestNodeWrapsAndClamps) {
