@@ -126,6 +126,13 @@ def plt():
     return p
 
 
+def save_figure(fig, name, alt, out):
+    """Writes docs/figures/NAME and links it from the report."""
+    fig.tight_layout()
+    fig.savefig(FIGURES / name, dpi=110)
+    out.append(f"\n![{alt}](figures/{name})\n")
+
+
 def stat(rec, *path):
     v = rec["stats"]
     for k in path:
@@ -175,9 +182,7 @@ def report_map(cache, out):
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("bulk porosity")
     axes[0].legend()
-    fig.tight_layout()
-    fig.savefig(FIGURES / "porosity_map.png", dpi=110)
-    out.append("\n![porosity map](figures/porosity_map.png)\n")
+    save_figure(fig, "porosity_map.png", "porosity map", out)
 
 
 def report_index(cache, out):
@@ -204,9 +209,7 @@ def report_index(cache, out):
     ax.set_ylabel("bulk porosity")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(FIGURES / "porosity_index.png", dpi=110)
-    out.append("\n![porosity against I](figures/porosity_index.png)\n")
+    save_figure(fig, "porosity_index.png", "porosity against I", out)
 
 
 def report_size(cache, out):
@@ -236,9 +239,7 @@ def report_size(cache, out):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend()
-    fig.tight_layout()
-    fig.savefig(FIGURES / "size_convergence.png", dpi=110)
-    out.append("\n![size convergence](figures/size_convergence.png)\n")
+    save_figure(fig, "size_convergence.png", "size convergence", out)
 
 
 def report_rdf(cache, out):
@@ -268,9 +269,7 @@ def report_rdf(cache, out):
     ax.set_ylabel("g(r)")
     ax.set_ylim(0, min(6, max(g) * 1.05))
     ax.set_title("uniform spheres, preset rcp; dashed: the paper's secondary peaks")
-    fig.tight_layout()
-    fig.savefig(FIGURES / "rdf_rcp.png", dpi=110)
-    out.append("\n![rdf](figures/rdf_rcp.png)\n")
+    save_figure(fig, "rdf_rcp.png", "rdf", out)
 
 
 def report_sigma(cache, out):
@@ -299,9 +298,7 @@ def report_sigma(cache, out):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend()
-    fig.tight_layout()
-    fig.savefig(FIGURES / "sigma.png", dpi=110)
-    out.append("\n![porosity and coordination against sigma](figures/sigma.png)\n")
+    save_figure(fig, "sigma.png", "porosity and coordination against sigma", out)
 
 
 def report_classes(cache, out):
@@ -333,9 +330,7 @@ def report_classes(cache, out):
         ax.set_xlim(-0.5, 14.5)
         ax.legend(fontsize=7, title="r / r_o")
     axes[0].set_ylabel("fraction of bulk spheres")
-    fig.tight_layout()
-    fig.savefig(FIGURES / "coordination_by_radius.png", dpi=110)
-    out.append("\n![coordination by radius class](figures/coordination_by_radius.png)\n")
+    save_figure(fig, "coordination_by_radius.png", "coordination by radius class", out)
 
 
 def report_corr(cache, out):
@@ -362,9 +357,7 @@ def report_corr(cache, out):
                 axes[1].errorbar(xs, cn, yerr=cns, fmt="o-", capsize=3, label=f"{preset}, sigma {sigma}")
     for ax, label in zip(axes, ("bulk porosity", "mean coordination number")):
         ax.set_xscale("log"), ax.set_xlabel("spheres N"), ax.set_ylabel(label), ax.grid(alpha=0.3), ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(FIGURES / "correlated_size.png", dpi=110)
-    out.append("\n![correlated packings against N](figures/correlated_size.png)\n")
+    save_figure(fig, "correlated_size.png", "correlated packings against N", out)
 
     out.append("### Against the correlation length L_c = l_cx / X, sigma = 0.3 (Figs. 12, 13)\n")
     out.append(f"N = {CORR_N}, l_cz / Z = 0.05. rho(l): correlation of ln r at a lag of one correlation length (the field itself: exp(-1) = 0.37), "
@@ -391,9 +384,7 @@ def report_corr(cache, out):
             axes[1].plot(l, cn, "o-", label=preset)
     for ax, label in zip(axes, ("bulk porosity", "mean coordination number")):
         ax.set_xlabel("L_c = l_cx / X"), ax.set_ylabel(label), ax.grid(alpha=0.3), ax.legend()
-    fig.tight_layout()
-    fig.savefig(FIGURES / "correlation_length.png", dpi=110)
-    out.append("\n![against the correlation length](figures/correlation_length.png)\n")
+    save_figure(fig, "correlation_length.png", "against the correlation length", out)
 
     rec = cache.data.get(f"corr preset=rcp sigma=0.3 Lc=0.1 N={CORR_N} seed=1")
     if rec and "radius_correlation.csv" in rec:
@@ -405,9 +396,7 @@ def report_corr(cache, out):
         ax.axhline(math.exp(-1), color="k", lw=0.6)
         ax.set_xlabel("lag / mean diameter"), ax.set_ylabel("correlation of ln r"), ax.set_ylim(-0.1, 1.2)
         ax.grid(alpha=0.3), ax.legend()
-        fig.tight_layout()
-        fig.savefig(FIGURES / "radius_correlation.png", dpi=110)
-        out.append("![correlation of ln r against lag](figures/radius_correlation.png)\n")
+        save_figure(fig, "radius_correlation.png", "correlation of ln r against lag", out)
 
 
 def write_report(cache):
