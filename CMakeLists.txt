@@ -27,8 +27,10 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 add_subdirectory(common)    # errors, progress, interrupts
 add_subdirectory(packer)    # radii drawn, spheres placed and (later) moved; no VTK/gmsh/OpenFOAM
 add_subdirectory(analysis)  # porosity, coordination, RDF, overlap (Sec. IV)
+add_subdirectory(meshing)   # sphere surfaces for snappyHexMesh: sample box, images, contacts
 add_subdirectory(scene)     # scene TOML: strict parsing, overrides, resolved echo
-add_subdirectory(io)        # packing.csv, stats.json, packing.vtp, atomic output folders
+add_subdirectory(io)        # packing.csv, stats.json, packing.vtp, STL, atomic output folders
+add_subdirectory(foam_cases) # OpenFOAM case directories and the permeability they give
 add_subdirectory(app)       # the `porepack` command
 
 if(POREPACK_BUILD_TESTS)

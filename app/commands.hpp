@@ -16,6 +16,7 @@ struct PackOptions {
   std::filesystem::path output;
   std::vector<std::string> overrides;
   bool force = false;
+  bool reuse = false;  ///< an existing output packed from the same scene is kept
 };
 
 struct AnalyzeOptions {
@@ -64,5 +65,37 @@ analysis::Measurements measure_for_scene(const packer::Packing& packing, const s
                                          const analysis::AnalysisSpec& spec);
 /// The human-readable summary printed at the end of pack and analyze.
 void print_summary(const analysis::Measurements& m, const io::RunInfo& info);
+
+}  // namespace porepack::app
+
+namespace porepack::app {
+
+struct MeshOptions {
+  std::filesystem::path input;   ///< a pack output folder or a packing.csv
+  std::filesystem::path scene;   ///< scene for a bare packing.csv
+  std::filesystem::path output;
+  std::vector<std::string> overrides;
+  bool force = false;
+  bool reuse = false;            ///< an existing output made from the same scene is kept as it is
+};
+
+/// `porepack mesh DIR -o SURF`: the sample box's sphere surfaces (STL, VTP) and their geometry.
+int run_mesh(const MeshOptions& options);
+/// `porepack case DIR -o CASE`: a complete OpenFOAM case for the permeability.
+int run_case(const MeshOptions& options);
+
+struct PermeabilityOptions {
+  std::filesystem::path case_dir;
+  bool force = false;  ///< replace an existing results.json
+};
+/// `porepack permeability CASE`: k from the solved case, written to CASE/results.json.
+int run_permeability(const PermeabilityOptions& options);
+
+/// The resolved scene text without its comment lines: equal for scenes that make the same output.
+/// `packing_only`: the [mesh] and [flow] sections, which do not change a packing, are left out too.
+std::string scene_fingerprint(const std::string& resolved_toml, bool packing_only = false);
+/// True (and a line printed) when `reuse` is set and `dir` holds an output whose scene.toml has the
+/// same fingerprint as `resolved_toml`.
+bool can_reuse(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, bool packing_only = false);
 
 }  // namespace porepack::app

@@ -3,6 +3,9 @@
 //   porepack pack SCENE -o DIR [--set section.key=value ...] [--force] [--quiet]
 //   porepack analyze DIR|packing.csv [--scene FILE] [-o DIR] [--set ...] [--force] [--quiet]
 //   porepack slices DIR|packing.csv [--scene FILE] [-o DIR] [--every K] [--width PX] [--force]
+//   porepack mesh DIR|packing.csv -o SURF [--set mesh.key=value ...] [--force] [--reuse]
+//   porepack case DIR|packing.csv -o CASE [--set mesh.key=value --set flow.key=value ...] [--force] [--reuse]
+//   porepack permeability CASE [--force]
 //
 // Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 130 interrupted.
 #include <exception>
@@ -29,6 +32,7 @@ int main(int argc, char** argv) {
   pack_cmd->add_option("-o,--output", pack.output, "output folder (created; must not exist or be empty)")->required();
   pack_cmd->add_option("--set", pack.overrides, "override a scene key: section.key=value (repeatable)");
   pack_cmd->add_flag("--force", pack.force, "replace an existing output folder");
+  pack_cmd->add_flag("--reuse", pack.reuse, "keep an existing output folder packed from the same scene");
 
   app::AnalyzeOptions an;
   auto* an_cmd = cli.add_subcommand("analyze", "measure an existing packing (pack output folder or packing.csv)");
@@ -47,6 +51,23 @@ int main(int argc, char** argv) {
   sl_cmd->add_option("--width", sl.width, "pixels across the period X (default 800)");
   sl_cmd->add_flag("--force", sl.force, "replace an existing output folder");
 
+  app::MeshOptions me;
+  auto* me_cmd = cli.add_subcommand("mesh", "sphere surfaces (STL, VTP) of a sample box of a packing, periodic images included");
+  app::MeshOptions ca;
+  auto* ca_cmd = cli.add_subcommand("case", "an OpenFOAM v1912 case that computes the permeability of a packing's pore space");
+  for (auto [cmd, o] : {std::pair{me_cmd, &me}, std::pair{ca_cmd, &ca}}) {
+    cmd->add_option("input", o->input, "pack output folder or packing.csv")->required();
+    cmd->add_option("--scene", o->scene, "scene for a packing.csv (default: scene.toml beside it)");
+    cmd->add_option("-o,--output", o->output, "output folder (created; must not exist or be empty)")->required();
+    cmd->add_option("--set", o->overrides, "override a scene key, e.g. mesh.cells_per_diameter=16 (repeatable)");
+    cmd->add_flag("--force", o->force, "replace an existing output folder");
+    cmd->add_flag("--reuse", o->reuse, "keep an existing output folder made from the same scene");
+  }
+  app::PermeabilityOptions pe;
+  auto* pe_cmd = cli.add_subcommand("permeability", "the permeability of a solved case (after its Allrun) -> CASE/results.json");
+  pe_cmd->add_option("case", pe.case_dir, "case folder written by `porepack case` and run")->required();
+  pe_cmd->add_flag("--force", pe.force, "replace an existing results.json");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -58,6 +79,9 @@ int main(int argc, char** argv) {
   try {
     if (*pack_cmd) return app::run_pack(pack);
     if (*sl_cmd) return app::run_slices(sl);
+    if (*me_cmd) return app::run_mesh(me);
+    if (*ca_cmd) return app::run_case(ca);
+    if (*pe_cmd) return app::run_permeability(pe);
     return app::run_analyze(an);
   } catch (const common::Error& e) {
     fmt::print(stderr, "porepack: error: {}\n", e.what());

@@ -15,12 +15,40 @@
 #include "io/packing_csv.hpp"
 #include "io/packing_vtp.hpp"
 #include "packer/initial_placement.hpp"
+#include "packer/lattice.hpp"
 
 namespace porepack::app {
+namespace {
+
+// A regular lattice: nothing to place or rearrange, nothing random to measure.
+int write_lattice(const scene::Scene& sc, const PackOptions& opt, io::OutputDir& out) {
+  const auto kind = packer::lattice_kind_from(sc.packing.lattice);
+  const double a = *sc.sizes.median_radius;
+  const auto packing = packer::lattice_packing(kind, a, sc.packing.solid_fraction, sc.packing.lattice_cells);
+  fmt::print("porepack pack {} -> {}\n  {} lattice, solid fraction c = {}, radius {} m, {} x {} x {} unit cells of side {:.6g} m\n",
+             opt.scene.string(), out.target().string(), sc.packing.lattice, sc.packing.solid_fraction, a, sc.packing.lattice_cells[0],
+             sc.packing.lattice_cells[1], sc.packing.lattice_cells[2], packer::lattice_spacing(kind, a, sc.packing.solid_fraction));
+  io::write_packing_csv(out.path() / "packing.csv", packing.spheres);
+  io::write_packing_vtp(out.path() / "packing.vtp", packing.spheres);
+  std::ofstream(out.path() / "scene.toml") << scene::to_toml(sc, {fmt::format("a {} lattice of {} spheres", sc.packing.lattice, packing.spheres.size())});
+  std::ofstream(out.path() / "stats.json")
+      << fmt::format("{{\n  \"stage\": \"lattice\",\n  \"lattice\": \"{}\",\n  \"count\": {},\n  \"solid_fraction\": {},\n"
+                     "  \"porosity\": {},\n  \"period\": [{}, {}, {}],\n  \"scene\": {}\n}}\n",
+                     sc.packing.lattice, packing.spheres.size(), sc.packing.solid_fraction, 1 - sc.packing.solid_fraction,
+                     packing.domain.size_x, packing.domain.size_y, packing.domain.height, scene::to_json(sc));
+  out.commit();
+  fmt::print("porosity {:.6f} (exact); wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json}}\n", 1 - sc.packing.solid_fraction,
+             out.target().string());
+  return 0;
+}
+
+}  // namespace
 
 int run_pack(const PackOptions& opt) {
   auto sc = scene::load_scene(opt.scene, opt.overrides);
+  if (can_reuse(opt.output, scene::to_toml(sc), opt.reuse, true)) return 0;
   io::OutputDir out(opt.output, opt.force);  // refuses an existing folder before any work
+  if (sc.is_lattice()) return write_lattice(sc, opt, out);
 
   // Say what this run is, MFEM-style, before it starts.
   fmt::print("porepack pack {} -> {}\n", opt.scene.string(), out.target().string());

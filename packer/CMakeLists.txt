@@ -7,7 +7,8 @@ add_library(porepack_packer
   stability.cpp
   rolling.cpp
   rearrangement.cpp
-  correlated_field.cpp)
+  correlated_field.cpp
+  lattice.cpp)
 add_library(porepack::packer ALIAS porepack_packer)
 target_link_libraries(porepack_packer PUBLIC porepack::common Eigen3::Eigen GSL::gsl PRIVATE PkgConfig::fftw3)
 porepack_target(porepack_packer)

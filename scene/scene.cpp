@@ -15,13 +15,28 @@
 #include <toml++/toml.h>
 
 #include "common/error.hpp"
+#include "packer/lattice.hpp"
 
 namespace porepack::scene {
 namespace {
 
 using common::InputError;
 
-const std::vector<std::string> kSections = {"domain", "sizes", "packing", "correlation", "analysis"};
+const std::vector<std::string> kSections = {"domain", "sizes", "packing", "correlation", "analysis", "mesh", "flow"};
+
+struct Accuracy {
+  double cells_per_diameter;
+  double tolerance;
+  int max_iterations;
+};
+
+// Measured in docs/accuracy-cost.md (bench/accuracy_cost.py): error against Zick & Homsy and against
+// the finest mesh, and wall time, for each preset.
+Accuracy accuracy_values(const std::string& name) {
+  if (name == "draft") return {16, 1e-3, 3000};
+  if (name == "fine") return {64, 1e-5, 10000};
+  return {32, 1e-4, 6000};
+}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -335,19 +350,35 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   auto positive = [](double v) { return v > 0; };
 
+  const toml::table* packing_table = section_table(root, "packing", loc);
+  const bool lattice = packing_table && packing_table->get("lattice");
+
   // [domain]
   const SectionReader domain(section_table(root, "domain", loc), "domain", loc, {"size", "height"});
-  if (!domain.has("size")) throw InputError(fmt::format("{}: [domain] size = [X, Y] is required (lateral period in metres)", source));
-  const auto size = *domain.numbers("size", 2);
-  if (!(size[0] > 0 && size[1] > 0)) domain.fail("size", fmt::format("both lengths must be > 0 (metres), got [{}, {}]", size[0], size[1]));
-  sc.domain.size_x = size[0];
-  sc.domain.size_y = size[1];
-  sc.domain.height = domain.number("height", positive, "> 0 (metres)");
+  if (lattice) {
+    if (root.get("domain"))
+      throw InputError(fmt::format("{}: [domain] does not apply to a lattice: its period follows from [packing] solid_fraction, "
+                                   "lattice_cells and the radius", loc.at("domain", root.get("domain"))));
+    if (root.get("correlation"))
+      throw InputError(fmt::format("{}: [correlation] does not apply to a lattice (all spheres have one radius)", loc.at("correlation", root.get("correlation"))));
+  } else if (!domain.has("size")) throw InputError(fmt::format("{}: [domain] size = [X, Y] is required (lateral period in metres)", source));
+  if (!lattice) {
+    const auto size = *domain.numbers("size", 2);
+    if (!(size[0] > 0 && size[1] > 0)) domain.fail("size", fmt::format("both lengths must be > 0 (metres), got [{}, {}]", size[0], size[1]));
+    sc.domain.size_x = size[0];
+    sc.domain.size_y = size[1];
+    sc.domain.height = domain.number("height", positive, "> 0 (metres)");
+  }
 
   // [sizes]
   const SectionReader sizes(section_table(root, "sizes", loc), "sizes", loc,
                             {"distribution", "median_radius", "sigma", "truncation", "table", "table_basis"});
   sc.sizes.distribution = sizes.choice("distribution", {"lognormal", "uniform", "table"}).value_or("lognormal");
+  if (lattice && sc.sizes.distribution != "uniform")
+    throw InputError(fmt::format("{}: a lattice has one radius: [sizes] distribution must be \"uniform\" (with median_radius the "
+                                 "sphere radius), got \"{}\"",
+                                 sizes.has("distribution") ? loc.at("sizes.distribution", sizes.node("distribution")) : source,
+                                 sc.sizes.distribution));
   const std::string& dist = sc.sizes.distribution;
   auto only_for = [&](const std::string& key, const std::vector<std::string>& kinds) {
     if (sizes.has(key) && std::find(kinds.begin(), kinds.end(), dist) == kinds.end())
@@ -394,11 +425,39 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
 
   // [packing]
-  const SectionReader packing(section_table(root, "packing", loc), "packing", loc,
-                              {"preset", "target_porosity", "pilot_count", "count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed",
-                               "rearrange", "max_step", "small_radius", "bridging", "kicks_before_shrink", "shrink",
-                               "site_spread"});
+  const std::vector<std::string> random_keys = {"preset", "target_porosity", "pilot_count", "count", "initial_porosity",
+                                                "porosity_index", "stable_sites", "max_moves", "rearrange", "max_step",
+                                                "small_radius", "bridging", "kicks_before_shrink", "shrink", "site_spread"};
+  std::vector<std::string> packing_keys = random_keys;
+  packing_keys.insert(packing_keys.end(), {"seed", "lattice", "solid_fraction", "lattice_cells"});
+  const SectionReader packing(packing_table, "packing", loc, packing_keys);
   auto& pk = sc.packing;
+  if (lattice) {
+    for (const auto& key : random_keys)
+      if (packing.has(key)) packing.fail(key, "applies to random packings only, not to a lattice");
+    pk.lattice = *packing.choice("lattice", {"sc", "bcc", "fcc"});
+    const auto kind = packer::lattice_kind_from(pk.lattice);
+    const double touching = packer::touching_solid_fraction(kind);
+    const auto c = packing.number("solid_fraction", [&](double v) { return v > 0 && v <= touching; },
+                                  fmt::format("in (0, {:.6f}] (touching spheres)", touching));
+    if (!c) throw InputError(fmt::format("{}: [packing] solid_fraction (c, 0 < c <= {:.6f}) is required with lattice", source, touching));
+    pk.solid_fraction = *c;
+    if (auto cells = packing.numbers("lattice_cells", 3)) {
+      for (int k = 0; k < 3; ++k) {
+        const double v = (*cells)[k];
+        if (!(v >= 1 && v <= 64 && v == std::floor(v))) packing.fail("lattice_cells", "must be three integers in [1, 64]");
+        pk.lattice_cells[k] = static_cast<int>(v);
+      }
+    }
+    pk.rearrange = false;
+    pk.count = static_cast<std::uint64_t>(packer::spheres_per_cell(kind)) * pk.lattice_cells[0] * pk.lattice_cells[1] * pk.lattice_cells[2];
+    const double L = packer::lattice_spacing(kind, *sc.sizes.median_radius, pk.solid_fraction);
+    sc.domain.size_x = L * pk.lattice_cells[0];
+    sc.domain.size_y = L * pk.lattice_cells[1];
+  } else {
+    for (const char* key : {"solid_fraction", "lattice_cells"})
+      if (packing.has(key)) packing.fail(key, "applies only with lattice = \"sc\", \"bcc\" or \"fcc\"");
+  }
   pk.preset = packing.choice("preset", {"rcp", "rlp"}).value_or("");
   double phi0 = 0.45;
   int ns = 1, index = 1;
@@ -433,7 +492,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   sc.packing.max_moves = static_cast<int>(packing.integer("max_moves", 1, 100'000'000).value_or(100));
   sc.packing.seed = static_cast<std::uint64_t>(packing.integer("seed", 0, std::numeric_limits<std::int64_t>::max()).value_or(1));
 
-  if (sc.domain.height.has_value() == sc.packing.count.has_value()) {
+  if (lattice) pk.rearrange = false;
+  if (!lattice && sc.domain.height.has_value() == sc.packing.count.has_value()) {
     throw InputError(fmt::format("{}: give exactly one of [domain] height (and spheres fill it to phi_0 by Eq. 3.3) "
                                  "or [packing] count (and the height follows); {}",
                                  source, sc.domain.height ? "both are given" : "neither is given"));
@@ -472,6 +532,39 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     }
     a.radius_class_edges = *e;
   }
+
+  // [flow] first: its accuracy preset gives [mesh] cells_per_diameter its default.
+  sc.has_flow = root.get("mesh") || root.get("flow");
+  const SectionReader fl(section_table(root, "flow", loc), "flow", loc,
+                         {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations"});
+  auto& f = sc.flow;
+  f.accuracy = fl.choice("accuracy", {"draft", "standard", "fine"}).value_or("standard");
+  const auto acc = accuracy_values(f.accuracy);
+  f.direction = fl.choice("direction", {"x", "y", "z"}).value_or("x");
+  f.tensor = fl.boolean("tensor").value_or(false);
+  if (f.tensor && fl.has("direction")) fl.fail("direction", "tensor = true runs all three directions; give one or the other");
+  f.viscosity = fl.number("viscosity", positive, "> 0 (Pa s)").value_or(1.0e-3);
+  f.density = fl.number("density", positive, "> 0 (kg/m^3)").value_or(1000);
+  f.reynolds = fl.number("reynolds", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] (laminar, steady)");
+  f.tolerance = fl.number("tolerance", [](double v) { return v > 0 && v < 0.1; }, "in (0, 0.1)").value_or(acc.tolerance);
+  f.max_iterations = static_cast<int>(fl.integer("max_iterations", 10, 1'000'000).value_or(acc.max_iterations));
+
+  // [mesh]
+  const SectionReader me(section_table(root, "mesh", loc), "mesh", loc,
+                         {"box_z", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "stl"});
+  auto& m = sc.mesh;
+  if (auto z = me.numbers("box_z", 2)) {
+    if (lattice) me.fail("box_z", "does not apply to a lattice: the box is its period");
+    if (!((*z)[0] >= 0 && (*z)[1] > (*z)[0])) me.fail("box_z", fmt::format("must be [z0, z1] with 0 <= z0 < z1 (metres), got [{}, {}]", (*z)[0], (*z)[1]));
+    m.box_z = std::make_pair((*z)[0], (*z)[1]);
+  }
+  m.cells_per_diameter = me.number("cells_per_diameter", [](double v) { return v >= 2 && v <= 512; }, "in [2, 512]").value_or(acc.cells_per_diameter);
+  m.refinement = static_cast<int>(me.integer("refinement", 0, 4).value_or(1));
+  m.contacts = me.choice("contacts", {"exact", "shrink", "enlarge", "bridge"}).value_or("exact");
+  m.contact_change = me.number("contact_change", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(m.contacts == "bridge" ? 0.1 : 0.01);
+  if (me.has("contact_change") && m.contacts == "exact") me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
+  m.facet_size = me.number("facet_size", [](double v) { return v >= 0.1 && v <= 4; }, "in [0.1, 4] surface cells").value_or(1.0);
+  m.stl = me.choice("stl", {"binary", "ascii"}).value_or("binary");
   return sc;
 }
 
@@ -492,8 +585,10 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   for (const auto& n : notes) out += fmt::format("# {}\n", n);
   if (!sc.description.empty()) out += fmt::format("description = {}\n", toml_string(sc.description));
 
-  out += fmt::format("\n[domain]\nsize = [{}, {}]\n", toml_number(sc.domain.size_x), toml_number(sc.domain.size_y));
-  if (sc.domain.height) out += fmt::format("height = {}\n", toml_number(*sc.domain.height));
+  if (!sc.is_lattice()) {
+    out += fmt::format("\n[domain]\nsize = [{}, {}]\n", toml_number(sc.domain.size_x), toml_number(sc.domain.size_y));
+    if (sc.domain.height) out += fmt::format("height = {}\n", toml_number(*sc.domain.height));
+  }
 
   const auto& s = sc.sizes;
   out += fmt::format("\n[sizes]\ndistribution = {}\n", toml_string(s.distribution));
@@ -508,6 +603,12 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
 
   const auto& p = sc.packing;
   out += "\n[packing]\n";
+  if (sc.is_lattice()) {
+    out += fmt::format("lattice = {}  # period {} x {} x {} m\nsolid_fraction = {}\nlattice_cells = [{}, {}, {}]\nseed = {}\n",
+                       toml_string(p.lattice), sc.domain.size_x, sc.domain.size_y,
+                       sc.domain.size_x / p.lattice_cells[0] * p.lattice_cells[2], toml_number(p.solid_fraction),
+                       p.lattice_cells[0], p.lattice_cells[1], p.lattice_cells[2], p.seed);
+  } else {
   if (p.count) out += fmt::format("count = {}\n", *p.count);
   if (!p.preset.empty()) {
     out += fmt::format("preset = {}  # initial_porosity = {}, stable_sites = {}, porosity_index = {}\n", toml_string(p.preset),
@@ -524,6 +625,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
                      "kicks_before_shrink = {}\nshrink = {}\nsite_spread = {}\n",
                      p.max_moves, p.seed, p.rearrange, toml_number(p.max_step), toml_number(p.small_radius), p.bridging,
                      p.kicks_before_shrink, toml_number(p.shrink), toml_number(p.site_spread));
+  }
 
   if (const auto& c = sc.correlation) {
     out += fmt::format("\n[correlation]\nmodel = {}\nlengths = [{}, {}, {}]\n", toml_string(c->model), toml_number(c->length_x),
@@ -540,6 +642,22 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     std::vector<std::string> e;
     for (double v : a.radius_class_edges) e.push_back(toml_number(v));
     out += fmt::format("radius_class_edges = [{}]\n", fmt::join(e, ", "));
+  }
+  if (sc.has_flow) {
+    const auto& m = sc.mesh;
+    out += "\n[mesh]\n";
+    if (m.box_z) out += fmt::format("box_z = [{}, {}]\n", toml_number(m.box_z->first), toml_number(m.box_z->second));
+    out += fmt::format("cells_per_diameter = {}\nrefinement = {}\ncontacts = {}\n", toml_number(m.cells_per_diameter), m.refinement,
+                       toml_string(m.contacts));
+    if (m.contacts != "exact") out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));
+    out += fmt::format("facet_size = {}\nstl = {}\n", toml_number(m.facet_size), toml_string(m.stl));
+    const auto& f = sc.flow;
+    out += fmt::format("\n[flow]\naccuracy = {}\n", toml_string(f.accuracy));
+    if (f.tensor) out += "tensor = true\n";
+    else out += fmt::format("direction = {}\n", toml_string(f.direction));
+    out += fmt::format("viscosity = {}\ndensity = {}\n", toml_number(f.viscosity), toml_number(f.density));
+    if (f.reynolds) out += fmt::format("reynolds = {}\n", toml_number(*f.reynolds));
+    out += fmt::format("tolerance = {}\nmax_iterations = {}\n", toml_number(f.tolerance), f.max_iterations);
   }
   return out;
 }

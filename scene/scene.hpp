@@ -4,6 +4,7 @@
 // Parsing is strict: an unknown section or key, a wrong type or a value out of range is a
 // common::InputError that names the file, line and key, quotes the value and says what is allowed.
 // Keys and their defaults are listed in docs/scene-reference.md.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -51,6 +52,32 @@ struct PackingSection {
   int kicks_before_shrink = 10;        ///< kicks before a sphere counts as locked in
   double shrink = 0.1;                 ///< radius fraction lost per shrink
   double site_spread = 1.0;            ///< offsets of the starting points of sites 2..N_s, in d_c
+  std::string lattice;                 ///< "", "sc", "bcc" or "fcc": a regular lattice instead of a random packing
+  double solid_fraction = 0;           ///< c of the lattice (1 - porosity)
+  std::array<int, 3> lattice_cells{1, 1, 1};  ///< unit cells along x, y, z
+};
+
+/// [mesh]: the sample box and the surfaces snappyHexMesh meshes (docs/meshing.md).
+struct MeshSection {
+  std::optional<std::pair<double, double>> box_z;  ///< [z0, z1] (m); default: centred in the bulk window
+  double cells_per_diameter = 0;       ///< surface cells per mean diameter; default from [flow] accuracy
+  int refinement = 1;                  ///< snappy surface refinement level
+  std::string contacts = "exact";      ///< "exact", "shrink", "enlarge", "bridge"
+  double contact_change = 0.01;        ///< radius fraction (shrink, enlarge) or bridge radius / smaller radius
+  double facet_size = 1.0;             ///< triangle edges in surface cells
+  std::string stl = "binary";          ///< "binary" or "ascii"
+};
+
+/// [flow]: the OpenFOAM permeability run (docs/flow.md).
+struct FlowSection {
+  std::string accuracy = "standard";   ///< "draft", "standard", "fine": mesh resolution and solver tolerance
+  std::string direction = "x";         ///< mean flow along "x", "y" or "z"
+  bool tensor = false;                 ///< true: three runs (x, y, z) and the full permeability tensor
+  double viscosity = 1.0e-3;           ///< mu (Pa s), dynamic viscosity
+  double density = 1000;               ///< rho (kg/m^3)
+  std::optional<double> reynolds;      ///< Re = rho U_s D / mu; absent: creeping (Stokes) flow
+  double tolerance = 0;                ///< relative change of k over the convergence window; default from accuracy
+  int max_iterations = 0;              ///< SIMPLE iterations at most; default from accuracy
 };
 
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.
@@ -71,6 +98,12 @@ struct Scene {
   PackingSection packing;
   analysis::AnalysisSpec analysis;
   std::optional<CorrelationSection> correlation;
+  MeshSection mesh;
+  FlowSection flow;
+  bool has_flow = false;               ///< the scene has a [mesh] or [flow] section: it asks for permeability
+
+  /// True for a regular lattice ([packing] lattice): no random packing is made.
+  bool is_lattice() const { return !packing.lattice.empty(); }
 
   /// The size distribution the scene describes.
   packer::SizeDistribution size_distribution() const;

@@ -19,8 +19,10 @@ packages=(
   libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev  # scene, command line, JSON
   libvtk9-dev                               # packing.vtp
   libgtest-dev libgmock-dev                 # tests
+  openfoam                                  # v1912: blockMesh, snappyHexMesh, simpleFoam, Open MPI (the flow stage)
 )
 ((bench)) && packages+=(python3-matplotlib python3-numpy time linux-perf)
+# Debian's OpenFOAM programs need WM_PROJECT_DIR; the cases porepack writes set it themselves (run_functions).
 
 missing=()
 for p in "${packages[@]}"; do

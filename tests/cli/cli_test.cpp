@@ -206,3 +206,46 @@ TEST_F(Cli, CtrlCLeavesNothingHalfWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, MeshWritesClosedSurfacesOfTheSampleBox) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const auto r = run("mesh " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=6 --set analysis.margin=1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"spheres.stl", "spheres.vtp", "scene.toml"}) EXPECT_TRUE(fs::exists(dir_ / "m" / f)) << f;
+  EXPECT_THAT(slurp(dir_ / "m/scene.toml"), HasSubstr("[mesh]"));
+  EXPECT_THAT(r.output, HasSubstr("periodic along x, y and z"));
+}
+
+TEST_F(Cli, CaseRefusesToChangeThePacking) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const auto r = run("case " + out("p") + " -o " + out("c") + " --set packing.seed=3");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("[packing] is fixed by the packing"));
+  EXPECT_FALSE(fs::exists(dir_ / "c"));
+}
+
+TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const auto before = fs::last_write_time(dir_ / "p/packing.csv");
+  const auto again = run("pack " + scene() + " -o " + out("p") + " --reuse");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("reused"));
+  EXPECT_EQ(fs::last_write_time(dir_ / "p/packing.csv"), before);
+  // [flow] does not change a packing: still reused. Another seed does: refused without --force.
+  EXPECT_THAT(run("pack " + scene() + " -o " + out("p") + " --reuse --set flow.accuracy=draft").output, HasSubstr("reused"));
+  EXPECT_EQ(run("pack " + scene() + " -o " + out("p") + " --reuse --set packing.seed=9").code, 3);
+}
+
+TEST_F(Cli, PermeabilityOfAnUnsolvedCaseNamesWhatIsMissing) {
+  std::ofstream(dir_ / "sc.toml") << "[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"sc\"\nsolid_fraction = 0.2\n";
+  ASSERT_EQ(run("pack " + out("sc.toml") + " -o " + out("p")).code, 0);
+  ASSERT_EQ(run("case " + out("p") + " -o " + out("c") + " --set mesh.cells_per_diameter=8").code, 0);
+  const auto r = run("permeability " + out("c"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("run ./Allrun in the case first"));
+  EXPECT_FALSE(fs::exists(dir_ / "c/results.json"));
+}
+
+}  // namespace

@@ -1,5 +1,7 @@
 // Scene parsing: defaults, strictness (unknown keys, types, ranges, with file:line), overrides,
 // and the resolved echo parsing back to the same scene.
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -207,6 +209,63 @@ TEST(Scene, JsonEchoIsTheResolvedScene) {
   const auto j = to_json(parse_scene(kMinimal, "s.toml"));
   EXPECT_THAT(j, HasSubstr("\"median_radius\""));
   EXPECT_THAT(j, HasSubstr("\"stable_sites\""));
+}
+
+const std::string kLattice = R"(
+[sizes]
+distribution = "uniform"
+median_radius = 1e-4
+
+[packing]
+lattice = "sc"
+solid_fraction = 0.343
+)";
+
+TEST(Scene, LatticeSetsThePeriodAndRejectsRandomKeys) {
+  const auto s = parse_scene(kLattice, "s.toml");
+  EXPECT_TRUE(s.is_lattice());
+  EXPECT_NEAR(s.domain.size_x, std::cbrt(4.0 / 3.0 * 3.14159265358979 * 1e-12 / 0.343), 1e-15);
+  EXPECT_FALSE(s.packing.rearrange);
+  EXPECT_EQ(*s.packing.count, 1u);
+  EXPECT_THAT(error_of(kLattice + "count = 5\n"), HasSubstr("applies to random packings only"));
+  EXPECT_THAT(error_of(kLattice + "solid_fraction_ = 1\n"), HasSubstr("unknown key"));
+  EXPECT_THAT(error_of(kLattice, {"packing.solid_fraction=0.6"}), HasSubstr("(0, 0.523599] (touching spheres)"));
+  EXPECT_THAT(error_of(kLattice + "[domain]\nsize = [1, 1]\n"), HasSubstr("[domain] does not apply to a lattice"));
+  EXPECT_THAT(error_of(kMinimal + "solid_fraction = 0.3\n"), HasSubstr("applies only with lattice"));
+  std::string ln = kLattice;
+  ln.replace(ln.find("\"uniform\""), 9, "\"lognormal\"");
+  EXPECT_THAT(error_of(ln), HasSubstr("a lattice has one radius"));
+  // The echo parses back to the same lattice.
+  const auto again = parse_scene(to_toml(s), "echo");
+  EXPECT_EQ(again.domain.size_x, s.domain.size_x);
+  EXPECT_EQ(again.packing.lattice, "sc");
+}
+
+TEST(Scene, FlowAccuracyPresetsSetMeshAndSolver) {
+  const auto d = parse_scene(kMinimal, "s.toml");
+  EXPECT_FALSE(d.has_flow);  // a packing-only scene asks for no flow
+  EXPECT_EQ(d.mesh.cells_per_diameter, 32);
+  EXPECT_EQ(d.flow.tolerance, 1e-4);
+  const auto f = parse_scene(kMinimal + "[flow]\naccuracy = \"fine\"\n", "s.toml");
+  EXPECT_TRUE(f.has_flow);
+  EXPECT_EQ(f.mesh.cells_per_diameter, 64);
+  EXPECT_EQ(f.flow.tolerance, 1e-5);
+  const auto m = parse_scene(kMinimal + "[flow]\naccuracy = \"draft\"\n[mesh]\ncells_per_diameter = 20\n", "s.toml");
+  EXPECT_EQ(m.mesh.cells_per_diameter, 20);  // an explicit key wins over the preset
+  EXPECT_EQ(m.flow.tolerance, 1e-3);
+  const auto again = parse_scene(to_toml(m), "echo");
+  EXPECT_EQ(again.mesh.cells_per_diameter, 20);
+  EXPECT_EQ(again.flow.accuracy, "draft");
+}
+
+TEST(Scene, MeshAndFlowKeysAreChecked) {
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontacts = \"glue\"\n"), HasSubstr("\"exact\", \"shrink\", \"enlarge\", \"bridge\""));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontact_change = 0.02\n"), HasSubstr("applies to contacts"));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nbox_z = [2, 1]\n"), HasSubstr("0 <= z0 < z1"));
+  EXPECT_THAT(error_of(kMinimal + "[flow]\ntensor = true\ndirection = \"y\"\n"), HasSubstr("give one or the other"));
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nreynolds = 500\n"), HasSubstr("(0, 100]"));
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nviscosty = 1\n"), HasSubstr("did you mean 'viscosity'"));
+  EXPECT_THAT(error_of(kLattice + "[mesh]\nbox_z = [0, 1]\n"), HasSubstr("does not apply to a lattice"));
 }
 
 TEST(Scene, MissingFileIsAnInputError) {

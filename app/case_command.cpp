@@ -1,0 +1,241 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "analysis/porosity.hpp"
+#include "app/commands.hpp"
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "foam_cases/case_writer.hpp"
+#include "foam_cases/permeability.hpp"
+#include "io/output_dir.hpp"
+#include "io/surface_files.hpp"
+#include "meshing/mesh_plan.hpp"
+#include "packer/lattice.hpp"
+
+namespace porepack::app {
+namespace fs = std::filesystem;
+
+std::string scene_fingerprint(const std::string& text, bool packing_only) {
+  std::istringstream in(text);
+  std::string line, out;
+  bool skipping = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') skipping = packing_only && (line == "[mesh]" || line == "[flow]");
+    if (!skipping) out += line + "\n";
+  }
+  return out;
+}
+
+bool can_reuse(const fs::path& dir, const std::string& resolved_toml, bool reuse, bool packing_only) {
+  if (!reuse) return false;
+  std::ifstream in(dir / "scene.toml");
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (scene_fingerprint(s.str(), packing_only) != scene_fingerprint(resolved_toml, packing_only)) return false;
+  fmt::print("porepack: {} was made from the same scene: reused (--reuse)\n", dir.string());
+  return true;
+}
+
+namespace {
+
+struct Planned {
+  LoadedPacking loaded;
+  meshing::MeshPlan plan;
+  std::string extra_json;  // lattice or packing facts for case.json
+  std::string scene_toml;
+};
+
+Planned plan_for(const MeshOptions& opt) {
+  // The packing is made: only what meshes and solves it may change here.
+  for (const auto& o : opt.overrides) {
+    const std::string section = o.substr(0, o.find('.'));
+    if (section != "mesh" && section != "flow" && section != "analysis")
+      throw common::InputError(fmt::format("--set {}: [{}] is fixed by the packing in '{}'; only [mesh], [flow] and [analysis] "
+                                           "can change here (pack again to change [{}])",
+                                           o, section, opt.input.string(), section));
+  }
+  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}};
+  auto& sc = p.loaded.scene;
+  sc.has_flow = true;  // a case's scene says how it was meshed and solved
+  const auto& spheres = p.loaded.packing.spheres;
+  meshing::Box box;
+  std::string extra;
+  if (sc.is_lattice()) {
+    const auto kind = packer::lattice_kind_from(sc.packing.lattice);
+    const double a = *sc.sizes.median_radius;
+    const double L = packer::lattice_spacing(kind, a, sc.packing.solid_fraction);
+    box.hi = {sc.domain.size_x, sc.domain.size_y, L * sc.packing.lattice_cells[2]};
+    extra = fmt::format(R"({{"lattice": {{"kind": "{}", "solid_fraction": {}, "radius": {}, "spacing": {}, "cells": [{}, {}, {}]}}}})",
+                        sc.packing.lattice, sc.packing.solid_fraction, a, L, sc.packing.lattice_cells[0],
+                        sc.packing.lattice_cells[1], sc.packing.lattice_cells[2]);
+  } else {
+    double top = 0, sum_d = 0;
+    for (const auto& s : spheres) top = std::max(top, s.centre.z() + s.radius), sum_d += 2 * s.radius;
+    const double D = sum_d / static_cast<double>(std::max<std::size_t>(1, spheres.size()));
+    const analysis::Slab bulk{sc.analysis.margin * D, top - sc.analysis.margin * D};
+    const double period = std::max(sc.domain.size_x, sc.domain.size_y);
+    double z0, z1;
+    if (sc.mesh.box_z) {
+      std::tie(z0, z1) = *sc.mesh.box_z;
+      if (z1 > top)
+        throw common::InputError(fmt::format("{}: [mesh] box_z = [{}, {}] reaches above the packing's top {} m", sc.source, z0, z1, top));
+      if (z0 < bulk.z_lo || z1 > bulk.z_hi)
+        fmt::print(stderr, "warning: [mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m ([analysis] margin = {} D): "
+                           "the box holds floor or top layers\n", z0, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin);
+    } else {
+      if (!(bulk.thickness() > 0))
+        throw common::InputError(fmt::format("{}: the packing ({} spheres, top {:.6g} m) has no bulk window with [analysis] margin = {} "
+                                             "mean diameters; pack more spheres, lower the margin or give [mesh] box_z",
+                                             sc.source, spheres.size(), top, sc.analysis.margin));
+      const double h = std::min(bulk.thickness(), period);
+      const double mid = 0.5 * (bulk.z_lo + bulk.z_hi);
+      z0 = mid - h / 2, z1 = mid + h / 2;
+    }
+    box.lo = {0, 0, z0};
+    box.hi = {sc.domain.size_x, sc.domain.size_y, z1};
+    // For the Kozeny-Carman estimate: the Sauter mean diameter of the spheres centred in the box.
+    double s2 = 0, s3 = 0;
+    for (const auto& s : spheres)
+      if (s.centre.z() >= z0 && s.centre.z() < z1) s2 += s.radius * s.radius, s3 += s.radius * s.radius * s.radius;
+    const double bulk_porosity = bulk.thickness() > 0 ? analysis::slab_porosity(p.loaded.packing, bulk) : -1;
+    extra = fmt::format(R"({{"packing": "{}", "sauter_diameter": {}, "packing_bulk_porosity": {}}})", p.loaded.csv.string(),
+                        s2 > 0 ? 2 * s3 / s2 : 0.0, bulk_porosity);
+  }
+  meshing::MeshSpec spec;
+  spec.cells_per_diameter = sc.mesh.cells_per_diameter;
+  spec.refinement = sc.mesh.refinement;
+  spec.contacts = meshing::contact_treatment_from(sc.mesh.contacts);
+  spec.contact_change = sc.mesh.contact_change;
+  spec.contact_tolerance = sc.analysis.contact_tolerance;
+  spec.facet_size = sc.mesh.facet_size;
+  try {
+    p.plan = meshing::plan_mesh(spheres, box, spec);
+  } catch (const std::invalid_argument& e) {
+    throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+  }
+  // The scene goes into case.json as JSON, beside the lattice or packing facts.
+  p.extra_json = extra.substr(0, extra.size() - 1) + ", \"scene\": " + scene::to_json(sc) + "}";
+  p.scene_toml = scene::to_toml(sc, {fmt::format("meshed from {}", p.loaded.csv.string())});
+  return p;
+}
+
+void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface) {
+  const auto size = plan.box.size();
+  fmt::print("  box {:.6g} x {:.6g} x {:.6g} m at z = [{:.6g}, {:.6g}] m, periodic along x, y and z\n", size.x(), size.y(), size.z(),
+             plan.box.lo.z(), plan.box.hi.z());
+  fmt::print("  {} spheres centred in the box, {} with their images; D = {:.6g} m; {} contacts ({}; solid volume {:+.3f}%)\n",
+             plan.tile.spheres.size(), plan.spheres.size(), plan.diameter, plan.tile.contacts, meshing::to_string(plan.spec.contacts),
+             100 * (plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1));
+  fmt::print("  background {} x {} x {} cells, refinement level {}: {:.4g} surface cells per D; {} triangles\n", plan.cells[0],
+             plan.cells[1], plan.cells[2], plan.spec.refinement, plan.diameter / plan.surface_cell, surface.triangles.size());
+  fmt::print("  box porosity {:.5f} as packed, {:.5f} as meshed; locationInMesh ({:.6g} {:.6g} {:.6g}), {:.2f} surface cells from a sphere\n",
+             plan.porosity_packed(), plan.porosity_treated(), plan.location.x(), plan.location.y(), plan.location.z(),
+             plan.clearance / plan.surface_cell);
+}
+
+foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
+  foam_cases::FlowSpec f;
+  const auto& fl = sc.flow;
+  if (fl.tensor) f.directions = {0, 1, 2};
+  else f.directions = {fl.direction == "x" ? 0 : fl.direction == "y" ? 1 : 2};
+  f.viscosity = fl.viscosity;
+  f.density = fl.density;
+  f.reynolds = fl.reynolds;
+  f.tolerance = f.creeping() ? fl.tolerance : fl.tolerance * 0.1;  // inertia: the nonlinear term converges slower
+  f.max_iterations = fl.max_iterations;
+  return f;
+}
+
+}  // namespace
+
+int run_mesh(const MeshOptions& opt) {
+  common::Stopwatch clock;
+  fmt::print("porepack mesh {} -> {}\n", opt.input.string(), opt.output.string());
+  auto planned = plan_for(opt);
+  if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) return 0;
+  io::OutputDir out(opt.output, opt.force);
+  const auto surface = meshing::build_surface(planned.plan);
+  print_plan(planned.plan, surface);
+  io::write_stl(out.path() / "spheres.stl", surface, "spheres", planned.loaded.scene.mesh.stl == "ascii");
+  io::write_surface_vtp(out.path() / "spheres.vtp", surface);
+  std::ofstream(out.path() / "scene.toml") << planned.scene_toml;
+  out.commit();
+  fmt::print("wrote {}/{{spheres.stl, spheres.vtp, scene.toml}} in {:.2f} s\n", out.target().string(), clock.seconds());
+  return 0;
+}
+
+int run_case(const MeshOptions& opt) {
+  common::Stopwatch clock;
+  fmt::print("porepack case {} -> {}\n", opt.input.string(), opt.output.string());
+  if (!opt.overrides.empty()) fmt::print("  overrides: --set {}\n", fmt::join(opt.overrides, " --set "));
+  auto planned = plan_for(opt);
+  if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) return 0;
+  io::OutputDir out(opt.output, opt.force);
+  const auto& sc = planned.loaded.scene;
+  const auto flow = flow_spec(sc);
+  const auto surface = meshing::build_surface(planned.plan);
+  print_plan(planned.plan, surface);
+  fmt::print("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, rho = {:g} kg/m^3\n",
+             flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
+             flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
+  foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json);
+  out.commit();
+  fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
+             out.target().string(), clock.seconds(), out.target().string(), out.target().string());
+  return 0;
+}
+
+int run_permeability(const PermeabilityOptions& opt) {
+  const fs::path results = opt.case_dir / "results.json";
+  if (fs::exists(results) && !opt.force)
+    throw common::InputError(fmt::format("'{}' exists; give --force to replace it", results.string()));
+  const std::string text = foam_cases::permeability_results(opt.case_dir);
+  const fs::path temp = opt.case_dir / ".results.json.tmp";
+  {
+    std::ofstream out(temp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      fs::remove(temp);
+      throw common::InternalError(fmt::format("cannot write '{}'", temp.string()));
+    }
+  }
+  fs::rename(temp, results);
+  const auto j = nlohmann::json::parse(text);
+  const auto& k = j["permeability"];
+  fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} (D = {:.6g} m)\n", k["direction"].get<std::string>(),
+             k["m2"].get<double>(), k["darcy"].get<double>(), k["k_over_d2"].get<double>(), k["diameter"].get<double>());
+  if (j.contains("tensor_m2")) {
+    fmt::print("tensor (m^2):\n");
+    for (const auto& row : j["tensor_m2"]) fmt::print("  {:12.5g} {:12.5g} {:12.5g}\n", row[0].get<double>(), row[1].get<double>(), row[2].get<double>());
+  }
+  const auto& por = j["porosity"];
+  fmt::print("porosity: mesh {:.5f}, box as packed {:.5f}{}\n", por["mesh"].get<double>(), por["box_packed"].get<double>(),
+             por.contains("packing_bulk") ? fmt::format(", packing bulk {:.5f}", por["packing_bulk"].get<double>()) : std::string());
+  fmt::print("{} cells; {} iterations, {}; Re = {:.3g} ({} flow)\n", j["mesh"]["cells"].get<long>(), j["iterations"].get<int>(),
+             j["converged"].get<bool>() ? "converged" : "NOT converged (max_iterations reached)",
+             j["runs"][0]["reynolds"].get<double>(), j["regime"].get<std::string>());
+  for (const auto& [name, ref] : j["references"].items()) {
+    if (name == "zick_homsy_1982")
+      fmt::print("Zick & Homsy (1982): k/a^2 = {:.5g}; porepack {:+.2f}%\n", ref["k_over_a2"].get<double>(), 100 * ref["relative_error"].get<double>());
+    if (name == "kozeny_carman")
+      fmt::print("Kozeny-Carman (d32 = {:.4g} m, porosity {:.4f}): {:.4g} m^2; porepack / KC = {:.3f}\n", ref["sauter_diameter"].get<double>(),
+                 ref["porosity"].get<double>(), ref["k_m2"].get<double>(), ref["ratio"].get<double>());
+  }
+  fmt::print("wrote {}\n", results.string());
+  if (!j["converged"].get<bool>())
+    fmt::print(stderr, "warning: simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
+  return 0;
+}
+
+}  // namespace porepack::app

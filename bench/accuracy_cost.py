@@ -1,0 +1,243 @@
+#!/usr/bin/env python3
+"""Accuracy against time for the flow stage: docs/accuracy-cost.md and docs/figures/accuracy_cost.png.
+
+    /usr/bin/python3 bench/accuracy_cost.py [--rerun] [--report-only] [--only NAME]
+
+Runs porepack's own OpenFOAM cases (porepack pack, porepack case, the case's Allrun, porepack
+permeability) and records k, the mesh and the wall time of meshing and of solving from the logs:
+- the simple cubic array of Zick & Homsy (1982) at c = 0.125, 0.343, 0.45 and touching, for surface
+  cells per diameter 12 to 48, serial, and 2 MPI ranks at two resolutions;
+- the solver tolerance at one resolution;
+- a random packing (the quick start's: 300 uniform spheres, a 4-diameter box of ~75) for cells per
+  diameter 8 to 24, against the finest, and the contact treatments against exact contacts.
+Results are cached in bench/results/accuracy_cost.json (delete an entry or pass --rerun to measure
+again). POREPACK names the binary (default build/release/bin/porepack).
+"""
+import argparse
+import json
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from porepack_runs import BINARY, Cache, ROOT  # noqa: E402
+
+CACHE = ROOT / "bench" / "results" / "accuracy_cost.json"
+DOC = ROOT / "docs" / "accuracy-cost.md"
+FIGURES = ROOT / "docs" / "figures"
+ZH = {0.125: 0.4142, 0.343: 0.04207, 0.45: 0.01757, 0.5236: 0.01008}  # Zick & Homsy 1982, k/a^2
+TOUCHING = 0.5235987755982988  # pi / 6: the table's 0.5236, which a scene may not exceed
+
+SC_SCENE = """[sizes]
+distribution = "uniform"
+median_radius = 1e-4
+[packing]
+lattice = "sc"
+solid_fraction = {c}
+"""
+RANDOM_SCENE = (ROOT / "tutorials" / "quick_start" / "scene.toml").read_text()
+
+
+def clock(log):
+    """Wall seconds of an OpenFOAM application from its log (last ClockTime)."""
+    times = re.findall(r"ClockTime = ([0-9.eE+-]+) s", log.read_text()) if log.exists() else []
+    return float(times[-1]) if times else 0.0
+
+
+def run_case(cache, key, scene, overrides, np=1, rerun=False):
+    if key in cache.data and not rerun:
+        return cache.data[key]
+    work = pathlib.Path(tempfile.mkdtemp(prefix="porepack-acc-"))
+    try:
+        (work / "scene.toml").write_text(scene)
+        def porepack(*args):
+            subprocess.run([str(BINARY), "--quiet", *args], check=True, capture_output=True, text=True)
+        porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"))
+        args = ["case", str(work / "pk"), "-o", str(work / "case")]
+        for o in overrides:
+            args += ["--set", o]
+        porepack(*args)
+        case = work / "case"
+        start = time.perf_counter()
+        proc = subprocess.run(["./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
+        wall = time.perf_counter() - start
+        if proc.returncode != 0:
+            raise RuntimeError(f"{key}: Allrun failed:\n{proc.stdout}\n{proc.stderr}")
+        porepack("permeability", str(case))
+        res = json.loads((case / "results.json").read_text())
+        res.pop("scene", None)
+        rec = {
+            "overrides": overrides, "np": np, "results": res, "allrun_wall": wall,
+            "solve_wall": clock(case / "log.simpleFoam"),
+            "command": f"porepack case PACK -o CASE {' '.join('--set ' + o for o in overrides)}; ./Allrun -np {np}",
+        }
+        cache.data[key] = rec
+        cache.save()
+        print(f"{key}: k = {res['permeability']['m2']:.5g}, {res['mesh']['cells']} cells, "
+              f"Allrun {wall:.0f} s, solve {rec['solve_wall']:.0f} s", flush=True)
+        return rec
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+SC_CPD = [12, 16, 24, 32, 48, 64]
+RANDOM_CPD = [8, 12, 16, 20, 24]
+
+
+def experiments():
+    """(key, scene, overrides, np) of every run, cheapest first."""
+    out = []
+    for c in ZH:
+        for cpd in SC_CPD:
+            out.append((f"sc c={c} cpd={cpd}", SC_SCENE.format(c=min(c, TOUCHING)), [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
+    for cpd in (24, 48):
+        out.append((f"sc c=0.343 cpd={cpd} np=2", SC_SCENE.format(c=0.343), [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 2))
+    for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
+        out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343), ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}"], 1))
+    for cpd in RANDOM_CPD:
+        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
+    out.append(("random cpd=16 np=2", RANDOM_SCENE, ["mesh.cells_per_diameter=16", "flow.accuracy=standard"], 2))
+    for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
+        out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
+                    ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], 1))
+    return out
+
+
+def mesh_wall(rec):
+    """Meshing wall time: the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh, and for 2 ranks
+    decomposePar and reconstructPar) less simpleFoam's own ClockTime."""
+    return rec["allrun_wall"] - rec["solve_wall"]
+
+
+def k_of(rec):
+    return rec["results"]["permeability"]["m2"]
+
+
+def report(cache):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    d = cache.data
+    out = ["# Accuracy against time: the flow stage", "",
+           "Made by `/usr/bin/python3 bench/accuracy_cost.py` from porepack's own cases (pack, case, Allrun, permeability), "
+           "cached in `bench/results/accuracy_cost.json` with the command of each run. Times are wall seconds from the "
+           "case's Allrun on this 2-core machine, one run at a time: solving is simpleFoam's ClockTime, meshing the rest "
+           "of the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh; always serial; with 2 ranks also decomposePar "
+           "and reconstructPar). `cells per D` is `[mesh] cells_per_diameter`: surface cells per "
+           "mean sphere diameter (the background mesh is half as fine, refinement level 1).", ""]
+    # SC against Zick & Homsy
+    out += ["## Simple cubic array against Zick & Homsy (1982)", "",
+            "Error of k against Table 2 of Zick & Homsy (1982), J. Fluid Mech. 115:13 (`../shared/notes/references.md`); "
+            "tolerance 1e-4 (standard).", "",
+            "| c | cells per D | cells | k/a² | error | mesh (s) | solve (s) | iterations |", "|---|---|---|---|---|---|---|---|"]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for c, zh in ZH.items():
+        xs, ys = [], []
+        for cpd in SC_CPD:
+            rec = d.get(f"sc c={c} cpd={cpd}")
+            if not rec:
+                continue
+            r = rec["results"]
+            err = r["references"]["zick_homsy_1982"]["relative_error"]
+            a2 = r["permeability"]["m2"] / (1e-4) ** 2
+            out.append(f"| {c} | {cpd} | {r['mesh']['cells']} | {a2:.5f} | {100 * err:+.2f}% | {mesh_wall(rec):.1f} | "
+                       f"{rec['solve_wall']:.1f} | {r['iterations']} |")
+            xs.append(mesh_wall(rec) + rec["solve_wall"])
+            ys.append(abs(err))
+        if xs:
+            axes[0].loglog(xs, [100 * y for y in ys], "o-", label=f"SC c = {c}")
+    axes[0].set_xlabel("wall time, mesh + solve (s)")
+    axes[0].set_ylabel("|error of k| (%)")
+    axes[0].axhline(2, color="grey", lw=0.8, ls="--")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("simple cubic vs Zick & Homsy")
+    # parallel
+    out += ["", "### Two MPI ranks", "", "| case | ranks | cells | k | mesh (s) | solve (s) | solve speed-up |", "|---|---|---|---|---|---|---|"]
+    for key1, key2 in (("sc c=0.343 cpd=24", "sc c=0.343 cpd=24 np=2"), ("sc c=0.343 cpd=48", "sc c=0.343 cpd=48 np=2"),
+                       ("random cpd=16", "random cpd=16 np=2")):
+        a, b = d.get(key1), d.get(key2)
+        if not (a and b):
+            continue
+        for rec, n in ((a, 1), (b, 2)):
+            out.append(f"| {key1} | {n} | {rec['results']['mesh']['cells']} | {k_of(rec):.6g} | {mesh_wall(rec):.1f} | "
+                       f"{rec['solve_wall']:.1f} | {a['solve_wall'] / rec['solve_wall']:.2f} |")
+    # tolerance
+    ref = d.get("sc c=0.343 cpd=24 tol=1e-06")
+    if ref:
+        out += ["", "## Solver tolerance", "",
+                "SC c = 0.343, 24 cells per D; `[flow] tolerance` is the initial residual of p and U at which SIMPLE "
+                "stops. Error against the run at 1e-6.", "",
+                "| tolerance | iterations | k change vs 1e-6 | solve (s) |", "|---|---|---|---|"]
+        for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
+            rec = d.get(f"sc c=0.343 cpd=24 tol={tol:g}")
+            if rec:
+                out.append(f"| {tol:g} | {rec['results']['iterations']} | {100 * (k_of(rec) / k_of(ref) - 1):+.4f}% | {rec['solve_wall']:.1f} |")
+    # random packing
+    fine = d.get(f"random cpd={RANDOM_CPD[-1]}")
+    if fine:
+        out += ["", "## A random packing", "",
+                "The quick start's packing (`tutorials/quick_start/scene.toml`: 300 uniform spheres, rcp), its default "
+                "sample box (4 diameters, periodic), errors against the finest mesh (24 cells per D).", "",
+                "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | mesh (s) | solve (s) |",
+                "|---|---|---|---|---|---|---|---|"]
+        xs, ys = [], []
+        for cpd in RANDOM_CPD:
+            rec = d.get(f"random cpd={cpd}")
+            if not rec:
+                continue
+            r = rec["results"]
+            e = k_of(rec) / k_of(fine) - 1
+            out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
+                       f"{r['porosity']['box_packed']:.4f} | {mesh_wall(rec):.1f} | {rec['solve_wall']:.1f} |")
+            if cpd != RANDOM_CPD[-1]:
+                xs.append(mesh_wall(rec) + rec["solve_wall"])
+                ys.append(100 * abs(e))
+        axes[1].loglog(xs, ys, "s-", label="random, vs finest")
+        axes[1].set_xlabel("wall time, mesh + solve (s)")
+        axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
+        axes[1].set_title("quick-start packing")
+        out += ["", "### Contact treatments", "",
+                "Same packing and mesh (16 cells per D); change of k against exact contacts on that mesh, and the "
+                "solid volume the treatment adds or removes in the box.", "",
+                "| treatment | change | k (m²) | k vs exact | solid volume | mesh porosity |", "|---|---|---|---|---|---|"]
+        exact = d.get("random cpd=16")
+        if exact:
+            out.append(f"| exact | | {k_of(exact):.5g} | 0 | 0 | {exact['results']['porosity']['mesh']:.4f} |")
+            for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
+                rec = d.get(f"random cpd=16 {treat} {change}")
+                if rec:
+                    r = rec["results"]
+                    out.append(f"| {treat} | {change} | {k_of(rec):.5g} | {100 * (k_of(rec) / k_of(exact) - 1):+.2f}% | "
+                               f"{100 * r['contacts']['solid_volume_change']:+.3f}% | {r['porosity']['mesh']:.4f} |")
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(FIGURES / "accuracy_cost.png", dpi=110)
+    out += ["", "![error against wall time](figures/accuracy_cost.png)", ""]
+    notes = ROOT / "docs" / "accuracy-cost_notes.md"
+    if notes.exists():
+        out += [notes.read_text()]
+    DOC.write_text("\n".join(out) + "\n")
+    print(f"wrote {DOC}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--rerun", action="store_true")
+    ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--only", default="", help="run only experiments whose key starts with this")
+    a = ap.parse_args()
+    cache = Cache(CACHE)
+    if not a.report_only:
+        for key, scene, overrides, np in experiments():
+            if key.startswith(a.only):
+                run_case(cache, key, scene, overrides, np, a.rerun)
+    report(cache)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,386 @@
+#include "foam_cases/case_writer.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "io/surface_files.hpp"
+
+namespace porepack::foam_cases {
+namespace fs = std::filesystem;
+namespace {
+
+using meshing::Vec3;
+constexpr const char* kAxes[] = {"x", "y", "z"};
+
+void write_text(const fs::path& file, const std::string& text, bool executable = false) {
+  fs::create_directories(file.parent_path());
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
+  if (executable)
+    fs::permissions(file, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+}
+
+std::string header(const std::string& cls, const std::string& location, const std::string& object) {
+  return fmt::format(
+      "/*--------------------------------*- C++ -*----------------------------------*\\\n"
+      "  Written by porepack for OpenFOAM v1912. See README.md in the case folder.\n"
+      "\\*---------------------------------------------------------------------------*/\n"
+      "FoamFile\n{{\n    version     2.0;\n    format      ascii;\n    class       {};\n    location    \"{}\";\n"
+      "    object      {};\n}}\n\n",
+      cls, location, object);
+}
+
+std::string vec(const Vec3& v) { return fmt::format("({:.12g} {:.12g} {:.12g})", v.x(), v.y(), v.z()); }
+
+std::string block_mesh_dict(const meshing::MeshPlan& plan) {
+  const Vec3& a = plan.box.lo;
+  const Vec3& b = plan.box.hi;
+  std::string s = header("dictionary", "system", "blockMeshDict");
+  s += "// The sample box, periodic along every axis: three cyclic pairs (porepack's [mesh] box).\n";
+  s += fmt::format("scale 1;\n\nvertices\n(\n    ({0:.12g} {1:.12g} {2:.12g})\n    ({3:.12g} {1:.12g} {2:.12g})\n"
+                   "    ({3:.12g} {4:.12g} {2:.12g})\n    ({0:.12g} {4:.12g} {2:.12g})\n    ({0:.12g} {1:.12g} {5:.12g})\n"
+                   "    ({3:.12g} {1:.12g} {5:.12g})\n    ({3:.12g} {4:.12g} {5:.12g})\n    ({0:.12g} {4:.12g} {5:.12g})\n);\n\n",
+                   a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+  s += fmt::format("blocks\n(\n    hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\n", plan.cells[0],
+                   plan.cells[1], plan.cells[2]);
+  s += "boundary\n(\n"
+       "    x_min { type cyclic; neighbourPatch x_max; faces ((0 4 7 3)); }\n"
+       "    x_max { type cyclic; neighbourPatch x_min; faces ((1 2 6 5)); }\n"
+       "    y_min { type cyclic; neighbourPatch y_max; faces ((0 1 5 4)); }\n"
+       "    y_max { type cyclic; neighbourPatch y_min; faces ((3 7 6 2)); }\n"
+       "    z_min { type cyclic; neighbourPatch z_max; faces ((0 3 2 1)); }\n"
+       "    z_max { type cyclic; neighbourPatch z_min; faces ((4 5 6 7)); }\n"
+       ");\n\nmergePatchPairs\n(\n);\n";
+  return s;
+}
+
+std::string snappy_dict(const meshing::MeshPlan& plan) {
+  const double h = plan.surface_cell;
+  std::string s = header("dictionary", "system", "snappyHexMeshDict");
+  s += fmt::format(
+      "// Castellate and snap to the spheres; no boundary layers (they fail silently in narrow gaps).\n"
+      "castellatedMesh true;\nsnap            true;\naddLayers       false;\n\n"
+      "geometry\n{{\n    spheres.stl {{ type triSurfaceMesh; name spheres; }}\n}}\n\n"
+      "castellatedMeshControls\n{{\n    maxLocalCells 100000000;\n    maxGlobalCells 2000000000;\n    minRefinementCells 0;\n"
+      "    maxLoadUnbalance 0.10;\n    nCellsBetweenLevels 3;\n    features ();\n"
+      "    refinementSurfaces\n    {{\n        spheres {{ level ({0} {0}); patchInfo {{ type wall; }} }}\n    }}\n"
+      "    resolveFeatureAngle 30;\n    refinementRegions {{}}\n"
+      "    // A point in the pore space {1:.4g} m ({2:.3g} surface cells) from the nearest sphere; only the\n"
+      "    // pore space connected to it is kept.\n"
+      "    locationInMesh {3};\n    allowFreeStandingZoneFaces true;\n}}\n\n"
+      "snapControls\n{{\n    nSmoothPatch 3;\n    tolerance 2.0;\n    nSolveIter 30;\n    nRelaxIter 5;\n    nFeatureSnapIter 10;\n"
+      "    implicitFeatureSnap false;\n    explicitFeatureSnap false;\n    multiRegionFeatureSnap false;\n}}\n\n"
+      "addLayersControls\n{{\n    relativeSizes true;\n    layers {{}}\n    expansionRatio 1.0;\n    finalLayerThickness 0.3;\n"
+      "    minThickness 0.1;\n    nGrow 0;\n    featureAngle 60;\n    nRelaxIter 3;\n    nSmoothSurfaceNormals 1;\n"
+      "    nSmoothNormals 3;\n    nSmoothThickness 10;\n    maxFaceThicknessRatio 0.5;\n    maxThicknessToMedialRatio 0.3;\n"
+      "    minMedialAxisAngle 90;\n    nBufferCellsNoExtrude 0;\n    nLayerIter 50;\n}}\n\n"
+      "// OpenFOAM's caseDicts/meshQualityDict, but minVol, which is absolute (1e-13 m^3 there), is\n"
+      "// scaled to the cells of this mesh.\n"
+      "meshQualityControls\n{{\n    maxNonOrtho 65;\n    maxBoundarySkewness 20;\n    maxInternalSkewness 4;\n    maxConcave 80;\n"
+      "    minVol {4:.6g};\n    minTetQuality 1e-15;\n    minArea -1;\n    minTwist 0.02;\n    minDeterminant 0.001;\n"
+      "    minFaceWeight 0.05;\n    minVolRatio 0.01;\n    minTriangleTwist -1;\n    nSmoothScale 4;\n    errorReduction 0.75;\n"
+      "    relaxed {{ maxNonOrtho 75; }}\n}}\n\nmergeTolerance 1e-6;\n",
+      plan.spec.refinement, plan.clearance, plan.clearance / h, vec(plan.location), 1e-8 * h * h * h);
+  return s;
+}
+
+std::string control_dict(const FlowSpec& flow) {
+  std::string s = header("dictionary", "system", "controlDict");
+  s += fmt::format(
+      "application     simpleFoam;\nstartFrom       startTime;\nstartTime       0;\nstopAt          endTime;\n"
+      "endTime         {0};          // [flow] max_iterations; SIMPLE residualControl stops it sooner\n"
+      "deltaT          1;\nwriteControl    timeStep;\nwriteInterval   {0};\npurgeWrite      0;\nwriteFormat     ascii;\n"
+      "writePrecision  12;\nwriteCompression off;\ntimeFormat      general;\ntimePrecision   8;\nrunTimeModifiable false;\n\n"
+      "functions\n{{\n    // The integral of U over the fluid: U_superficial = it / V_box (porepack permeability).\n"
+      "    flowRate\n    {{\n        type            volFieldValue;\n        libs            (\"libfieldFunctionObjects.so\");\n"
+      "        writeControl    timeStep;\n        writeInterval   1;\n        log             false;\n        writeFields     false;\n"
+      "        regionType      all;\n        operation       volIntegrate;\n        fields          (U);\n    }}\n}}\n",
+      flow.max_iterations);
+  return s;
+}
+
+std::string fv_schemes(const FlowSpec& flow) {
+  std::string s = header("dictionary", "system", "fvSchemes");
+  s += fmt::format(
+      "ddtSchemes {{ default steadyState; }}\ngradSchemes {{ default Gauss linear; }}\n"
+      "divSchemes\n{{\n    default none;\n    {}\n    div((nuEff*dev2(T(grad(U))))) Gauss linear;\n}}\n"
+      "laplacianSchemes {{ default Gauss linear corrected; }}\ninterpolationSchemes {{ default linear; }}\n"
+      "snGradSchemes {{ default corrected; }}\n",
+      flow.creeping() ? "// Creeping flow: convection is O(Re) of diffusion here; central differences cost least.\n"
+                        "    div(phi,U) bounded Gauss linear;"
+                      : "// Re asked for: inertia matters; second-order upwind keeps it bounded.\n"
+                        "    div(phi,U) bounded Gauss linearUpwind grad(U);");
+  return s;
+}
+
+std::string fv_solution(const FlowSpec& flow) {
+  std::string s = header("dictionary", "system", "fvSolution");
+  s += fmt::format(
+      "solvers\n{{\n    p {{ solver GAMG; smoother GaussSeidel; tolerance 1e-12; relTol 0.05; }}\n"
+      "    U {{ solver smoothSolver; smoother symGaussSeidel; tolerance 1e-14; relTol 0.1; }}\n}}\n\n"
+      "// SIMPLEC; stops when the initial residuals of p and U are below [flow] tolerance.\n"
+      "SIMPLE\n{{\n    consistent yes;\n    nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;\n"
+      "    residualControl {{ p {0:g}; U {0:g}; }}\n}}\n\n"
+      "relaxationFactors\n{{\n    equations {{ U 0.9; }}\n    fields {{ p 1; }}\n}}\n",
+      flow.tolerance);
+  return s;
+}
+
+std::string fv_options(const Vec3& ubar) {
+  std::string s = header("dictionary", "constant", "fvOptions");
+  s += fmt::format(
+      "// Drives the flow by a uniform pressure gradient that keeps the mean velocity over the fluid at\n"
+      "// Ubar (interstitial); the gradient it needs is printed in log.simpleFoam each iteration.\n"
+      "momentumSource\n{{\n    type            meanVelocityForce;\n    active          yes;\n    selectionMode   all;\n"
+      "    fields          (U);\n    Ubar            {};\n}}\n",
+      vec(ubar));
+  return s;
+}
+
+std::string field_u() {
+  return header("volVectorField", "0", "U") +
+         "dimensions      [0 1 -1 0 0 0 0];\ninternalField   uniform (0 0 0);\n\nboundaryField\n{\n"
+         "    #includeEtc \"caseDicts/setConstraintTypes\"\n    spheres { type noSlip; }\n}\n";
+}
+
+std::string field_p() {
+  return header("volScalarField", "0", "p") +
+         "// Kinematic pressure (m^2/s^2), periodic part only: the mean gradient is meanVelocityForce's.\n"
+         "dimensions      [0 2 -2 0 0 0 0];\ninternalField   uniform 0;\n\nboundaryField\n{\n"
+         "    #includeEtc \"caseDicts/setConstraintTypes\"\n    spheres { type zeroGradient; }\n}\n";
+}
+
+std::string decompose_dict() {
+  return header("dictionary", "system", "decomposeParDict") +
+         "// Allrun -np N sets numberOfSubdomains and n. scotch and metis are stubs in Debian's build.\n"
+         "numberOfSubdomains 2;\nmethod          hierarchical;\ncoeffs\n{\n    n       (2 1 1);\n    order   xyz;\n}\n";
+}
+
+std::string transport(const FlowSpec& flow) {
+  return header("dictionary", "constant", "transportProperties") +
+         fmt::format("// [flow] viscosity {:g} Pa s / density {:g} kg/m^3\ntransportModel  Newtonian;\nnu              {:.12g};\n",
+                     flow.viscosity, flow.density, flow.nu());
+}
+
+const char* kRunFunctions = R"SH(# Sourced by Allrun: the runApplication idiom of OpenFOAM tutorials (Debian's OpenFOAM ships no
+# RunFunctions), written by porepack.
+#   runApplication [-s SUFFIX] APP [ARGS...]  output to log.APP[.SUFFIX]; refuses to run again while
+#                                             that log exists (./Allclean removes it); a failed step
+#                                             stops the script with its exit code
+#   runParallel [-s SUFFIX] APP [ARGS...]     the same on $NP MPI ranks (mpirun -np $NP APP -parallel)
+#   runFlow                                   0.orig -> 0, simpleFoam serial or on $NP ranks
+export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
+if [[ $(id -u) -eq 0 ]]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
+fi
+NP=${NP:-1}
+
+requireOpenFOAM() {
+  local app
+  for app in blockMesh snappyHexMesh checkMesh simpleFoam surfaceCheck foamDictionary; do
+    if ! command -v "$app" >/dev/null; then
+      echo "$app not found: this case needs OpenFOAM v1912 (Debian 12: apt-get install openfoam; porepack's scripts/setup.sh installs it)" >&2
+      exit 1
+    fi
+  done
+  if (( NP > 1 )) && ! command -v mpirun >/dev/null; then
+    echo "mpirun not found: -np $NP needs Open MPI (Debian 12: apt-get install openmpi-bin)" >&2
+    exit 1
+  fi
+}
+
+_run() {
+  local log=$1; shift
+  local name=$1
+  if [[ -f "$log" ]]; then
+    echo "$name already run in $PWD: remove $log (or run ./Allclean) to run it again" >&2
+    exit 1
+  fi
+  echo "Running $name in $PWD (log: $log)"
+  local rc=0
+  "$@" >"$log" 2>&1 || rc=$?
+  if [[ $rc -ne 0 ]]; then
+    echo "$name failed with exit code $rc; the end of $log:" >&2
+    tail -n 20 "$log" >&2
+    exit "$rc"
+  fi
+}
+
+runApplication() {
+  local suffix=""
+  if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
+  _run "log.$1$suffix" "$@"
+}
+
+runParallel() {
+  local suffix=""
+  if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
+  local app=$1; shift
+  _run "log.$app$suffix" mpirun -np "$NP" "$app" -parallel "$@"
+}
+
+runFlow() {
+  rm -rf 0 && cp -r 0.orig 0
+  if (( NP > 1 )); then
+    foamDictionary -entry numberOfSubdomains -set "$NP" system/decomposeParDict >/dev/null
+    foamDictionary -entry coeffs/n -set "($NP 1 1)" system/decomposeParDict >/dev/null
+    runApplication decomposePar -force
+    runParallel simpleFoam
+    runApplication reconstructPar -latestTime
+  else
+    runApplication simpleFoam
+  fi
+}
+)SH";
+
+std::string allrun(const FlowSpec& flow, const meshing::MeshPlan& plan) {
+  std::string s = R"SH(#!/usr/bin/env bash
+# Meshes the pore space and runs the Stokes flow through it; `porepack permeability .` then reports k.
+#   ./Allrun          serial
+#   ./Allrun -np N    simpleFoam on N MPI ranks (the mesh is made serially: snappyHexMesh -parallel
+#                     cannot cut a fully periodic box, whose cyclic pairs every decomposition splits)
+# ./Allclean starts again. Each step logs to log.<application>.
+cd "${0%/*}" || exit 1
+NP=1
+while (( $# )); do
+  case "$1" in
+    -np) NP=${2:-}; shift 2 ;;
+    *) echo "Allrun: unknown option '$1'; allowed: -np N" >&2; exit 2 ;;
+  esac
+done
+if ! [[ "$NP" =~ ^[1-9][0-9]*$ ]]; then echo "Allrun: -np needs a positive integer, got '$NP'" >&2; exit 2; fi
+export NP
+. ./run_functions
+requireOpenFOAM
+
+runApplication surfaceCheck constant/triSurface/spheres.stl
+runApplication blockMesh
+runApplication snappyHexMesh -overwrite
+runApplication checkMesh
+)SH";
+  s += fmt::format("\n# Flow along {}.\nrunFlow\n", kAxes[flow.directions[0]]);
+  for (std::size_t k = 1; k < flow.directions.size(); ++k) {
+    s += fmt::format(
+        "\n# Flow along {0}, on the same mesh.\n"
+        "(cd {1} && mkdir -p constant && ln -sfn ../../constant/polyMesh constant/polyMesh && . ../run_functions && runFlow) || exit $?\n",
+        kAxes[flow.directions[k]], run_folder(flow, k));
+  }
+  (void)plan;
+  return s;
+}
+
+std::string allclean(const FlowSpec& flow) {
+  std::string s = R"SH(#!/usr/bin/env bash
+# Removes what Allrun made (mesh, time folders, logs, results.json); keeps the case as porepack wrote it.
+cd "${0%/*}" || exit 1
+clean() {
+  rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json
+}
+clean
+)SH";
+  for (std::size_t k = 1; k < flow.directions.size(); ++k) s += fmt::format("(cd {} && clean)\n", run_folder(flow, k));
+  return s;
+}
+
+}  // namespace
+
+std::string run_folder(const FlowSpec& flow, std::size_t k) {
+  return k == 0 ? std::string(".") : fmt::format("flow_{}", kAxes[flow.directions.at(k)]);
+}
+
+void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface, const FlowSpec& flow,
+                bool ascii_stl, const std::string& scene_toml, const std::string& extra_json) {
+  // The velocity that gives the Reynolds number asked for: U_s = Re mu / (rho D), and meanVelocityForce
+  // holds the mean over the fluid, U_s / porosity.
+  const double re = flow.run_reynolds();
+  const double u_superficial = re * flow.viscosity / (flow.density * plan.diameter);
+  const double u_interstitial = u_superficial / plan.porosity_treated();
+
+  nlohmann::json runs = nlohmann::json::array();
+  for (std::size_t k = 0; k < flow.directions.size(); ++k) {
+    const int axis = flow.directions[k];
+    Vec3 ubar = Vec3::Zero();
+    ubar[axis] = u_interstitial;
+    const fs::path run = dir / run_folder(flow, k);
+    write_text(run / "system/controlDict", control_dict(flow));
+    write_text(run / "system/fvSchemes", fv_schemes(flow));
+    write_text(run / "system/fvSolution", fv_solution(flow));
+    write_text(run / "system/decomposeParDict", decompose_dict());
+    write_text(run / "constant/transportProperties", transport(flow));
+    write_text(run / "constant/turbulenceProperties",
+               header("dictionary", "constant", "turbulenceProperties") + "simulationType  laminar;\n");
+    write_text(run / "constant/fvOptions", fv_options(ubar));
+    write_text(run / "0.orig/U", field_u());
+    write_text(run / "0.orig/p", field_p());
+    runs.push_back({{"folder", run_folder(flow, k)}, {"direction", kAxes[axis]}, {"ubar", u_interstitial}});
+  }
+  write_text(dir / "system/blockMeshDict", block_mesh_dict(plan));
+  write_text(dir / "system/snappyHexMeshDict", snappy_dict(plan));
+  fs::create_directories(dir / "constant/triSurface");
+  io::write_stl(dir / "constant/triSurface/spheres.stl", surface, "spheres", ascii_stl);
+  io::write_surface_vtp(dir / "spheres.vtp", surface);
+  write_text(dir / "run_functions", kRunFunctions);
+  write_text(dir / "Allrun", allrun(flow, plan), true);
+  write_text(dir / "Allclean", allclean(flow), true);
+  write_text(dir / "scene.toml", scene_toml);
+
+  nlohmann::json j = nlohmann::json::parse(extra_json.empty() ? "{}" : extra_json);
+  const Vec3 size = plan.box.size();
+  j["box"] = {{"lo", {plan.box.lo.x(), plan.box.lo.y(), plan.box.lo.z()}},
+              {"hi", {plan.box.hi.x(), plan.box.hi.y(), plan.box.hi.z()}},
+              {"volume", plan.box.volume()}};
+  j["diameter"] = plan.diameter;
+  j["fluid"] = {{"viscosity", flow.viscosity}, {"density", flow.density}, {"nu", flow.nu()}};
+  j["regime"] = flow.creeping() ? "creeping" : "inertial";
+  j["reynolds"] = re;
+  j["superficial_velocity"] = u_superficial;
+  j["tolerance"] = flow.tolerance;
+  j["max_iterations"] = flow.max_iterations;
+  j["runs"] = runs;
+  j["mesh"] = {{"background_cells", plan.cells},
+               {"background_cell", {plan.background_cell.x(), plan.background_cell.y(), plan.background_cell.z()}},
+               {"surface_cell", plan.surface_cell},
+               {"cells_per_diameter", plan.spec.cells_per_diameter},
+               {"refinement", plan.spec.refinement},
+               {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
+               {"clearance", plan.clearance},
+               {"triangles", surface.triangles.size()}};
+  j["spheres"] = {{"tile", plan.tile.spheres.size()}, {"in_surface", plan.spheres.size()}, {"bridges", plan.bridges.size()}};
+  j["contacts"] = {{"treatment", meshing::to_string(plan.spec.contacts)},
+                   {"change", plan.spec.contacts == meshing::ContactTreatment::exact ? 0.0 : plan.spec.contact_change},
+                   {"pairs", plan.tile.contacts},
+                   {"solid_volume_packed", plan.tile.solid_volume_packed},
+                   {"solid_volume_treated", plan.tile.solid_volume_treated},
+                   {"solid_volume_change", plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1}};
+  j["porosity"] = {{"box_packed", plan.porosity_packed()}, {"box_treated", plan.porosity_treated()}};
+  (void)size;
+  write_text(dir / "case.json", j.dump(2) + "\n");
+
+  std::string readme = fmt::format(
+      "# OpenFOAM case written by porepack\n\n"
+      "Steady creeping flow (simpleFoam, SIMPLEC, laminar) through the pore space of a {:.4g} x {:.4g} x {:.4g} m box of "
+      "spheres, periodic along every axis (three cyclic pairs), driven by `meanVelocityForce`: a uniform pressure "
+      "gradient that holds the mean interstitial velocity at Ubar. No inlet or outlet.\n\n"
+      "    ./Allrun [-np N]              # mesh (serial), then simpleFoam, serial or on N MPI ranks\n"
+      "    porepack permeability .       # k from the converged run -> results.json\n"
+      "    ./Allclean                    # back to what porepack wrote\n\n"
+      "k = mu U_s / |grad p|: U_s is the integral of U over the fluid (function object flowRate) divided by the box "
+      "volume, grad p is meanVelocityForce's gradient (kinematic, times rho). Flow along {}. Reynolds number "
+      "Re = rho U_s D / mu = {:g} with D = {:.6g} m, the mean diameter of the spheres in the box.\n\n"
+      "`case.json` has the numbers `porepack permeability` needs; `scene.toml` is the scene that made the case; "
+      "`spheres.vtp` is the surface for ParaView.\n",
+      size.x(), size.y(), size.z(), fmt::join(std::vector<std::string>(flow.directions.size() == 3 ? std::vector<std::string>{"x (.), y (flow_y/) and z (flow_z/)"} : std::vector<std::string>{kAxes[flow.directions[0]]}), ""),
+      re, plan.diameter);
+  write_text(dir / "README.md", readme);
+}
+
+}  // namespace porepack::foam_cases

@@ -1,0 +1,40 @@
+#pragma once
+// OpenFOAM v1912 case directories that compute the permeability of a sample box's pore space:
+// blockMesh (a box with three cyclic pairs) + snappyHexMesh (the spheres' STL) + simpleFoam (SIMPLEC,
+// laminar) driven by meanVelocityForce, so that no inlet or outlet biases the result.
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "meshing/mesh_plan.hpp"
+
+namespace porepack::foam_cases {
+
+/// The flow the scene asks for ([flow]), made absolute.
+struct FlowSpec {
+  std::vector<int> directions{0};   ///< axes of the runs (0 x, 1 y, 2 z); three for the tensor
+  double viscosity = 1e-3;          ///< mu (Pa s)
+  double density = 1000;            ///< rho (kg/m^3)
+  std::optional<double> reynolds;   ///< Re = rho U_s D / mu asked for; absent: creeping flow
+  double tolerance = 1e-4;          ///< initial residual of p and U at which SIMPLE stops
+  int max_iterations = 6000;        ///< SIMPLE iterations at most
+
+  double nu() const { return viscosity / density; }  ///< kinematic viscosity (m^2/s)
+  /// Creeping flow: Re below 0.01 (or none asked for). Inertia changes k by O(Re^2) there.
+  bool creeping() const { return !reynolds || *reynolds < 0.01; }
+  /// The Reynolds number the run uses: the one asked for, or 1e-3 for creeping flow.
+  double run_reynolds() const { return reynolds.value_or(1e-3); }
+};
+
+/// Where the runs of a case are: "." for the first direction, "flow_y", "flow_z" for the others.
+std::string run_folder(const FlowSpec& flow, std::size_t k);
+
+/// Writes a complete case into `dir` (which must exist and be empty): system/, constant/ (with
+/// triSurface/spheres.stl), 0.orig/, Allrun, Allclean, run_functions, README.md, case.json (what
+/// `porepack permeability` needs) and scene.toml. `case_json` is merged into case.json.
+void write_case(const std::filesystem::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface,
+                const FlowSpec& flow, bool ascii_stl, const std::string& scene_toml, const std::string& extra_json);
+
+}  // namespace porepack::foam_cases

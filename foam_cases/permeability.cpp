@@ -1,0 +1,214 @@
+#include "foam_cases/permeability.hpp"
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+
+namespace porepack::foam_cases {
+namespace fs = std::filesystem;
+namespace {
+
+using common::InputError;
+using nlohmann::json;
+constexpr double kDarcy = 9.869233e-13;  // m^2
+
+std::string read_file(const fs::path& file, const std::string& what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("'{}' not found: {}", file.string(), what));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Run {
+  std::string folder, direction;
+  int axis = 0;
+  double gradient = 0;                 // kinematic (m/s^2), along the run's axis
+  std::array<double, 3> integral{};    // integral of U over the fluid (m^4/s)
+  double fluid_volume = 0;             // m^3
+  long cells = 0;
+  int iterations = 0;
+  bool converged = false;
+  double execution_time = 0;           // s, CPU of rank 0
+  std::vector<double> gradient_history;  // last gradient of each iteration
+};
+
+Run read_run(const fs::path& dir, const std::string& folder, const std::string& direction) {
+  Run r;
+  r.folder = folder;
+  r.direction = direction;
+  r.axis = direction == "x" ? 0 : direction == "y" ? 1 : 2;
+  const fs::path log = dir / "log.simpleFoam";
+  const std::string text = read_file(log, "run ./Allrun in the case first");
+  std::istringstream lines(text);
+  std::string line;
+  static const std::regex grad_re(R"(pressure gradient = ([-+0-9.eE]+))");
+  static const std::regex conv_re(R"(SIMPLE solution converged in (\d+) iterations)");
+  static const std::regex exec_re(R"(^ExecutionTime = ([-+0-9.eE]+) s)");
+  std::smatch m;
+  bool have_gradient = false;
+  double last = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("Time = ", 0) == 0) {
+      if (have_gradient) r.gradient_history.push_back(last);
+      ++r.iterations;
+    } else if (std::regex_search(line, m, grad_re)) {
+      last = std::stod(m[1]);
+      have_gradient = true;
+    } else if (std::regex_search(line, m, conv_re)) {
+      r.converged = true;
+    } else if (std::regex_search(line, m, exec_re)) {
+      r.execution_time = std::stod(m[1]);
+    }
+  }
+  if (have_gradient) r.gradient_history.push_back(last);
+  if (text.find("\nEnd") == std::string::npos)
+    throw InputError(fmt::format("'{}' does not end with \"End\": simpleFoam did not finish (still running, or failed)", log.string()));
+  if (!have_gradient)
+    throw InputError(fmt::format("'{}' has no \"pressure gradient =\" line: was the case run with porepack's fvOptions?", log.string()));
+  r.gradient = last;
+
+  const fs::path dat = dir / "postProcessing/flowRate/0/volFieldValue.dat";
+  const std::string table = read_file(dat, "the flowRate function object writes it while simpleFoam runs");
+  std::istringstream rows(table);
+  std::string last_row;
+  while (std::getline(rows, line)) {
+    if (line.rfind("# Volume", 0) == 0) r.fluid_volume = std::stod(line.substr(line.find(':') + 1));
+    else if (line.rfind("# Cells", 0) == 0) r.cells = std::stol(line.substr(line.find(':') + 1));
+    else if (!line.empty() && line[0] != '#') last_row = line;
+  }
+  static const std::regex vec_re(R"(\(([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\))");
+  if (!std::regex_search(last_row, m, vec_re) || !(r.fluid_volume > 0))
+    throw InputError(fmt::format("'{}': no volume in the header or no (x y z) row", dat.string()));
+  for (int k = 0; k < 3; ++k) r.integral[k] = std::stod(m[k + 1]);
+  return r;
+}
+
+// nFaces of a patch in constant/polyMesh/boundary (-1 if not found).
+long patch_faces(const std::string& boundary, const std::string& patch) {
+  const std::regex re(patch + R"(\s*\{[^}]*?nFaces\s+(\d+);)");
+  std::smatch m;
+  return std::regex_search(boundary, m, re) ? std::stol(m[1]) : -1;
+}
+
+}  // namespace
+
+double zick_homsy_k_over_a2(double c) {
+  // Zick & Homsy (1982), J. Fluid Mech. 115:13, Table 2, as k/a^2 = 2 / (9 c K).
+  static const std::array<std::pair<double, double>, 7> table = {
+      {{0.027, 4.099}, {0.064, 1.236}, {0.125, 0.4142}, {0.216, 0.1382}, {0.343, 0.04207}, {0.45, 0.01757}, {0.5236, 0.01008}}};
+  for (const auto& [cc, k] : table)
+    if (std::abs(c - cc) < 1e-4) return k;
+  return -1;
+}
+
+std::string permeability_results(const fs::path& case_dir) {
+  const json info = json::parse(read_file(case_dir / "case.json", "is this a case `porepack case` wrote?"));
+  const double nu = info.at("fluid").at("nu"), mu = info.at("fluid").at("viscosity"), rho = info.at("fluid").at("density");
+  const double v_box = info.at("box").at("volume"), D = info.at("diameter");
+
+  const std::string boundary = read_file(case_dir / "constant/polyMesh/boundary", "run ./Allrun in the case first");
+  const std::string check = read_file(case_dir / "log.checkMesh", "run ./Allrun in the case first");
+  std::smatch m;
+  long regions = -1;
+  if (std::regex_search(check, m, std::regex(R"(Number of regions: (\d+))"))) regions = std::stol(m[1]);
+
+  std::vector<Run> runs;
+  for (const auto& r : info.at("runs")) {
+    const std::string folder = r.at("folder");
+    runs.push_back(read_run(case_dir / folder, folder, r.at("direction")));
+    const std::string dir = runs.back().direction;
+    const long faces = std::min(patch_faces(boundary, dir + "_min"), patch_faces(boundary, dir + "_max"));
+    if (faces == 0)
+      throw InputError(fmt::format("{}: the meshed pore space has no face on the {}_min/{}_max cyclic pair: it does not percolate "
+                                   "along {}",
+                                   (case_dir / "constant/polyMesh/boundary").string(), dir, dir, dir));
+  }
+
+  json out;
+  out["case"] = fs::absolute(case_dir).lexically_normal().string();
+  std::array<std::array<double, 3>, 3> tensor{};
+  json run_json = json::array();
+  for (const auto& r : runs) {
+    json col;
+    for (int i = 0; i < 3; ++i) tensor[i][r.axis] = nu * (r.integral[i] / v_box) / r.gradient;
+    const double us = r.integral[r.axis] / v_box;
+    // How much k moved over the last tenth of the iterations: what the stopping rule left.
+    double drift = 0;
+    const auto& h = r.gradient_history;
+    if (h.size() >= 10) drift = std::abs(h.back() / h[h.size() - h.size() / 10 - 1] - 1);
+    run_json.push_back({{"folder", r.folder},
+                        {"direction", r.direction},
+                        {"k_m2", tensor[r.axis][r.axis]},
+                        {"superficial_velocity", us},
+                        {"pressure_gradient", rho * r.gradient},
+                        {"reynolds", rho * us * D / mu},
+                        {"iterations", r.iterations},
+                        {"converged", r.converged},
+                        {"k_change_last_tenth", drift},
+                        {"cpu_seconds", r.execution_time}});
+  }
+  const auto& first = runs.front();
+  const double k = tensor[first.axis][first.axis];
+  out["permeability"] = {{"m2", k},
+                         {"darcy", k / kDarcy},
+                         {"k_over_d2", k / (D * D)},
+                         {"diameter", D},
+                         {"diameter_is", "number mean diameter of the spheres whose centres are in the box, as packed"},
+                         {"direction", first.direction}};
+  if (runs.size() == 3) {
+    out["tensor_m2"] = tensor;
+    out["tensor_note"] = "column j: the run driven along axis j; K_ij = mu <u_i>_s / |grad p|_j";
+  }
+  out["definition"] =
+      "k = mu U_s / |grad p|: U_s = (integral of U over the fluid cells) / (box volume), i.e. the superficial velocity "
+      "averaged over the whole periodic box; grad p the uniform mean pressure gradient meanVelocityForce applies "
+      "(rho times the kinematic gradient)";
+  out["runs"] = run_json;
+  const double mesh_porosity = first.fluid_volume / v_box;
+  out["porosity"] = {{"mesh", mesh_porosity},
+                     {"box_packed", info.at("porosity").at("box_packed")},
+                     {"box_treated", info.at("porosity").at("box_treated")},
+                     {"mesh_minus_packed", mesh_porosity - info.at("porosity").at("box_packed").get<double>()}};
+  if (info.contains("packing_bulk_porosity")) out["porosity"]["packing_bulk"] = info["packing_bulk_porosity"];
+  out["mesh"] = {{"cells", first.cells}, {"regions", regions}, {"cells_per_diameter", info.at("mesh").at("cells_per_diameter")},
+                 {"surface_cell", info.at("mesh").at("surface_cell")}};
+  bool converged = true;
+  int iterations = 0;
+  for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;
+  out["converged"] = converged;
+  out["iterations"] = iterations;
+  out["regime"] = info.at("regime");
+  out["contacts"] = info.at("contacts");
+
+  json refs = json::object();
+  if (info.contains("lattice")) {
+    const auto& lat = info["lattice"];
+    const double c = lat.at("solid_fraction"), a = lat.at("radius");
+    if (lat.at("kind") == "sc") {
+      if (const double zh = zick_homsy_k_over_a2(c); zh > 0) {
+        refs["zick_homsy_1982"] = {{"k_over_a2", zh}, {"k_m2", zh * a * a}, {"relative_error", k / (zh * a * a) - 1},
+                                   {"source", "Zick & Homsy 1982, J. Fluid Mech. 115:13, Table 2"}};
+      }
+    }
+  }
+  if (info.contains("sauter_diameter")) {
+    const double d32 = info["sauter_diameter"], eps = info.at("porosity").at("box_packed");
+    const double kc = d32 * d32 * eps * eps * eps / (180 * (1 - eps) * (1 - eps));
+    refs["kozeny_carman"] = {{"k_m2", kc}, {"ratio", k / kc}, {"sauter_diameter", d32}, {"porosity", eps},
+                             {"note", "k = d32^2 eps^3 / (180 (1 - eps)^2) with the box porosity as packed: a plausibility check"}};
+  }
+  out["references"] = refs;
+  if (info.contains("scene")) out["scene"] = info["scene"];
+  return out.dump(2) + "\n";
+}
+
+}  // namespace porepack::foam_cases

@@ -1,0 +1,19 @@
+#pragma once
+// The permeability of a solved case: k = mu U_s / |grad p| from simpleFoam's log and function objects.
+#include <filesystem>
+#include <string>
+
+namespace porepack::foam_cases {
+
+/// Reads the case porepack wrote (case.json) and its solved runs, and returns results.json's text:
+/// k (m^2, darcy, k/D^2), the tensor for three runs, U_s, grad p, mesh porosity against the packing's,
+/// Re, iterations and convergence, and the references that apply (Zick & Homsy for a simple cubic
+/// lattice at a tabulated c, Kozeny-Carman for a random packing). An unsolved or failed run is an
+/// InputError that names the file that is missing or incomplete.
+std::string permeability_results(const std::filesystem::path& case_dir);
+
+/// Zick & Homsy (1982) Table 2: k/a^2 of a simple cubic array at solid fraction c, if c is one of the
+/// tabulated values (to 1e-4); else a negative number.
+double zick_homsy_k_over_a2(double c);
+
+}  // namespace porepack::foam_cases

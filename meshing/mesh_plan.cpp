@@ -1,0 +1,92 @@
+#include "meshing/mesh_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace porepack::meshing {
+namespace {
+
+// Distance from p to the segment ab.
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+std::pair<Vec3, double> pore_point(const std::vector<PlacedSphere>& spheres, const std::vector<Bridge>& bridges, const Box& box,
+                                   const std::array<int, 3>& cells) {
+  // pi/10, e/10, sqrt(2)/4: no refinement level puts a face at these fractions of a cell.
+  const Vec3 frac(0.31415926535, 0.27182818284, 0.35355339059);
+  const Vec3 h = box.size().cwiseQuotient(Vec3(cells[0], cells[1], cells[2]));
+  // At most about 32^3 candidates: a stride over the background cells keeps this cheap.
+  const std::size_t total = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(total) / 32768.0))));
+  Vec3 best = box.lo;
+  double best_clearance = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < cells[0]; i += stride) {
+    for (int j = 0; j < cells[1]; j += stride) {
+      for (int k = 0; k < cells[2]; k += stride) {
+        const Vec3 p = box.lo + (Vec3(i, j, k) + frac).cwiseProduct(h);
+        double c = std::numeric_limits<double>::infinity();
+        for (const auto& s : spheres) {
+          c = std::min(c, (p - s.centre).norm() - s.radius);
+          if (c <= best_clearance) break;
+        }
+        for (const auto& b : bridges) {
+          if (c <= best_clearance) break;
+          c = std::min(c, segment_distance(p, b.a, b.b) - b.radius);
+        }
+        if (c > best_clearance) best_clearance = c, best = p;
+      }
+    }
+  }
+  return {best, best_clearance};
+}
+
+MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, const MeshSpec& spec) {
+  if (!(spec.cells_per_diameter > 0) || spec.refinement < 0 || spec.refinement > 6 || !(spec.facet_size > 0))
+    throw std::invalid_argument("plan_mesh: cells_per_diameter and facet_size must be > 0, refinement in [0, 6]");
+  MeshPlan plan;
+  plan.box = box;
+  plan.spec = spec;
+  const auto tile = periodic_tile(spheres, box);
+  if (tile.empty())
+    throw std::invalid_argument(fmt::format("the sample box z = [{}, {}] m holds no sphere centre", box.lo.z(), box.hi.z()));
+  double sum_d = 0;
+  for (const auto& s : tile) sum_d += 2 * s.radius;
+  plan.diameter = sum_d / static_cast<double>(tile.size());
+  plan.surface_cell = plan.diameter / spec.cells_per_diameter;
+  const double background = plan.surface_cell * std::ldexp(1.0, spec.refinement);
+  for (int k = 0; k < 3; ++k) {
+    plan.cells[k] = std::max(1, static_cast<int>(std::lround(box.size()[k] / background)));
+    plan.background_cell[k] = box.size()[k] / plan.cells[k];
+  }
+  plan.tile = treat_contacts(tile, box, spec.contacts, spec.contact_change, spec.contact_tolerance);
+  plan.spheres = images_meeting_box(plan.tile.spheres, box);
+  plan.bridges = bridge_images_meeting_box(plan.tile.bridges, box);
+  std::tie(plan.location, plan.clearance) = pore_point(plan.spheres, plan.bridges, box, plan.cells);
+  if (!(plan.clearance > 0)) throw std::invalid_argument("the sample box has no pore space a background cell can reach");
+  return plan;
+}
+
+TriangleSurface build_surface(const MeshPlan& plan) {
+  const double facet = plan.spec.facet_size * plan.surface_cell;
+  TriangleSurface surface;
+  for (std::size_t k = 0; k < plan.spheres.size(); ++k) {
+    const auto& s = plan.spheres[k];
+    surface.append(geodesic_sphere(s.centre, s.radius, geodesic_frequency(s.radius, facet)), static_cast<std::int32_t>(k));
+  }
+  for (std::size_t k = 0; k < plan.bridges.size(); ++k) {
+    const auto& b = plan.bridges[k];
+    surface.append(capped_cylinder(b.a, b.b, b.radius, facet), static_cast<std::int32_t>(plan.spheres.size() + k));
+  }
+  return surface;
+}
+
+}  // namespace porepack::meshing

@@ -1,0 +1,55 @@
+#pragma once
+// Everything the OpenFOAM case needs to know about the geometry: the box, the background cells,
+// the spheres and bridges that go into the surface, and a point in the pore space.
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "meshing/contact_treatment.hpp"
+#include "meshing/sample_box.hpp"
+#include "meshing/triangle_surface.hpp"
+
+namespace porepack::meshing {
+
+/// The scene's [mesh] section, made absolute.
+struct MeshSpec {
+  double cells_per_diameter = 24;  ///< surface cells per mean diameter D of the tile's spheres
+  int refinement = 1;              ///< snappy surface refinement level; background cells are 2^level larger
+  ContactTreatment contacts = ContactTreatment::exact;
+  double contact_change = 0.01;    ///< see treat_contacts
+  double contact_tolerance = 1e-6; ///< relative gap that counts as contact
+  double facet_size = 1.0;         ///< triangle edge length in surface cells
+};
+
+/// The geometry of one case.
+struct MeshPlan {
+  Box box;
+  std::array<int, 3> cells{1, 1, 1};  ///< background (blockMesh) cells along x, y, z
+  Vec3 background_cell = Vec3::Zero(); ///< their size (m)
+  double surface_cell = 0;            ///< cell size at the spheres after refinement (m)
+  double diameter = 0;                ///< D: number mean diameter of the tile's spheres (m), as packed
+  MeshSpec spec;
+  TreatedTile tile;                   ///< the tile's spheres and bridges after the contact treatment
+  std::vector<PlacedSphere> spheres;  ///< every image of those that meets the box
+  std::vector<Bridge> bridges;        ///< every image of the bridges that meets the box
+  Vec3 location = Vec3::Zero();       ///< locationInMesh: a point in the pore space
+  double clearance = 0;               ///< its distance to the nearest sphere surface (m)
+  double porosity_packed() const { return 1 - tile.solid_volume_packed / box.volume(); }
+  double porosity_treated() const { return 1 - tile.solid_volume_treated / box.volume(); }
+};
+
+/// Plans the case for `spheres` (a packing; centres in x and y anywhere, they are wrapped) in `box`.
+/// Throws std::invalid_argument when the box holds no sphere or a sphere is too large for it.
+MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, const MeshSpec& spec);
+
+/// The closed surface of the plan's spheres and bridges; triangles about spec.facet_size surface cells.
+/// Regions: sphere k of plan.spheres is region k; bridge k is region spheres.size() + k.
+TriangleSurface build_surface(const MeshPlan& plan);
+
+/// A point in the pore space, as far from every sphere as the background cells allow, placed at
+/// irrational fractions of a background cell so that it never lies on a face of the refined mesh.
+/// Returns the point and its clearance (m); clearance <= 0 means no point of the pore space was found.
+std::pair<Vec3, double> pore_point(const std::vector<PlacedSphere>& spheres, const std::vector<Bridge>& bridges, const Box& box,
+                                   const std::array<int, 3>& cells);
+
+}  // namespace porepack::meshing

@@ -1,0 +1,163 @@
+// foam_cases without OpenFOAM: the files a case has, and k read back from a run's outputs.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "foam_cases/case_writer.hpp"
+#include "foam_cases/permeability.hpp"
+#include "packer/lattice.hpp"
+
+namespace porepack::foam_cases {
+namespace {
+namespace fs = std::filesystem;
+using meshing::Vec3;
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / fs::path("porepack-case-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                               "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+meshing::MeshPlan sc_plan() {
+  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 1e-4, 0.343, {1, 1, 1});
+  meshing::MeshSpec spec;
+  spec.cells_per_diameter = 16;
+  return meshing::plan_mesh(lat.spheres, {Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)}, spec);
+}
+
+TEST(CaseWriter, WritesACompleteCase) {
+  TempDir dir;
+  const auto plan = sc_plan();
+  FlowSpec flow;
+  write_case(dir.path, plan, meshing::build_surface(plan), flow, false, "# scene\n", R"({"lattice": {"kind": "sc"}})");
+  for (const char* f : {"system/blockMeshDict", "system/snappyHexMeshDict", "system/controlDict", "system/fvSchemes", "system/fvSolution",
+                        "system/decomposeParDict", "constant/transportProperties", "constant/turbulenceProperties", "constant/fvOptions",
+                        "constant/triSurface/spheres.stl", "0.orig/U", "0.orig/p", "Allrun", "Allclean", "run_functions", "README.md",
+                        "case.json", "scene.toml", "spheres.vtp"})
+    EXPECT_TRUE(fs::exists(dir.path / f)) << f;
+  EXPECT_NE(fs::status(dir.path / "Allrun").permissions() & fs::perms::owner_exec, fs::perms::none);
+  EXPECT_THAT(slurp(dir.path / "system/blockMeshDict"), ::testing::HasSubstr(fmt::format("({} {} {})", plan.cells[0], plan.cells[1], plan.cells[2])));
+  EXPECT_THAT(slurp(dir.path / "system/blockMeshDict"), ::testing::HasSubstr("neighbourPatch z_max"));
+  EXPECT_THAT(slurp(dir.path / "system/fvSchemes"), ::testing::HasSubstr("div(phi,U) bounded Gauss linear;"));  // creeping
+  EXPECT_THAT(slurp(dir.path / "constant/transportProperties"), ::testing::HasSubstr("nu              1e-06;"));
+  const auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  EXPECT_EQ(info["lattice"]["kind"], "sc");
+  EXPECT_EQ(info["regime"], "creeping");
+  EXPECT_NEAR(info["reynolds"].get<double>(), 1e-3, 1e-15);
+}
+
+TEST(CaseWriter, InertiaOnlyWhenReynoldsMatters) {
+  FlowSpec f;
+  EXPECT_TRUE(f.creeping());
+  f.reynolds = 0.005;
+  EXPECT_TRUE(f.creeping());
+  f.reynolds = 1.0;
+  EXPECT_FALSE(f.creeping());
+  TempDir dir;
+  const auto plan = sc_plan();
+  write_case(dir.path, plan, meshing::build_surface(plan), f, true, "", "");
+  EXPECT_THAT(slurp(dir.path / "system/fvSchemes"), ::testing::HasSubstr("linearUpwind"));
+  EXPECT_EQ(slurp(dir.path / "constant/triSurface/spheres.stl").rfind("solid spheres", 0), 0u);  // ASCII on request
+}
+
+TEST(CaseWriter, TensorHasThreeRuns) {
+  TempDir dir;
+  const auto plan = sc_plan();
+  FlowSpec f;
+  f.directions = {0, 1, 2};
+  write_case(dir.path, plan, meshing::build_surface(plan), f, false, "", "");
+  EXPECT_TRUE(fs::exists(dir.path / "flow_y/constant/fvOptions"));
+  EXPECT_THAT(slurp(dir.path / "flow_z/constant/fvOptions"), ::testing::HasSubstr("Ubar            (0 0 "));
+  EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("cd flow_z"));
+}
+
+// A solved run as OpenFOAM v1912 writes it (formats checked against real runs: docs/flow.md).
+void fake_run(const fs::path& d, double gradient, const std::string& integral, double fluid_volume, bool finished = true) {
+  fs::create_directories(d / "postProcessing/flowRate/0");
+  std::ofstream(d / "postProcessing/flowRate/0/volFieldValue.dat")
+      << "# Region          : all region0\n# Cells           : 1000\n# Volume          : " << fluid_volume
+      << "\n# Time            \tvolIntegrate(U)\n1                 \t(0 0 0)\n2                 \t" << integral << "\n";
+  std::ofstream log(d / "log.simpleFoam");
+  log << "Time = 1\n\nPressure gradient source: uncorrected Ubar = 1, pressure gradient = 0.5\n"
+      << "Time = 2\n\nPressure gradient source: uncorrected Ubar = 1, pressure gradient = " << gradient
+      << "\nExecutionTime = 1.5 s  ClockTime = 2 s\n\nSIMPLE solution converged in 2 iterations\n";
+  if (finished) log << "\nEnd\n\n";
+}
+
+void fake_case(const fs::path& d) {
+  fs::create_directories(d / "constant/polyMesh");
+  std::ofstream(d / "constant/polyMesh/boundary") << "6\n(\n    x_min\n    {\n        type cyclic;\n        nFaces 12;\n        startFace 1;\n    }\n"
+                                                     "    x_max\n    {\n        type cyclic;\n        nFaces 12;\n        startFace 13;\n    }\n)\n";
+  std::ofstream(d / "log.checkMesh") << "    Number of regions: 1 (OK).\n";
+  std::ofstream(d / "case.json") << R"({"fluid": {"nu": 1e-6, "viscosity": 1e-3, "density": 1000}, "box": {"volume": 8.0},
+    "diameter": 0.5, "runs": [{"folder": ".", "direction": "x"}], "porosity": {"box_packed": 0.4, "box_treated": 0.4},
+    "mesh": {"cells_per_diameter": 12, "surface_cell": 0.04}, "regime": "creeping", "contacts": {"treatment": "exact"},
+    "lattice": {"kind": "sc", "solid_fraction": 0.343, "radius": 0.5}})";
+}
+
+TEST(Permeability, KFromTheLogAndTheFlowRate) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0.1 -0.2)", 3.0);
+  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  // k = nu (integral / V_box) / G = 1e-6 * 0.4 / 2e-6
+  EXPECT_DOUBLE_EQ(j["permeability"]["m2"].get<double>(), 1e-6 * (3.2 / 8.0) / 2.0e-6);
+  EXPECT_DOUBLE_EQ(j["porosity"]["mesh"].get<double>(), 3.0 / 8.0);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["iterations"], 2);
+  EXPECT_EQ(j["mesh"]["regions"], 1);
+  EXPECT_DOUBLE_EQ(j["runs"][0]["pressure_gradient"].get<double>(), 1000 * 2.0e-6);
+  EXPECT_NEAR(j["references"]["zick_homsy_1982"]["k_over_a2"].get<double>(), 0.04207, 1e-12);
+}
+
+TEST(Permeability, UnfinishedOrMissingRunsNameTheFile) {
+  TempDir dir;
+  fake_case(dir.path);
+  try {
+    permeability_results(dir.path);
+    FAIL();
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("log.simpleFoam"));
+  }
+  fake_run(dir.path, 1.0, "(1 0 0)", 3.0, false);
+  try {
+    permeability_results(dir.path);
+    FAIL();
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("did not finish"));
+  }
+}
+
+TEST(Permeability, NoPercolationIsAnError) {
+  TempDir dir;
+  fake_case(dir.path);
+  std::ofstream(dir.path / "constant/polyMesh/boundary") << "x_min\n{\n type cyclic;\n nFaces 0;\n}\nx_max\n{\n nFaces 0;\n}\n";
+  fake_run(dir.path, 1.0, "(1 0 0)", 3.0);
+  EXPECT_THROW(permeability_results(dir.path), common::InputError);
+}
+
+TEST(ZickHomsy, TableValues) {
+  EXPECT_DOUBLE_EQ(zick_homsy_k_over_a2(0.125), 0.4142);
+  EXPECT_LT(zick_homsy_k_over_a2(0.2), 0);
+}
+
+}  // namespace
+}  // namespace porepack::foam_cases

@@ -1,0 +1,81 @@
+// The whole pipeline through the real OpenFOAM v1912: a simple cubic array against Zick & Homsy
+// (1982). Label "openfoam"; about a minute on this machine.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+namespace fs = std::filesystem;
+
+int sh(const std::string& cmd) { return std::system(("bash -c '" + cmd + "' >/dev/null 2>&1").c_str()); }
+
+class OpenFoam : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (sh("command -v simpleFoam && command -v snappyHexMesh") != 0) {
+      if (std::getenv("POREPACK_SKIP_OPENFOAM")) GTEST_SKIP() << "OpenFOAM not installed";
+      FAIL() << "OpenFOAM v1912 not found (scripts/setup.sh installs it; POREPACK_SKIP_OPENFOAM=1 skips these tests)";
+    }
+    dir_ = fs::temp_directory_path() / ("porepack-openfoam-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "sc.toml") << "[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n"
+                                       "[packing]\nlattice = \"sc\"\nsolid_fraction = 0.343\n";
+    pack("pk", "");
+  }
+  void pack(const std::string& name, const std::string& sets) {
+    ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "sc.toml").string() + " -o " + (dir_ / name).string() + " " + sets), 0);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // porepack case + Allrun + porepack permeability; returns results.json.
+  nlohmann::json solve(const std::string& name, const std::string& sets, int np, const std::string& packing = "pk") {
+    const fs::path c = dir_ / name;
+    const std::string b = POREPACK_BINARY;
+    EXPECT_EQ(sh(b + " -q case " + (dir_ / packing).string() + " -o " + c.string() + " " + sets), 0);
+    EXPECT_EQ(sh("cd " + c.string() + " && ./Allrun -np " + std::to_string(np)), 0) << "see the logs in " << c;
+    EXPECT_EQ(sh(b + " -q permeability " + c.string()), 0);
+    std::ifstream in(c / "results.json");
+    std::stringstream s;
+    s << in.rdbuf();
+    return nlohmann::json::parse(s.str());
+  }
+  fs::path dir_;
+};
+
+TEST_F(OpenFoam, SimpleCubicWithin2PercentOfZickHomsyAt48CellsPerDiameter) {
+  const auto r = solve("fine", "--set mesh.cells_per_diameter=48 --set flow.accuracy=standard", 1);
+  const double err = r["references"]["zick_homsy_1982"]["relative_error"];
+  EXPECT_TRUE(r["converged"].get<bool>());
+  EXPECT_EQ(r["mesh"]["regions"], 1);
+  EXPECT_LT(std::abs(err), 0.02) << "k/a^2 = " << r["permeability"]["m2"].get<double>() / 1e-8;
+  EXPECT_NEAR(r["porosity"]["mesh"].get<double>(), 0.657, 0.005);
+}
+
+TEST_F(OpenFoam, TwoRanksGiveTheSerialPermeability) {
+  const auto serial = solve("serial", "--set mesh.cells_per_diameter=16", 1);
+  const auto parallel = solve("parallel", "--set mesh.cells_per_diameter=16", 2);
+  const double ks = serial["permeability"]["m2"], kp = parallel["permeability"]["m2"];
+  EXPECT_NEAR(kp / ks, 1.0, 1e-3);
+  // Coarse: over-predicted by several per cent, as the h^2 error says (docs/accuracy-cost.md).
+  const double err = serial["references"]["zick_homsy_1982"]["relative_error"];
+  EXPECT_GT(err, 0.0);
+  EXPECT_LT(err, 0.15);
+}
+
+TEST_F(OpenFoam, TouchingSpheresMeshAndConverge) {
+  // Exact contacts with the sphere's own images, on every cyclic face: snappy fills each over a cell.
+  pack("pk_touching", "--set packing.solid_fraction=0.5235987755982988");
+  const auto r = solve("touching", "--set mesh.cells_per_diameter=16", 1, "pk_touching");
+  EXPECT_TRUE(r["converged"].get<bool>());
+  EXPECT_EQ(r["mesh"]["regions"], 1);
+  const double err = r["references"]["zick_homsy_1982"]["relative_error"];
+  EXPECT_LT(std::abs(err), 0.25);
+}
+
+}  // namespace

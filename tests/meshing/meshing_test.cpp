@@ -1,0 +1,198 @@
+// The meshing stage: closed geodesic spheres, periodic images against brute force, contacts and their
+// treatments with exact volumes, the point in the pore space.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "meshing/contact_treatment.hpp"
+#include "meshing/mesh_plan.hpp"
+#include "meshing/sample_box.hpp"
+#include "meshing/triangle_surface.hpp"
+#include "packer/lattice.hpp"
+
+namespace porepack::meshing {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+double ball(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+
+TEST(GeodesicSphere, ClosedOrientedAndVolumeExactAtEveryFrequency) {
+  for (int m : {1, 2, 3, 5, 8, 17}) {
+    const auto s = geodesic_sphere(Vec3(1, 2, 3), 0.5, m);
+    EXPECT_EQ(s.triangles.size(), 20u * m * m) << m;
+    EXPECT_EQ(s.points.size(), 10u * m * m + 2) << m;  // Euler: V = F/2 + 2
+    const auto r = check_surface(s);
+    EXPECT_TRUE(r.closed()) << m;
+    EXPECT_TRUE(r.oriented()) << m;
+    EXPECT_EQ(r.degenerate, 0u) << m;
+    EXPECT_NEAR(s.enclosed_volume(), ball(0.5), 1e-12 * ball(0.5)) << m;  // outward and volume-preserving
+  }
+}
+
+TEST(GeodesicSphere, FrequencyFollowsTheFacetSize) {
+  EXPECT_EQ(geodesic_frequency(1.0, 10.0), 2);  // never below 2
+  const int m = geodesic_frequency(1.0, 0.05);
+  const auto s = geodesic_sphere(Vec3::Zero(), 1.0, m);
+  double longest = 0;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, (s.points[t[k]] - s.points[t[(k + 1) % 3]]).norm());
+  EXPECT_LT(longest, 0.05 * 1.3);  // geodesic edges vary by about 20% about the mean
+  EXPECT_THROW(geodesic_frequency(0, 1), std::invalid_argument);
+}
+
+TEST(CappedCylinder, ClosedOutwardAndNearItsVolume) {
+  const auto c = capped_cylinder(Vec3(0, 0, 0), Vec3(1, 1, 0), 0.1, 0.02);
+  const auto r = check_surface(c);
+  EXPECT_TRUE(r.closed());
+  EXPECT_TRUE(r.oriented());
+  const double exact = kPi * 0.01 * std::sqrt(2.0);
+  EXPECT_GT(c.enclosed_volume(), 0.99 * exact);  // inscribed polygon: slightly less
+  EXPECT_LT(c.enclosed_volume(), exact);
+}
+
+TEST(TriangleSurface, AppendKeepsEachPartClosed) {
+  TriangleSurface all;
+  all.append(geodesic_sphere(Vec3::Zero(), 1, 4), 0);
+  all.append(geodesic_sphere(Vec3(2, 0, 0), 1, 4), 1);  // touching
+  EXPECT_TRUE(check_surface(all).closed());
+  EXPECT_EQ(all.region.size(), all.triangles.size());
+  EXPECT_NEAR(all.enclosed_volume(), 2 * ball(1), 1e-10);
+}
+
+// Brute force: every shift in -2..2 of every sphere of the tile, tested against the box.
+std::multiset<std::tuple<std::uint32_t, int, int, int>> brute_images(const std::vector<PlacedSphere>& tile, const Box& box) {
+  std::multiset<std::tuple<std::uint32_t, int, int, int>> out;
+  const Vec3 L = box.size();
+  for (const auto& s : tile)
+    for (int i = -2; i <= 2; ++i)
+      for (int j = -2; j <= 2; ++j)
+        for (int k = -2; k <= 2; ++k) {
+          const Vec3 c = s.centre + Vec3(i * L.x(), j * L.y(), k * L.z());
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            const double e = std::max({box.lo[a] - c[a], c[a] - box.hi[a], 0.0});
+            d2 += e * e;
+          }
+          if (d2 <= s.radius * s.radius) out.insert({s.source, i, j, k});
+        }
+  return out;
+}
+
+TEST(PeriodicSample, ImagesMatchBruteForce) {
+  // Random spheres in a box; the packing's lateral period is the box's, z is cut from a deeper pile.
+  std::vector<packer::Sphere> spheres;
+  std::uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int n = 0; n < 400; ++n) spheres.push_back({Vec3(uniform() * 4, uniform() * 3, uniform() * 10), 0.1 + 0.5 * uniform()});
+  const Box box{Vec3(0, 0, 3), Vec3(4, 3, 6.5)};
+  const auto tile = periodic_tile(spheres, box);
+  for (const auto& s : tile) {
+    EXPECT_GE(s.centre.z(), 3);
+    EXPECT_LT(s.centre.z(), 6.5);
+  }
+  const auto images = images_meeting_box(tile, box);
+  std::multiset<std::tuple<std::uint32_t, int, int, int>> got;
+  for (const auto& p : images) got.insert({p.source, p.shift[0], p.shift[1], p.shift[2]});
+  EXPECT_EQ(got, brute_images(tile, box));
+}
+
+TEST(PeriodicSample, SphereOnTheCornerHasEightImages) {
+  const Box box{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  const auto tile = periodic_tile({{Vec3(0, 0, 0), 0.2}}, box);
+  ASSERT_EQ(tile.size(), 1u);
+  EXPECT_EQ(images_meeting_box(tile, box).size(), 8u);
+  // Exactly on the far face it wraps to the near one: one sphere, not two.
+  EXPECT_EQ(periodic_tile({{Vec3(1, 0.5, 0.5), 0.2}}, box).size(), 1u);
+  EXPECT_EQ(periodic_tile({{Vec3(-1e-18, 0.5, 0.5), 0.2}}, box).front().centre.x(), 0.0);
+}
+
+TEST(PeriodicSample, RejectsASphereWiderThanTheBox) {
+  const Box box{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  EXPECT_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.6}}, box), std::invalid_argument);
+  EXPECT_NO_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.5}}, box));  // SC at touching
+}
+
+TEST(Lens, KnownCases) {
+  EXPECT_EQ(lens_volume(1, 1, 2), 0);
+  EXPECT_NEAR(lens_volume(1, 1, 0), ball(1), 1e-12);
+  EXPECT_NEAR(lens_volume(1, 0.5, 0.2), ball(0.5), 1e-12);  // inside
+  // Two unit spheres at distance 1: two caps of height 1/2, each pi h^2 (3 - h) / 3.
+  EXPECT_NEAR(lens_volume(1, 1, 1), 2 * kPi * 0.25 * 2.5 / 3, 1e-12);
+}
+
+TEST(ContactTreatment, TouchingSimpleCubicTouchesItsOwnImages) {
+  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 0.5, std::numbers::pi / 6, {1, 1, 1});
+  const Box box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)};
+  const auto tile = periodic_tile(lat.spheres, box);
+  const auto exact = treat_contacts(tile, box, ContactTreatment::exact, 0, 1e-9);
+  EXPECT_EQ(exact.contacts, 3u);  // +x, +y, +z neighbours (each pair once)
+  EXPECT_NEAR(exact.solid_volume_packed, ball(0.5), 1e-12);
+  const auto bridged = treat_contacts(tile, box, ContactTreatment::bridge, 0.2, 1e-9);
+  EXPECT_EQ(bridged.bridges.size(), 3u);
+  EXPECT_GT(bridged.solid_volume_treated, exact.solid_volume_packed);
+}
+
+TEST(ContactTreatment, ShrinkAndEnlargeChangeTheVolumeExactly) {
+  const Box box{Vec3::Zero(), Vec3(4, 4, 4)};
+  const std::vector<packer::Sphere> pair = {{Vec3(1, 2, 2), 0.5}, {Vec3(2, 2, 2), 0.5}};  // touching
+  const auto tile = periodic_tile(pair, box);
+  const auto shrunk = treat_contacts(tile, box, ContactTreatment::shrink, 0.01, 1e-9);
+  EXPECT_EQ(shrunk.contacts, 1u);
+  EXPECT_NEAR(shrunk.solid_volume_treated, 2 * ball(0.495), 1e-12);
+  const auto grown = treat_contacts(tile, box, ContactTreatment::enlarge, 0.01, 1e-9);
+  EXPECT_NEAR(grown.solid_volume_treated, 2 * ball(0.505) - lens_volume(0.505, 0.505, 1), 1e-12);
+  // Across the periodic face: the same pair split by x = 0 gives the same volumes.
+  const std::vector<packer::Sphere> split = {{Vec3(3.5, 2, 2), 0.5}, {Vec3(0.5, 2, 2), 0.5}};
+  const auto g2 = treat_contacts(periodic_tile(split, box), box, ContactTreatment::enlarge, 0.01, 1e-9);
+  EXPECT_EQ(g2.contacts, 1u);
+  EXPECT_NEAR(g2.solid_volume_treated, grown.solid_volume_treated, 1e-12);
+  EXPECT_THROW(treat_contacts(tile, box, ContactTreatment::shrink, 1.5, 1e-9), std::invalid_argument);
+}
+
+TEST(ContactTreatment, CoincidentCentresGiveNoBridgeAndNoNaN) {
+  const Box box{Vec3::Zero(), Vec3(4, 4, 4)};
+  const auto tile = periodic_tile({{Vec3(2, 2, 2), 0.5}, {Vec3(2, 2, 2), 0.5}}, box);
+  const auto t = treat_contacts(tile, box, ContactTreatment::bridge, 0.1, 1e-9);
+  EXPECT_TRUE(t.bridges.empty());
+  EXPECT_NEAR(t.solid_volume_treated, ball(0.5), 1e-12);  // one sphere hides the other
+}
+
+TEST(PorePoint, IsInThePoreSpaceAndNotOnAFace) {
+  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 0.4, 0.343, {1, 1, 1});
+  const Box box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)};
+  MeshSpec spec;
+  spec.cells_per_diameter = 16;
+  const auto plan = plan_mesh(lat.spheres, box, spec);
+  EXPECT_GT(plan.clearance, 0);
+  // Brute-force clearance of the point.
+  double c = 1e300;
+  for (const auto& s : plan.spheres) c = std::min(c, (plan.location - s.centre).norm() - s.radius);
+  EXPECT_NEAR(plan.clearance, c, 1e-15);
+  // Never on a face of the background mesh or of one refinement level below it.
+  for (int k = 0; k < 3; ++k) {
+    const double f = (plan.location[k] - box.lo[k]) / (plan.background_cell[k] / 2);
+    EXPECT_GT(std::abs(f - std::round(f)), 0.05);
+  }
+}
+
+TEST(MeshPlan, SimpleCubicCellsAndPorosity) {
+  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 1e-4, 0.343, {1, 1, 1});
+  const Box box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)};
+  MeshSpec spec;
+  spec.cells_per_diameter = 24;
+  const auto plan = plan_mesh(lat.spheres, box, spec);
+  EXPECT_NEAR(plan.porosity_packed(), 1 - 0.343, 1e-12);
+  EXPECT_EQ(plan.cells[0], 14);  // L / (2 D / 24) = 12 / 0.8685 = 13.8
+  EXPECT_EQ(plan.spheres.size(), 1u);  // below touching nothing crosses the box
+  const auto surface = build_surface(plan);
+  EXPECT_TRUE(check_surface(surface).closed());
+  EXPECT_THROW(plan_mesh(lat.spheres, Box{Vec3(0, 0, 5), Vec3(box.hi.x(), box.hi.y(), 6)}, spec), std::invalid_argument);  // empty box
+}
+
+}  // namespace
+}  // namespace porepack::meshing
