@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -51,6 +52,7 @@ namespace {
 struct Planned {
   LoadedPacking loaded;
   meshing::MeshPlan plan;
+  std::optional<meshing::MeshPlan> coarse;  // [flow] extrapolate: the same box, cells twice as large
   std::string extra_json;  // lattice or packing facts for case.json
   std::string scene_toml;
 };
@@ -64,7 +66,7 @@ Planned plan_for(const MeshOptions& opt) {
                                            "can change here (pack again to change [{}])",
                                            o, section, opt.input.string(), section));
   }
-  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}};
+  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}, {}};
   auto& sc = p.loaded.scene;
   sc.has_flow = true;  // a case's scene says how it was meshed and solved
   const auto& spheres = p.loaded.packing.spheres;
@@ -120,6 +122,14 @@ Planned plan_for(const MeshOptions& opt) {
   spec.facet_size = sc.mesh.facet_size;
   try {
     p.plan = meshing::plan_mesh(spheres, box, spec);
+    if (sc.flow.extrapolate) {
+      auto half = spec;
+      half.cells_per_diameter /= 2;
+      if (half.cells_per_diameter < 16)
+        fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
+                           "k was measured to converge as h^2 (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
+      p.coarse = meshing::plan_mesh(spheres, box, half);
+    }
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
   }
@@ -188,7 +198,11 @@ int run_case(const MeshOptions& opt) {
   fmt::print("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, rho = {:g} kg/m^3\n",
              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
-  foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json);
+  if (planned.coarse)
+    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 as h^2\n",
+               planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter);
+  foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
+                         planned.coarse ? &*planned.coarse : nullptr);
   out.commit();
   fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
              out.target().string(), clock.seconds(), out.target().string(), out.target().string());
@@ -215,6 +229,13 @@ int run_permeability(const PermeabilityOptions& opt) {
   const auto& k = j["permeability"];
   fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} (D = {:.6g} m)\n", k["direction"].get<std::string>(),
              k["m2"].get<double>(), k["darcy"].get<double>(), k["k_over_d2"].get<double>(), k["diameter"].get<double>());
+  if (j.contains("extrapolation")) {
+    const auto& e = j["extrapolation"];
+    fmt::print("extrapolated to h -> 0 from {:.6g} m^2 (this mesh) and {:.6g} m^2 (coarse/, cells {:.3g} times larger): the fine "
+               "mesh is {:+.2f}% off\n",
+               e["k_fine_m2"].get<double>(), e["k_coarse_m2"].get<double>(), e["cell_ratio"].get<double>(),
+               100 * e["fine_minus_extrapolated"].get<double>());
+  }
   if (j.contains("tensor_m2")) {
     fmt::print("tensor (m^2):\n");
     for (const auto& row : j["tensor_m2"]) fmt::print("  {:12.5g} {:12.5g} {:12.5g}\n", row[0].get<double>(), row[1].get<double>(), row[2].get<double>());

@@ -86,7 +86,8 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
 
 
 SC_CPD = [12, 16, 24, 32, 48, 64]
-RANDOM_CPD = [8, 12, 16, 20, 24]
+RANDOM_CPD = [8, 12, 16, 20, 24, 32]
+PRESETS = ["draft", "standard", "fine"]
 
 
 def experiments():
@@ -95,16 +96,21 @@ def experiments():
     for c in ZH:
         for cpd in SC_CPD:
             out.append((f"sc c={c} cpd={cpd}", SC_SCENE.format(c=min(c, TOUCHING)), [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
+    for c in ZH:
+        for preset in PRESETS:  # the product's defaults: a lattice at standard and fine is extrapolated
+            out.append((f"sc c={c} {preset}", SC_SCENE.format(c=min(c, TOUCHING)), [f"flow.accuracy={preset}"], 1))
     for cpd in (24, 48):
         out.append((f"sc c=0.343 cpd={cpd} np=2", SC_SCENE.format(c=0.343), [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 2))
     for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
         out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343), ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}"], 1))
-    for cpd in RANDOM_CPD:
+    for cpd in RANDOM_CPD[:-1]:
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
     out.append(("random cpd=16 np=2", RANDOM_SCENE, ["mesh.cells_per_diameter=16", "flow.accuracy=standard"], 2))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
         out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
                     ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], 1))
+    # The finest random mesh last: the longest run (standard's 32 cells per diameter).
+    out.append(("random cpd=32", RANDOM_SCENE, ["mesh.cells_per_diameter=32", "flow.accuracy=standard"], 1))
     return out
 
 
@@ -156,6 +162,21 @@ def report(cache):
     axes[0].axhline(2, color="grey", lw=0.8, ls="--")
     axes[0].legend(fontsize=8)
     axes[0].set_title("simple cubic vs Zick & Homsy")
+    # presets
+    out += ["", "### The presets on the simple cubic array", "",
+            "`porepack case` with only `[flow] accuracy` set, as a user runs it. For a lattice, `standard` and `fine` also "
+            "solve a mesh half as fine and extrapolate k to h → 0 as h² (`[flow] extrapolate`, on by default for "
+            "lattices at 32 cells per diameter or more); the fine-mesh error is beside it.", "",
+            "| c | preset | cells per D | k/a² | error | fine mesh alone | wall (s) |", "|---|---|---|---|---|---|---|"]
+    for c in ZH:
+        for preset in PRESETS:
+            rec = d.get(f"sc c={c} {preset}")
+            if not rec:
+                continue
+            r = rec["results"]
+            zh = r["references"]["zick_homsy_1982"]
+            out.append(f"| {c} | {preset} | {r['mesh']['cells_per_diameter']:g} | {r['permeability']['m2'] / 1e-8:.5f} | "
+                       f"{100 * zh['relative_error']:+.2f}% | {100 * zh['fine_mesh_relative_error']:+.2f}% | {rec['allrun_wall']:.1f} |")
     # parallel
     out += ["", "### Two MPI ranks", "", "| case | ranks | cells | k | mesh (s) | solve (s) | solve speed-up |", "|---|---|---|---|---|---|---|"]
     for key1, key2 in (("sc c=0.343 cpd=24", "sc c=0.343 cpd=24 np=2"), ("sc c=0.343 cpd=48", "sc c=0.343 cpd=48 np=2"),
@@ -182,7 +203,7 @@ def report(cache):
     if fine:
         out += ["", "## A random packing", "",
                 "The quick start's packing (`tutorials/quick_start/scene.toml`: 300 uniform spheres, rcp), its default "
-                "sample box (4 diameters, periodic), errors against the finest mesh (24 cells per D).", "",
+                f"sample box (4 diameters, periodic), errors against the finest mesh ({RANDOM_CPD[-1]} cells per D).", "",
                 "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | mesh (s) | solve (s) |",
                 "|---|---|---|---|---|---|---|---|"]
         xs, ys = [], []

@@ -242,7 +242,7 @@ runFlow() {
 }
 )SH";
 
-std::string allrun(const FlowSpec& flow, const meshing::MeshPlan& plan) {
+std::string allrun(const FlowSpec& flow, bool coarse) {
   std::string s = R"SH(#!/usr/bin/env bash
 # Meshes the pore space and runs the Stokes flow through it; `porepack permeability .` then reports k.
 #   ./Allrun          serial
@@ -274,11 +274,15 @@ runApplication checkMesh
         "(cd {1} && mkdir -p constant && ln -sfn ../../constant/polyMesh constant/polyMesh && . ../run_functions && runFlow) || exit $?\n",
         kAxes[flow.directions[k]], run_folder(flow, k));
   }
-  (void)plan;
+  if (coarse) {
+    s += "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
+         "(cd coarse && mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && . ../run_functions &&\n"
+         " runApplication blockMesh && runApplication snappyHexMesh -overwrite && runApplication checkMesh && runFlow) || exit $?\n";
+  }
   return s;
 }
 
-std::string allclean(const FlowSpec& flow) {
+std::string allclean(const FlowSpec& flow, bool coarse) {
   std::string s = R"SH(#!/usr/bin/env bash
 # Removes what Allrun made (mesh, time folders, logs, results.json); keeps the case as porepack wrote it.
 cd "${0%/*}" || exit 1
@@ -288,6 +292,7 @@ clean() {
 clean
 )SH";
   for (std::size_t k = 1; k < flow.directions.size(); ++k) s += fmt::format("(cd {} && clean)\n", run_folder(flow, k));
+  if (coarse) s += "(cd coarse && clean && rm -f constant/triSurface)\n";
   return s;
 }
 
@@ -297,8 +302,34 @@ std::string run_folder(const FlowSpec& flow, std::size_t k) {
   return k == 0 ? std::string(".") : fmt::format("flow_{}", kAxes[flow.directions.at(k)]);
 }
 
+namespace {
+
+void write_flow_files(const fs::path& run, const FlowSpec& flow, const Vec3& ubar) {
+  write_text(run / "system/controlDict", control_dict(flow));
+  write_text(run / "system/fvSchemes", fv_schemes(flow));
+  write_text(run / "system/fvSolution", fv_solution(flow));
+  write_text(run / "system/decomposeParDict", decompose_dict());
+  write_text(run / "constant/transportProperties", transport(flow));
+  write_text(run / "constant/turbulenceProperties", header("dictionary", "constant", "turbulenceProperties") + "simulationType  laminar;\n");
+  write_text(run / "constant/fvOptions", fv_options(ubar));
+  write_text(run / "0.orig/U", field_u());
+  write_text(run / "0.orig/p", field_p());
+}
+
+nlohmann::json mesh_json(const meshing::MeshPlan& plan) {
+  return {{"background_cells", plan.cells},
+          {"background_cell", {plan.background_cell.x(), plan.background_cell.y(), plan.background_cell.z()}},
+          {"surface_cell", plan.surface_cell},
+          {"cells_per_diameter", plan.spec.cells_per_diameter},
+          {"refinement", plan.spec.refinement},
+          {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
+          {"clearance", plan.clearance}};
+}
+
+}  // namespace
+
 void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface, const FlowSpec& flow,
-                bool ascii_stl, const std::string& scene_toml, const std::string& extra_json) {
+                bool ascii_stl, const std::string& scene_toml, const std::string& extra_json, const meshing::MeshPlan* coarse) {
   // The velocity that gives the Reynolds number asked for: U_s = Re mu / (rho D), and meanVelocityForce
   // holds the mean over the fluid, U_s / porosity.
   const double re = flow.run_reynolds();
@@ -310,17 +341,12 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
     const int axis = flow.directions[k];
     Vec3 ubar = Vec3::Zero();
     ubar[axis] = u_interstitial;
-    const fs::path run = dir / run_folder(flow, k);
-    write_text(run / "system/controlDict", control_dict(flow));
-    write_text(run / "system/fvSchemes", fv_schemes(flow));
-    write_text(run / "system/fvSolution", fv_solution(flow));
-    write_text(run / "system/decomposeParDict", decompose_dict());
-    write_text(run / "constant/transportProperties", transport(flow));
-    write_text(run / "constant/turbulenceProperties",
-               header("dictionary", "constant", "turbulenceProperties") + "simulationType  laminar;\n");
-    write_text(run / "constant/fvOptions", fv_options(ubar));
-    write_text(run / "0.orig/U", field_u());
-    write_text(run / "0.orig/p", field_p());
+    write_flow_files(dir / run_folder(flow, k), flow, ubar);
+    if (k == 0 && coarse) {
+      write_flow_files(dir / "coarse", flow, ubar);
+      write_text(dir / "coarse/system/blockMeshDict", block_mesh_dict(*coarse));
+      write_text(dir / "coarse/system/snappyHexMeshDict", snappy_dict(*coarse));
+    }
     runs.push_back({{"folder", run_folder(flow, k)}, {"direction", kAxes[axis]}, {"ubar", u_interstitial}});
   }
   write_text(dir / "system/blockMeshDict", block_mesh_dict(plan));
@@ -329,8 +355,8 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   io::write_stl(dir / "constant/triSurface/spheres.stl", surface, "spheres", ascii_stl);
   io::write_surface_vtp(dir / "spheres.vtp", surface);
   write_text(dir / "run_functions", kRunFunctions);
-  write_text(dir / "Allrun", allrun(flow, plan), true);
-  write_text(dir / "Allclean", allclean(flow), true);
+  write_text(dir / "Allrun", allrun(flow, coarse != nullptr), true);
+  write_text(dir / "Allclean", allclean(flow, coarse != nullptr), true);
   write_text(dir / "scene.toml", scene_toml);
 
   nlohmann::json j = nlohmann::json::parse(extra_json.empty() ? "{}" : extra_json);
@@ -346,14 +372,9 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   j["tolerance"] = flow.tolerance;
   j["max_iterations"] = flow.max_iterations;
   j["runs"] = runs;
-  j["mesh"] = {{"background_cells", plan.cells},
-               {"background_cell", {plan.background_cell.x(), plan.background_cell.y(), plan.background_cell.z()}},
-               {"surface_cell", plan.surface_cell},
-               {"cells_per_diameter", plan.spec.cells_per_diameter},
-               {"refinement", plan.spec.refinement},
-               {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
-               {"clearance", plan.clearance},
-               {"triangles", surface.triangles.size()}};
+  j["mesh"] = mesh_json(plan);
+  j["mesh"]["triangles"] = surface.triangles.size();
+  if (coarse) j["extrapolation"] = {{"folder", "coarse"}, {"mesh", mesh_json(*coarse)}};
   j["spheres"] = {{"tile", plan.tile.spheres.size()}, {"in_surface", plan.spheres.size()}, {"bridges", plan.bridges.size()}};
   j["contacts"] = {{"treatment", meshing::to_string(plan.spec.contacts)},
                    {"change", plan.spec.contacts == meshing::ContactTreatment::exact ? 0.0 : plan.spec.contact_change},

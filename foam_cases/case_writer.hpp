@@ -34,7 +34,10 @@ std::string run_folder(const FlowSpec& flow, std::size_t k);
 /// Writes a complete case into `dir` (which must exist and be empty): system/, constant/ (with
 /// triSurface/spheres.stl), 0.orig/, Allrun, Allclean, run_functions, README.md, case.json (what
 /// `porepack permeability` needs) and scene.toml. `case_json` is merged into case.json.
+/// With `coarse` (the same box meshed half as finely), a sub-case coarse/ is written too, and Allrun
+/// solves it after the fine one, on the same STL: `porepack permeability` then extrapolates k to h -> 0.
 void write_case(const std::filesystem::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface,
-                const FlowSpec& flow, bool ascii_stl, const std::string& scene_toml, const std::string& extra_json);
+                const FlowSpec& flow, bool ascii_stl, const std::string& scene_toml, const std::string& extra_json,
+                const meshing::MeshPlan* coarse = nullptr);
 
 }  // namespace porepack::foam_cases

@@ -157,7 +157,29 @@ std::string permeability_results(const fs::path& case_dir) {
                         {"cpu_seconds", r.execution_time}});
   }
   const auto& first = runs.front();
-  const double k = tensor[first.axis][first.axis];
+  const double k_fine = tensor[first.axis][first.axis];
+  double k = k_fine;
+  if (info.contains("extrapolation")) {
+    // Richardson: k(h) = k0 + C h^2 on the fine mesh (h) and the coarse one (r h).
+    const auto& ex = info["extrapolation"];
+    const Run c = read_run(case_dir / ex.at("folder").get<std::string>(), ex.at("folder"), first.direction);
+    const double kc = nu * (c.integral[c.axis] / v_box) / c.gradient;
+    const double r = ex.at("mesh").at("surface_cell").get<double>() / info.at("mesh").at("surface_cell").get<double>();
+    k = (r * r * k_fine - kc) / (r * r - 1);
+    out["extrapolation"] = {{"k_fine_m2", k_fine},
+                            {"k_coarse_m2", kc},
+                            {"cell_ratio", r},
+                            {"k_m2", k},
+                            {"fine_minus_extrapolated", k_fine / k - 1},
+                            {"coarse_cells", c.cells},
+                            {"coarse_iterations", c.iterations},
+                            {"coarse_converged", c.converged},
+                            {"note", "k0 = (r^2 k_fine - k_coarse) / (r^2 - 1), the h^2 error the simple cubic array shows from 16 cells per "
+                                     "diameter on (docs/accuracy-cost.md); the reported permeability is k0"}};
+    run_json.push_back({{"folder", c.folder}, {"direction", c.direction}, {"k_m2", kc}, {"iterations", c.iterations},
+                        {"converged", c.converged}, {"cpu_seconds", c.execution_time}});
+    if (!c.converged) out["converged_coarse"] = false;
+  }
   out["permeability"] = {{"m2", k},
                          {"darcy", k / kDarcy},
                          {"k_over_d2", k / (D * D)},
@@ -196,6 +218,7 @@ std::string permeability_results(const fs::path& case_dir) {
     if (lat.at("kind") == "sc") {
       if (const double zh = zick_homsy_k_over_a2(c); zh > 0) {
         refs["zick_homsy_1982"] = {{"k_over_a2", zh}, {"k_m2", zh * a * a}, {"relative_error", k / (zh * a * a) - 1},
+                                   {"fine_mesh_relative_error", k_fine / (zh * a * a) - 1},
                                    {"source", "Zick & Homsy 1982, J. Fluid Mech. 115:13, Table 2"}};
       }
     }

@@ -257,6 +257,12 @@ Preset preset_values(const std::string& name) {
   return {0.50, 20, 20};
 }
 
+// A lattice at 32 or more cells per diameter, one direction: the coarse mesh (half as fine) is then in
+// the h^2 regime the simple cubic array shows.
+bool extrapolate_by_default(const Scene& sc) {
+  return sc.is_lattice() && sc.mesh.cells_per_diameter >= 32 && !sc.flow.tensor;
+}
+
 std::string toml_number(double v) {
   std::string s = fmt::format("{}", v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML tells floats from integers
@@ -536,7 +542,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   // [flow] first: its accuracy preset gives [mesh] cells_per_diameter its default.
   sc.has_flow = root.get("mesh") || root.get("flow");
   const SectionReader fl(section_table(root, "flow", loc), "flow", loc,
-                         {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations"});
+                         {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations",
+                          "extrapolate"});
   auto& f = sc.flow;
   f.accuracy = fl.choice("accuracy", {"draft", "standard", "fine"}).value_or("standard");
   const auto acc = accuracy_values(f.accuracy);
@@ -565,6 +572,12 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (me.has("contact_change") && m.contacts == "exact") me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
   m.facet_size = me.number("facet_size", [](double v) { return v >= 0.1 && v <= 4; }, "in [0.1, 4] surface cells").value_or(1.0);
   m.stl = me.choice("stl", {"binary", "ascii"}).value_or("binary");
+
+  // Measured (docs/accuracy-cost.md): a lattice's k converges as h^2 from 16 cells per diameter, so the
+  // extrapolation from 16 and 32 lands within 0.7% of Zick & Homsy; a random packing's k does not
+  // converge monotonically there, so it is not extrapolated unless asked.
+  f.extrapolate = fl.boolean("extrapolate").value_or(extrapolate_by_default(sc));
+  if (f.extrapolate && f.tensor) fl.fail("extrapolate", "applies to one flow direction, not with tensor = true");
   return sc;
 }
 
@@ -644,20 +657,27 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     out += fmt::format("radius_class_edges = [{}]\n", fmt::join(e, ", "));
   }
   if (sc.has_flow) {
+    // Keys that [flow] accuracy sets are echoed only where they differ from it, so that the echo, given
+    // another accuracy later (porepack case --set flow.accuracy=fine), takes that preset's values.
     const auto& m = sc.mesh;
+    const auto& f = sc.flow;
+    const auto acc = accuracy_values(f.accuracy);
+    const bool extrapolate_default = extrapolate_by_default(sc);
     out += "\n[mesh]\n";
     if (m.box_z) out += fmt::format("box_z = [{}, {}]\n", toml_number(m.box_z->first), toml_number(m.box_z->second));
-    out += fmt::format("cells_per_diameter = {}\nrefinement = {}\ncontacts = {}\n", toml_number(m.cells_per_diameter), m.refinement,
-                       toml_string(m.contacts));
+    if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
+    out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(m.contacts));
     if (m.contacts != "exact") out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));
     out += fmt::format("facet_size = {}\nstl = {}\n", toml_number(m.facet_size), toml_string(m.stl));
-    const auto& f = sc.flow;
-    out += fmt::format("\n[flow]\naccuracy = {}\n", toml_string(f.accuracy));
+    out += fmt::format("\n[flow]\naccuracy = {}  # cells_per_diameter = {}, tolerance = {}, max_iterations = {}, extrapolate = {}\n",
+                       toml_string(f.accuracy), toml_number(m.cells_per_diameter), toml_number(f.tolerance), f.max_iterations, f.extrapolate);
     if (f.tensor) out += "tensor = true\n";
     else out += fmt::format("direction = {}\n", toml_string(f.direction));
     out += fmt::format("viscosity = {}\ndensity = {}\n", toml_number(f.viscosity), toml_number(f.density));
     if (f.reynolds) out += fmt::format("reynolds = {}\n", toml_number(*f.reynolds));
-    out += fmt::format("tolerance = {}\nmax_iterations = {}\n", toml_number(f.tolerance), f.max_iterations);
+    if (f.tolerance != acc.tolerance) out += fmt::format("tolerance = {}\n", toml_number(f.tolerance));
+    if (f.max_iterations != acc.max_iterations) out += fmt::format("max_iterations = {}\n", f.max_iterations);
+    if (f.extrapolate != extrapolate_default) out += fmt::format("extrapolate = {}\n", f.extrapolate);
   }
   return out;
 }

@@ -76,8 +76,9 @@ struct FlowSection {
   double viscosity = 1.0e-3;           ///< mu (Pa s), dynamic viscosity
   double density = 1000;               ///< rho (kg/m^3)
   std::optional<double> reynolds;      ///< Re = rho U_s D / mu; absent: creeping (Stokes) flow
-  double tolerance = 0;                ///< relative change of k over the convergence window; default from accuracy
+  double tolerance = 0;                ///< initial residual of p and U at which SIMPLE stops; default from accuracy
   int max_iterations = 0;              ///< SIMPLE iterations at most; default from accuracy
+  bool extrapolate = false;            ///< also solve on a mesh half as fine and Richardson-extrapolate k (h^2)
 };
 
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.

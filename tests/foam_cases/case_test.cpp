@@ -154,6 +154,21 @@ TEST(Permeability, NoPercolationIsAnError) {
   EXPECT_THROW(permeability_results(dir.path), common::InputError);
 }
 
+TEST(Permeability, RichardsonFromTheCoarseMesh) {
+  TempDir dir;
+  fake_case(dir.path);
+  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}};  // cells twice as large
+  std::ofstream(dir.path / "case.json") << info.dump();
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0);
+  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const double kf = 1e-6 * 0.4 / 2e-6, kc = 1e-6 * 0.5 / 2e-6;
+  EXPECT_DOUBLE_EQ(j["extrapolation"]["k_fine_m2"].get<double>(), kf);
+  EXPECT_DOUBLE_EQ(j["extrapolation"]["k_coarse_m2"].get<double>(), kc);
+  EXPECT_NEAR(j["permeability"]["m2"].get<double>(), (4 * kf - kc) / 3, 1e-15);
+}
+
 TEST(ZickHomsy, TableValues) {
   EXPECT_DOUBLE_EQ(zick_homsy_k_over_a2(0.125), 0.4142);
   EXPECT_LT(zick_homsy_k_over_a2(0.2), 0);

@@ -48,12 +48,17 @@ class OpenFoam : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(OpenFoam, SimpleCubicWithin2PercentOfZickHomsyAt48CellsPerDiameter) {
-  const auto r = solve("fine", "--set mesh.cells_per_diameter=48 --set flow.accuracy=standard", 1);
+TEST_F(OpenFoam, SimpleCubicWithin2PercentOfZickHomsyAtTheDefaultPreset) {
+  // accuracy = "standard": 32 cells per diameter, extrapolated with a 16-cell mesh (a lattice).
+  const auto r = solve("standard", "", 1);
   const double err = r["references"]["zick_homsy_1982"]["relative_error"];
   EXPECT_TRUE(r["converged"].get<bool>());
   EXPECT_EQ(r["mesh"]["regions"], 1);
   EXPECT_LT(std::abs(err), 0.02) << "k/a^2 = " << r["permeability"]["m2"].get<double>() / 1e-8;
+  // The fine mesh alone over-predicts, as the h^2 error says; the extrapolation removes most of it.
+  const double fine = r["references"]["zick_homsy_1982"]["fine_mesh_relative_error"];
+  EXPECT_GT(fine, 0.0);
+  EXPECT_LT(std::abs(err), fine);
   EXPECT_NEAR(r["porosity"]["mesh"].get<double>(), 0.657, 0.005);
 }
 

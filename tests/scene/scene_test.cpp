@@ -258,6 +258,20 @@ TEST(Scene, FlowAccuracyPresetsSetMeshAndSolver) {
   EXPECT_EQ(again.flow.accuracy, "draft");
 }
 
+TEST(Scene, LatticesAreExtrapolatedRandomPackingsNot) {
+  EXPECT_TRUE(parse_scene(kLattice, "s.toml").flow.extrapolate);
+  EXPECT_FALSE(parse_scene(kLattice + "[flow]\naccuracy = \"draft\"\n", "s.toml").flow.extrapolate);
+  EXPECT_FALSE(parse_scene(kLattice + "[flow]\ntensor = true\n", "s.toml").flow.extrapolate);
+  EXPECT_FALSE(parse_scene(kMinimal, "s.toml").flow.extrapolate);
+  EXPECT_TRUE(parse_scene(kMinimal + "[flow]\nextrapolate = true\n", "s.toml").flow.extrapolate);
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\ntensor = true\n"), HasSubstr("one flow direction"));
+  // The echo leaves the preset's keys to the preset, so that another accuracy changes them.
+  const auto s = parse_scene(kMinimal + "[flow]\naccuracy = \"draft\"\n", "s.toml");
+  const auto fine = parse_scene(to_toml(s), "echo", {"flow.accuracy=fine"});
+  EXPECT_EQ(fine.mesh.cells_per_diameter, 64);
+  EXPECT_EQ(fine.flow.tolerance, 1e-5);
+}
+
 TEST(Scene, MeshAndFlowKeysAreChecked) {
   EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontacts = \"glue\"\n"), HasSubstr("\"exact\", \"shrink\", \"enlarge\", \"bridge\""));
   EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontact_change = 0.02\n"), HasSubstr("applies to contacts"));
