@@ -221,6 +221,14 @@ runApplication() {
   _run "log.$1$suffix" "$@"
 }
 
+# requireInLog LOG TEXT WHY: stops Allrun unless LOG contains TEXT.
+requireInLog() {
+  if ! grep -qF "$2" "$1"; then
+    echo "$1 lacks \"$2\": $3" >&2
+    exit 1
+  fi
+}
+
 runParallel() {
   local suffix=""
   if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
@@ -262,10 +270,13 @@ export NP
 . ./run_functions
 requireOpenFOAM
 
-runApplication surfaceCheck constant/triSurface/spheres.stl
+runApplication surfaceCheck -outputThreshold 0 constant/triSurface/spheres.stl
+requireInLog log.surfaceCheck "Surface is closed." "the sphere surface has open edges"
+requireInLog log.surfaceCheck "Surface has no illegal triangles." "the sphere surface has illegal triangles"
 runApplication blockMesh
 runApplication snappyHexMesh -overwrite
 runApplication checkMesh
+requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
 )SH";
   s += fmt::format("\n# Flow along {}.\nrunFlow\n", kAxes[flow.directions[0]]);
   for (std::size_t k = 1; k < flow.directions.size(); ++k) {
@@ -287,7 +298,7 @@ std::string allclean(const FlowSpec& flow, bool coarse) {
 # Removes what Allrun made (mesh, time folders, logs, results.json); keeps the case as porepack wrote it.
 cd "${0%/*}" || exit 1
 clean() {
-  rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json
+  rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json constant/triSurface/spheres.vtp
 }
 clean
 )SH";
@@ -383,12 +394,13 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
                    {"solid_volume_treated", plan.tile.solid_volume_treated},
                    {"solid_volume_change", plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1}};
   j["porosity"] = {{"box_packed", plan.porosity_packed()}, {"box_treated", plan.porosity_treated()}};
-  (void)size;
   write_text(dir / "case.json", j.dump(2) + "\n");
 
+  const std::string along = flow.directions.size() == 3 ? std::string("x (here), y (flow_y/) and z (flow_z/)")
+                                                         : std::string(kAxes[flow.directions[0]]);
   std::string readme = fmt::format(
       "# OpenFOAM case written by porepack\n\n"
-      "Steady creeping flow (simpleFoam, SIMPLEC, laminar) through the pore space of a {:.4g} x {:.4g} x {:.4g} m box of "
+      "Steady {} flow (simpleFoam, SIMPLEC, laminar) through the pore space of a {:.4g} x {:.4g} x {:.4g} m box of "
       "spheres, periodic along every axis (three cyclic pairs), driven by `meanVelocityForce`: a uniform pressure "
       "gradient that holds the mean interstitial velocity at Ubar. No inlet or outlet.\n\n"
       "    ./Allrun [-np N]              # mesh (serial), then simpleFoam, serial or on N MPI ranks\n"
@@ -396,11 +408,11 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       "    ./Allclean                    # back to what porepack wrote\n\n"
       "k = mu U_s / |grad p|: U_s is the integral of U over the fluid (function object flowRate) divided by the box "
       "volume, grad p is meanVelocityForce's gradient (kinematic, times rho). Flow along {}. Reynolds number "
-      "Re = rho U_s D / mu = {:g} with D = {:.6g} m, the mean diameter of the spheres in the box.\n\n"
+      "Re = rho U_s D / mu = {:g} with D = {:.6g} m, the mean diameter of the spheres centred in the box.{}\n\n"
       "`case.json` has the numbers `porepack permeability` needs; `scene.toml` is the scene that made the case; "
       "`spheres.vtp` is the surface for ParaView.\n",
-      size.x(), size.y(), size.z(), fmt::join(std::vector<std::string>(flow.directions.size() == 3 ? std::vector<std::string>{"x (.), y (flow_y/) and z (flow_z/)"} : std::vector<std::string>{kAxes[flow.directions[0]]}), ""),
-      re, plan.diameter);
+      flow.creeping() ? "creeping" : "laminar", size.x(), size.y(), size.z(), along, re, plan.diameter,
+      coarse ? " coarse/ is the same box with cells twice as large: k is extrapolated to h -> 0 from the two." : "");
   write_text(dir / "README.md", readme);
 }
 

@@ -212,7 +212,9 @@ std::string permeability_results(const fs::path& case_dir) {
   out["contacts"] = info.at("contacts");
 
   json refs = json::object();
-  if (info.contains("lattice")) {
+  const bool creeping = info.at("regime") == "creeping";
+  if (!creeping) out["references_note"] = "none apply: they are creeping-flow permeabilities, and this run keeps inertia (apparent k)";
+  if (creeping && info.contains("lattice")) {
     const auto& lat = info["lattice"];
     const double c = lat.at("solid_fraction"), a = lat.at("radius");
     if (lat.at("kind") == "sc") {
@@ -223,7 +225,7 @@ std::string permeability_results(const fs::path& case_dir) {
       }
     }
   }
-  if (info.contains("sauter_diameter")) {
+  if (creeping && info.contains("sauter_diameter")) {
     const double d32 = info["sauter_diameter"], eps = info.at("porosity").at("box_packed");
     const double kc = d32 * d32 * eps * eps * eps / (180 * (1 - eps) * (1 - eps));
     refs["kozeny_carman"] = {{"k_m2", kc}, {"ratio", k / kc}, {"sauter_diameter", d32}, {"porosity", eps},

@@ -672,7 +672,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     out += fmt::format("\n[flow]\naccuracy = {}  # cells_per_diameter = {}, tolerance = {}, max_iterations = {}, extrapolate = {}\n",
                        toml_string(f.accuracy), toml_number(m.cells_per_diameter), toml_number(f.tolerance), f.max_iterations, f.extrapolate);
     if (f.tensor) out += "tensor = true\n";
-    else out += fmt::format("direction = {}\n", toml_string(f.direction));
+    else if (f.direction != "x") out += fmt::format("direction = {}\n", toml_string(f.direction));  // x is the default
     out += fmt::format("viscosity = {}\ndensity = {}\n", toml_number(f.viscosity), toml_number(f.density));
     if (f.reynolds) out += fmt::format("reynolds = {}\n", toml_number(*f.reynolds));
     if (f.tolerance != acc.tolerance) out += fmt::format("tolerance = {}\n", toml_number(f.tolerance));

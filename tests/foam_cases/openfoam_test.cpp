@@ -73,6 +73,36 @@ TEST_F(OpenFoam, TwoRanksGiveTheSerialPermeability) {
   EXPECT_LT(err, 0.15);
 }
 
+TEST_F(OpenFoam, TensorOfTheCubicArrayIsIsotropicAndAllcleanUndoesAllrun) {
+  const auto r = solve("tensor", "--set flow.tensor=true --set mesh.cells_per_diameter=16", 1);
+  const auto& K = r["tensor_m2"];
+  const double kxx = K[0][0];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) EXPECT_NEAR(K[i][j].get<double>() / kxx, 1.0, 1e-3) << i;
+      else EXPECT_LT(std::abs(K[i][j].get<double>()) / kxx, 1e-3) << i << j;
+    }
+  const fs::path c = dir_ / "tensor";
+  ASSERT_EQ(sh("cd " + c.string() + " && ./Allclean"), 0);
+  for (const char* gone : {"log.simpleFoam", "constant/polyMesh", "results.json", "0", "flow_y/log.simpleFoam", "postProcessing"})
+    EXPECT_FALSE(fs::exists(c / gone)) << gone;
+  for (const char* kept : {"0.orig/U", "constant/triSurface/spheres.stl", "system/blockMeshDict", "case.json", "flow_z/constant/fvOptions"})
+    EXPECT_TRUE(fs::exists(c / kept)) << kept;
+}
+
+TEST_F(OpenFoam, InertiaOnlyWhenAReynoldsNumberIsAskedFor) {
+  const auto stokes = solve("stokes", "--set mesh.cells_per_diameter=16", 1);
+  const auto inertial = solve("inertial", "--set mesh.cells_per_diameter=16 --set flow.reynolds=20", 1);
+  EXPECT_EQ(stokes["regime"], "creeping");
+  EXPECT_EQ(inertial["regime"], "inertial");
+  EXPECT_NEAR(inertial["runs"][0]["reynolds"].get<double>(), 20, 1.0);
+  // Inertia lowers the apparent permeability; at Re = 1e-3 it does not show.
+  const double ratio = inertial["permeability"]["m2"].get<double>() / stokes["permeability"]["m2"].get<double>();
+  EXPECT_LT(ratio, 0.97);
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_FALSE(inertial["references"].contains("zick_homsy_1982"));
+}
+
 TEST_F(OpenFoam, TouchingSpheresMeshAndConverge) {
   // Exact contacts with the sphere's own images, on every cyclic face: snappy fills each over a cell.
   pack("pk_touching", "--set packing.solid_fraction=0.5235987755982988");
