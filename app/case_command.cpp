@@ -24,13 +24,13 @@
 namespace porepack::app {
 namespace fs = std::filesystem;
 
-std::string scene_fingerprint(const std::string& text, bool packing_only) {
+std::string scene_fingerprint(const std::string& text, const std::vector<std::string>& leave_out) {
   std::istringstream in(text);
   std::string line, out;
   bool skipping = false;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') skipping = packing_only && (line == "[mesh]" || line == "[flow]");
+    if (line[0] == '[') skipping = std::find(leave_out.begin(), leave_out.end(), line.substr(1, line.find(']') - 1)) != leave_out.end();
     if (!skipping) out += line + "\n";
   }
   return out;
@@ -42,7 +42,8 @@ bool can_reuse(const fs::path& dir, const std::string& resolved_toml, bool reuse
   if (!in) return false;
   std::ostringstream s;
   s << in.rdbuf();
-  if (scene_fingerprint(s.str(), packing_only) != scene_fingerprint(resolved_toml, packing_only)) return false;
+  const std::vector<std::string> leave_out = packing_only ? std::vector<std::string>{"mesh", "flow"} : std::vector<std::string>{};
+  if (scene_fingerprint(s.str(), leave_out) != scene_fingerprint(resolved_toml, leave_out)) return false;
   fmt::print("porepack: {} was made from the same scene: reused (--reuse)\n", dir.string());
   return true;
 }
@@ -58,15 +59,22 @@ struct Planned {
 };
 
 Planned plan_for(const MeshOptions& opt) {
-  // The packing is made: only what meshes and solves it may change here.
-  for (const auto& o : opt.overrides) {
-    const std::string section = o.substr(0, o.find('.'));
-    if (section != "mesh" && section != "flow" && section != "analysis")
-      throw common::InputError(fmt::format("--set {}: [{}] is fixed by the packing in '{}'; only [mesh], [flow] and [analysis] "
-                                           "can change here (pack again to change [{}])",
-                                           o, section, opt.input.string(), section));
-  }
   Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}, {}};
+  // The packing is made: a scene given with --scene, and --set, may change how it is meshed and
+  // solved ([mesh], [flow]), not the packing itself.
+  const fs::path made_with = p.loaded.csv.parent_path() / "scene.toml";
+  if (fs::exists(made_with)) {
+    std::ifstream in(made_with);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::vector<std::string> how = {"mesh", "flow", "analysis"};  // how it is meshed, solved and cut
+    if (scene_fingerprint(text.str(), how) != scene_fingerprint(scene::to_toml(p.loaded.scene), how))
+      throw common::InputError(fmt::format(
+          "{}{}{} describes another packing than the one in '{}' (made with {}): only [mesh], [flow] and [analysis] may "
+          "differ here; pack again to change the rest",
+          opt.scene.empty() ? made_with.string() : opt.scene.string(), opt.overrides.empty() ? "" : " with --set ",
+          fmt::join(opt.overrides, " --set "), p.loaded.csv.parent_path().string(), made_with.string()));
+  }
   auto& sc = p.loaded.scene;
   sc.has_flow = true;  // a case's scene says how it was meshed and solved
   const auto& spheres = p.loaded.packing.spheres;

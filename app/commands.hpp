@@ -92,8 +92,8 @@ struct PermeabilityOptions {
 int run_permeability(const PermeabilityOptions& options);
 
 /// The resolved scene text without its comment lines: equal for scenes that make the same output.
-/// `packing_only`: the [mesh] and [flow] sections, which do not change a packing, are left out too.
-std::string scene_fingerprint(const std::string& resolved_toml, bool packing_only = false);
+/// Sections named in `leave_out` (e.g. "mesh", "flow", which do not change a packing) are left out too.
+std::string scene_fingerprint(const std::string& resolved_toml, const std::vector<std::string>& leave_out = {});
 /// True (and a line printed) when `reuse` is set and `dir` holds an output whose scene.toml has the
 /// same fingerprint as `resolved_toml`.
 bool can_reuse(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, bool packing_only = false);

@@ -57,7 +57,9 @@ int main(int argc, char** argv) {
   auto* ca_cmd = cli.add_subcommand("case", "an OpenFOAM v1912 case that computes the permeability of a packing's pore space");
   for (auto [cmd, o] : {std::pair{me_cmd, &me}, std::pair{ca_cmd, &ca}}) {
     cmd->add_option("input", o->input, "pack output folder or packing.csv")->required();
-    cmd->add_option("--scene", o->scene, "scene for a packing.csv (default: scene.toml beside it)");
+    cmd->add_option("--scene", o->scene,
+                    "scene to mesh and solve with (default: scene.toml beside the packing); its sections other than [mesh] "
+                    "and [flow] must describe that packing");
     cmd->add_option("-o,--output", o->output, "output folder (created; must not exist or be empty)")->required();
     cmd->add_option("--set", o->overrides, "override a scene key, e.g. mesh.cells_per_diameter=16 (repeatable)");
     cmd->add_flag("--force", o->force, "replace an existing output folder");

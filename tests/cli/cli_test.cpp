@@ -222,8 +222,19 @@ TEST_F(Cli, CaseRefusesToChangeThePacking) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
   const auto r = run("case " + out("p") + " -o " + out("c") + " --set packing.seed=3");
   EXPECT_EQ(r.code, 3);
-  EXPECT_THAT(r.output, HasSubstr("[packing] is fixed by the packing"));
+  EXPECT_THAT(r.output, HasSubstr("describes another packing than the one in"));
   EXPECT_FALSE(fs::exists(dir_ / "c"));
+}
+
+TEST_F(Cli, CaseTakesMeshAndFlowFromAnotherSceneOfTheSamePacking) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  std::ofstream(dir_ / "same.toml") << slurp(scene()) << "\n[flow]\naccuracy = \"draft\"\n";
+  const auto ok = run("mesh " + out("p") + " --scene " + out("same.toml") + " -o " + out("m") + " --set analysis.margin=1");
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_THAT(slurp(dir_ / "m/scene.toml"), HasSubstr("accuracy = 'draft'"));
+  const auto bad = run("mesh " + out("p") + " --scene " + out("same.toml") + " -o " + out("m2") + " --set packing.max_moves=7");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_THAT(bad.output, HasSubstr("only [mesh], [flow] and [analysis] may differ"));
 }
 
 TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
