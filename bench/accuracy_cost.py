@@ -49,6 +49,17 @@ def clock(log):
     return float(times[-1]) if times else 0.0
 
 
+def step_walls(case, start):
+    """Wall seconds of each Allrun step, from the times its log was last written: a step ends when its
+    log stops growing, and starts where the previous one ended (the first at the Allrun's start)."""
+    logs = sorted((p.stat().st_mtime_ns, str(p.relative_to(case))) for p in case.rglob("log.*"))
+    out, prev = {}, start
+    for t, name in logs:
+        out[name] = (t - prev) / 1e9
+        prev = t
+    return out
+
+
 def run_case(cache, key, scene, overrides, np=1, rerun=False):
     if key in cache.data and not rerun:
         return cache.data[key]
@@ -64,6 +75,7 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
         porepack(*args)
         case = work / "case"
         start = time.perf_counter()
+        start_ns = time.time_ns()
         proc = subprocess.run(["./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
         wall = time.perf_counter() - start
         if proc.returncode != 0:
@@ -74,12 +86,13 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
         rec = {
             "overrides": overrides, "np": np, "results": res, "allrun_wall": wall,
             "solve_wall": clock(case / "log.simpleFoam"),
+            "steps": step_walls(case, start_ns),
             "command": f"porepack case PACK -o CASE {' '.join('--set ' + o for o in overrides)}; ./Allrun -np {np}",
         }
         cache.data[key] = rec
         cache.save()
         print(f"{key}: k = {res['permeability']['m2']:.5g}, {res['mesh']['cells']} cells, "
-              f"Allrun {wall:.0f} s, solve {rec['solve_wall']:.0f} s", flush=True)
+              f"Allrun {wall:.0f} s, solve {solve_wall(rec):.0f} s", flush=True)
         return rec
     finally:
         shutil.rmtree(work, ignore_errors=True)
@@ -99,25 +112,37 @@ def experiments():
     for c in ZH:
         for preset in PRESETS:  # the product's defaults: a lattice at standard and fine is extrapolated
             out.append((f"sc c={c} {preset}", SC_SCENE.format(c=min(c, TOUCHING)), [f"flow.accuracy={preset}"], 1))
-    for cpd in (24, 48):
-        out.append((f"sc c=0.343 cpd={cpd} np=2", SC_SCENE.format(c=0.343), [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 2))
     for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
         out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343), ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}"], 1))
     for cpd in RANDOM_CPD[:-1]:
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
-    out.append(("random cpd=16 np=2", RANDOM_SCENE, ["mesh.cells_per_diameter=16", "flow.accuracy=standard"], 2))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
         out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
                     ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], 1))
     # The finest random mesh last: the longest run (standard's 32 cells per diameter).
     out.append(("random cpd=32", RANDOM_SCENE, ["mesh.cells_per_diameter=32", "flow.accuracy=standard"], 1))
+    # Serial against 2 ranks, each pair back to back on an otherwise idle machine.
+    for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
+        for np in (1, 2):
+            out.append((f"parallel {name} cpd={cpd} np={np}", scene,
+                        [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], np))
     return out
 
 
+SOLVE_STEPS = ("simpleFoam", "decomposePar", "reconstructPar")
+
+
+def solve_wall(rec):
+    """Solving wall time: simpleFoam (with 2 ranks also decomposePar and reconstructPar), from the step
+    times where measured, else simpleFoam's ClockTime (whole seconds)."""
+    if "steps" in rec:
+        return sum(t for name, t in rec["steps"].items() if any(s in name for s in SOLVE_STEPS))
+    return rec["solve_wall"]
+
+
 def mesh_wall(rec):
-    """Meshing wall time: the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh, and for 2 ranks
-    decomposePar and reconstructPar) less simpleFoam's own ClockTime."""
-    return rec["allrun_wall"] - rec["solve_wall"]
+    """Meshing wall time: the rest of the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh)."""
+    return rec["allrun_wall"] - solve_wall(rec)
 
 
 def k_of(rec):
@@ -132,9 +157,10 @@ def report(cache):
     out = ["# Accuracy against time: the flow stage", "",
            "Made by `/usr/bin/python3 bench/accuracy_cost.py` from porepack's own cases (pack, case, Allrun, permeability), "
            "cached in `bench/results/accuracy_cost.json` with the command of each run. Times are wall seconds from the "
-           "case's Allrun on this 2-core machine, one run at a time: solving is simpleFoam's ClockTime, meshing the rest "
-           "of the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh; always serial; with 2 ranks also decomposePar "
-           "and reconstructPar). `cells per D` is `[mesh] cells_per_diameter`: surface cells per "
+           "case's Allrun on this 2-core machine, one run at a time: solving is simpleFoam (with 2 ranks also decomposePar "
+           "and reconstructPar), meshing the rest of the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh; "
+           "always serial). Runs measured before per-step times were recorded give simpleFoam's ClockTime, in whole "
+           "seconds; `Allrun` is always exact. `cells per D` is `[mesh] cells_per_diameter`: surface cells per "
            "mean sphere diameter (the background mesh is half as fine, refinement level 1).", ""]
     # SC against Zick & Homsy
     out += ["## Simple cubic array against Zick & Homsy (1982)", "",
@@ -152,16 +178,24 @@ def report(cache):
             err = r["references"]["zick_homsy_1982"]["relative_error"]
             a2 = r["permeability"]["m2"] / (1e-4) ** 2
             out.append(f"| {c} | {cpd} | {r['mesh']['cells']} | {a2:.5f} | {100 * err:+.2f}% | {mesh_wall(rec):.1f} | "
-                       f"{rec['solve_wall']:.1f} | {r['iterations']} |")
-            xs.append(mesh_wall(rec) + rec["solve_wall"])
+                       f"{solve_wall(rec):.1f} | {r['iterations']} |")
+            xs.append(rec["allrun_wall"])
             ys.append(abs(err))
         if xs:
-            axes[0].loglog(xs, [100 * y for y in ys], "o-", label=f"SC c = {c}")
-    axes[0].set_xlabel("wall time, mesh + solve (s)")
+            line, = axes[0].loglog(xs, [100 * y for y in ys], "o-", label=f"SC c = {c}")
+            px, py = [], []
+            for preset in ("standard", "fine"):
+                rec = d.get(f"sc c={c} {preset}")
+                if rec:
+                    px.append(rec["allrun_wall"])
+                    py.append(max(1e-3, 100 * abs(rec["results"]["references"]["zick_homsy_1982"]["relative_error"])))
+            if px:
+                axes[0].loglog(px, py, "*", ms=12, color=line.get_color(), mec="k")
+    axes[0].set_xlabel("wall time of the Allrun (s)")
     axes[0].set_ylabel("|error of k| (%)")
     axes[0].axhline(2, color="grey", lw=0.8, ls="--")
     axes[0].legend(fontsize=8)
-    axes[0].set_title("simple cubic vs Zick & Homsy")
+    axes[0].set_title("simple cubic vs Zick & Homsy (stars: standard, fine, extrapolated)")
     # presets
     out += ["", "### The presets on the simple cubic array", "",
             "`porepack case` with only `[flow] accuracy` set, as a user runs it. For a lattice, `standard` and `fine` also "
@@ -178,15 +212,18 @@ def report(cache):
             out.append(f"| {c} | {preset} | {r['mesh']['cells_per_diameter']:g} | {r['permeability']['m2'] / 1e-8:.5f} | "
                        f"{100 * zh['relative_error']:+.2f}% | {100 * zh['fine_mesh_relative_error']:+.2f}% | {rec['allrun_wall']:.1f} |")
     # parallel
-    out += ["", "### Two MPI ranks", "", "| case | ranks | cells | k | mesh (s) | solve (s) | solve speed-up |", "|---|---|---|---|---|---|---|"]
-    for key1, key2 in (("sc c=0.343 cpd=24", "sc c=0.343 cpd=24 np=2"), ("sc c=0.343 cpd=48", "sc c=0.343 cpd=48 np=2"),
-                       ("random cpd=16", "random cpd=16 np=2")):
-        a, b = d.get(key1), d.get(key2)
+    out += ["", "### Two MPI ranks", "",
+            "The mesh is made serially either way (snappyHexMesh cannot decompose a fully periodic box); simpleFoam runs on "
+            "1 or 2 ranks. Each pair ran back to back with nothing else on the machine.", "",
+            "| case | ranks | cells | k (m²) | k vs serial | mesh (s) | solve (s) | solve speed-up |", "|---|---|---|---|---|---|---|---|"]
+    for name, cpd in (("sc c=0.343", 64), ("random", 24)):
+        a, b = d.get(f"parallel {name} cpd={cpd} np=1"), d.get(f"parallel {name} cpd={cpd} np=2")
         if not (a and b):
             continue
         for rec, n in ((a, 1), (b, 2)):
-            out.append(f"| {key1} | {n} | {rec['results']['mesh']['cells']} | {k_of(rec):.6g} | {mesh_wall(rec):.1f} | "
-                       f"{rec['solve_wall']:.1f} | {a['solve_wall'] / rec['solve_wall']:.2f} |")
+            out.append(f"| {name}, {cpd} cells per D | {n} | {rec['results']['mesh']['cells']} | {k_of(rec):.6g} | "
+                       f"{100 * (k_of(rec) / k_of(a) - 1):+.4f}% | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} | "
+                       f"{solve_wall(a) / solve_wall(rec):.2f} |")
     # tolerance
     ref = d.get("sc c=0.343 cpd=24 tol=1e-06")
     if ref:
@@ -197,7 +234,7 @@ def report(cache):
         for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
             rec = d.get(f"sc c=0.343 cpd=24 tol={tol:g}")
             if rec:
-                out.append(f"| {tol:g} | {rec['results']['iterations']} | {100 * (k_of(rec) / k_of(ref) - 1):+.4f}% | {rec['solve_wall']:.1f} |")
+                out.append(f"| {tol:g} | {rec['results']['iterations']} | {100 * (k_of(rec) / k_of(ref) - 1):+.4f}% | {solve_wall(rec):.1f} |")
     # random packing
     fine = d.get(f"random cpd={RANDOM_CPD[-1]}")
     if fine:
@@ -214,12 +251,12 @@ def report(cache):
             r = rec["results"]
             e = k_of(rec) / k_of(fine) - 1
             out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
-                       f"{r['porosity']['box_packed']:.4f} | {mesh_wall(rec):.1f} | {rec['solve_wall']:.1f} |")
+                       f"{r['porosity']['box_packed']:.4f} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
             if cpd != RANDOM_CPD[-1]:
-                xs.append(mesh_wall(rec) + rec["solve_wall"])
+                xs.append(rec["allrun_wall"])
                 ys.append(100 * abs(e))
         axes[1].loglog(xs, ys, "s-", label="random, vs finest")
-        axes[1].set_xlabel("wall time, mesh + solve (s)")
+        axes[1].set_xlabel("wall time of the Allrun (s)")
         axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
         axes[1].set_title("quick-start packing")
         out += ["", "### Contact treatments", "",

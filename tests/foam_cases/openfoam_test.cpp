@@ -103,6 +103,18 @@ TEST_F(OpenFoam, InertiaOnlyWhenAReynoldsNumberIsAskedFor) {
   EXPECT_FALSE(inertial["references"].contains("zick_homsy_1982"));
 }
 
+TEST_F(OpenFoam, SphereOnThePeriodicCornerGivesTheCentredPermeability) {
+  // The same periodic medium, the sphere moved from the cell's centre to its corner: eight images,
+  // each cut by three cyclic faces.
+  fs::copy(dir_ / "pk", dir_ / "pk_corner", fs::copy_options::recursive);
+  std::ofstream(dir_ / "pk_corner/packing.csv") << "x,y,z,r\n0,0,0,0.0001\n";
+  const auto centred = solve("centred", "--set mesh.cells_per_diameter=32 --set flow.extrapolate=false", 1);
+  const auto corner = solve("corner", "--set mesh.cells_per_diameter=32 --set flow.extrapolate=false", 1, "pk_corner");
+  EXPECT_EQ(corner["mesh"]["regions"], 1);
+  EXPECT_TRUE(corner["converged"].get<bool>());
+  EXPECT_NEAR(corner["permeability"]["m2"].get<double>() / centred["permeability"]["m2"].get<double>(), 1.0, 0.005);
+}
+
 TEST_F(OpenFoam, TouchingSpheresMeshAndConverge) {
   // Exact contacts with the sphere's own images, on every cyclic face: snappy fills each over a cell.
   pack("pk_touching", "--set packing.solid_fraction=0.5235987755982988");
