@@ -206,6 +206,10 @@ int run_case(const MeshOptions& opt) {
   fmt::print("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, rho = {:g} kg/m^3\n",
              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
+  if (!sc.is_lattice() && sc.mesh.cells_per_diameter >= 32)
+    fmt::print(stderr, "note: on the quick start's packing, {} cells per diameter or more made snappyHexMesh leave inverted cells "
+                       "(docs/accuracy-cost.md); if Allrun stops after checkMesh, use [flow] accuracy = \"draft\" or [mesh] "
+                       "cells_per_diameter = 24\n", 32);
   if (planned.coarse)
     fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 as h^2\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter);
@@ -262,6 +266,9 @@ int run_permeability(const PermeabilityOptions& opt) {
                  ref["porosity"].get<double>(), ref["k_m2"].get<double>(), ref["ratio"].get<double>());
   }
   fmt::print("wrote {}\n", results.string());
+  if (const long bad = j["mesh"]["snappy_illegal_faces"].get<long>(); bad > 0)
+    fmt::print(stderr, "note: snappyHexMesh left {} illegal faces and checkMesh failed {} checks (log.snappyHexMesh, log.checkMesh)\n", bad,
+               j["mesh"]["checkMesh_failed_checks"].get<long>());
   if (!j["converged"].get<bool>())
     fmt::print(stderr, "warning: simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
   return 0;

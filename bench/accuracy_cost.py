@@ -79,7 +79,13 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
         proc = subprocess.run(["./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
         wall = time.perf_counter() - start
         if proc.returncode != 0:
-            raise RuntimeError(f"{key}: Allrun failed:\n{proc.stdout}\n{proc.stderr}")
+            # A failure is a result too (e.g. snappyHexMesh leaving inverted cells): keep why.
+            rec = {"overrides": overrides, "np": np, "failed": proc.stderr.strip().splitlines()[-1:], "allrun_wall": wall,
+                   "command": f"porepack case PACK -o CASE {' '.join('--set ' + o for o in overrides)}; ./Allrun -np {np}"}
+            cache.data[key] = rec
+            cache.save()
+            print(f"{key}: Allrun failed after {wall:.0f} s: {rec['failed']}", flush=True)
+            return rec
         porepack("permeability", str(case))
         res = json.loads((case / "results.json").read_text())
         res.pop("scene", None)
@@ -236,11 +242,13 @@ def report(cache):
             if rec:
                 out.append(f"| {tol:g} | {rec['results']['iterations']} | {100 * (k_of(rec) / k_of(ref) - 1):+.4f}% | {solve_wall(rec):.1f} |")
     # random packing
-    fine = d.get(f"random cpd={RANDOM_CPD[-1]}")
+    # The finest random mesh that ran.
+    fine = next((d[f"random cpd={c}"] for c in reversed(RANDOM_CPD) if "results" in d.get(f"random cpd={c}", {})), None)
+    fine_cpd = fine["overrides"][0].split("=")[1] if fine else ""
     if fine:
         out += ["", "## A random packing", "",
                 "The quick start's packing (`tutorials/quick_start/scene.toml`: 300 uniform spheres, rcp), its default "
-                f"sample box (4 diameters, periodic), errors against the finest mesh ({RANDOM_CPD[-1]} cells per D).", "",
+                f"sample box (4 diameters, periodic), errors against the finest mesh that ran ({fine_cpd} cells per D).", "",
                 "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | mesh (s) | solve (s) |",
                 "|---|---|---|---|---|---|---|---|"]
         xs, ys = [], []
@@ -248,11 +256,14 @@ def report(cache):
             rec = d.get(f"random cpd={cpd}")
             if not rec:
                 continue
+            if "failed" in rec:
+                out.append(f"| {cpd} | | Allrun failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | | | |")
+                continue
             r = rec["results"]
             e = k_of(rec) / k_of(fine) - 1
             out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
                        f"{r['porosity']['box_packed']:.4f} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
-            if cpd != RANDOM_CPD[-1]:
+            if rec is not fine:
                 xs.append(rec["allrun_wall"])
                 ys.append(100 * abs(e))
         axes[1].loglog(xs, ys, "s-", label="random, vs finest")

@@ -229,6 +229,14 @@ requireInLog() {
   fi
 }
 
+# refuseInLog LOG TEXT WHY: stops Allrun if LOG contains TEXT.
+refuseInLog() {
+  if grep -qF "$2" "$1"; then
+    echo "$1 has \"$2\": $3" >&2
+    exit 1
+  fi
+}
+
 runParallel() {
   local suffix=""
   if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
@@ -277,6 +285,7 @@ runApplication blockMesh
 runApplication snappyHexMesh -overwrite
 runApplication checkMesh
 requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
+refuseInLog log.checkMesh "Zero or negative cell volume" "snappyHexMesh left inverted cells (see the illegal faces at the end of log.snappyHexMesh); the flow would not converge. Try another [mesh] cells_per_diameter"
 )SH";
   s += fmt::format("\n# Flow along {}.\nrunFlow\n", kAxes[flow.directions[0]]);
   for (std::size_t k = 1; k < flow.directions.size(); ++k) {
@@ -288,7 +297,8 @@ requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is
   if (coarse) {
     s += "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
          "(cd coarse && mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && . ../run_functions &&\n"
-         " runApplication blockMesh && runApplication snappyHexMesh -overwrite && runApplication checkMesh && runFlow) || exit $?\n";
+         " runApplication blockMesh && runApplication snappyHexMesh -overwrite && runApplication checkMesh &&\n"
+         " refuseInLog log.checkMesh \"Zero or negative cell volume\" \"snappyHexMesh left inverted cells in coarse/\" && runFlow) || exit $?\n";
   }
   return s;
 }

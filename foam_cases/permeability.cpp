@@ -118,8 +118,12 @@ std::string permeability_results(const fs::path& case_dir) {
   const std::string boundary = read_file(case_dir / "constant/polyMesh/boundary", "run ./Allrun in the case first");
   const std::string check = read_file(case_dir / "log.checkMesh", "run ./Allrun in the case first");
   std::smatch m;
-  long regions = -1;
+  long regions = -1, failed_checks = 0;
   if (std::regex_search(check, m, std::regex(R"(Number of regions: (\d+))"))) regions = std::stol(m[1]);
+  if (std::regex_search(check, m, std::regex(R"(Failed (\d+) mesh checks)"))) failed_checks = std::stol(m[1]);
+  const std::string snappy = read_file(case_dir / "log.snappyHexMesh", "run ./Allrun in the case first");
+  long illegal_faces = 0;
+  if (std::regex_search(snappy, m, std::regex(R"(Finished meshing with (\d+) illegal faces)"))) illegal_faces = std::stol(m[1]);
 
   std::vector<Run> runs;
   for (const auto& r : info.at("runs")) {
@@ -202,7 +206,8 @@ std::string permeability_results(const fs::path& case_dir) {
                      {"mesh_minus_packed", mesh_porosity - info.at("porosity").at("box_packed").get<double>()}};
   if (info.contains("packing_bulk_porosity")) out["porosity"]["packing_bulk"] = info["packing_bulk_porosity"];
   out["mesh"] = {{"cells", first.cells}, {"regions", regions}, {"cells_per_diameter", info.at("mesh").at("cells_per_diameter")},
-                 {"surface_cell", info.at("mesh").at("surface_cell")}};
+                 {"surface_cell", info.at("mesh").at("surface_cell")}, {"checkMesh_failed_checks", failed_checks},
+                 {"snappy_illegal_faces", illegal_faces}};
   bool converged = true;
   int iterations = 0;
   for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;

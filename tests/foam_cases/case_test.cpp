@@ -106,7 +106,8 @@ void fake_case(const fs::path& d) {
   fs::create_directories(d / "constant/polyMesh");
   std::ofstream(d / "constant/polyMesh/boundary") << "6\n(\n    x_min\n    {\n        type cyclic;\n        nFaces 12;\n        startFace 1;\n    }\n"
                                                      "    x_max\n    {\n        type cyclic;\n        nFaces 12;\n        startFace 13;\n    }\n)\n";
-  std::ofstream(d / "log.checkMesh") << "    Number of regions: 1 (OK).\n";
+  std::ofstream(d / "log.checkMesh") << "    Number of regions: 1 (OK).\n\nFailed 1 mesh checks.\n";
+  std::ofstream(d / "log.snappyHexMesh") << "Finished meshing with 3 illegal faces (concave, zero area or negative cell pyramid volume)\n";
   std::ofstream(d / "case.json") << R"({"fluid": {"nu": 1e-6, "viscosity": 1e-3, "density": 1000}, "box": {"volume": 8.0},
     "diameter": 0.5, "runs": [{"folder": ".", "direction": "x"}], "porosity": {"box_packed": 0.4, "box_treated": 0.4},
     "mesh": {"cells_per_diameter": 12, "surface_cell": 0.04}, "regime": "creeping", "contacts": {"treatment": "exact"},
@@ -124,6 +125,8 @@ TEST(Permeability, KFromTheLogAndTheFlowRate) {
   EXPECT_TRUE(j["converged"].get<bool>());
   EXPECT_EQ(j["iterations"], 2);
   EXPECT_EQ(j["mesh"]["regions"], 1);
+  EXPECT_EQ(j["mesh"]["checkMesh_failed_checks"], 1);
+  EXPECT_EQ(j["mesh"]["snappy_illegal_faces"], 3);
   EXPECT_DOUBLE_EQ(j["runs"][0]["pressure_gradient"].get<double>(), 1000 * 2.0e-6);
   EXPECT_NEAR(j["references"]["zick_homsy_1982"]["k_over_a2"].get<double>(), 0.04207, 1e-12);
 }
