@@ -55,12 +55,15 @@ void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
                r->removed ? fmt::format(", {} spheres removed", r->removed) : std::string());
   }
   if (const auto& rc = m.radius_correlation) {
-    fmt::print("ln r correlation        {:.3g} exp(-h / {:.4g} m) along x, {:.3g} exp(-h / {:.4g} m) along z", rc->fit_x.amplitude,
-               rc->fit_x.length, rc->fit_z.amplitude, rc->fit_z.length);
+    // A fit is zero where none was possible (too few lags with rho > 0.02): say so, not "0 exp(-h / 0)".
+    auto fit = [](const analysis::RadiusCorrelation::Fit& f, const char* axis) {
+      return f.length > 0 ? fmt::format("{:.3g} exp(-h / {:.4g} m) along {}", f.amplitude, f.length, axis)
+                          : fmt::format("no exponential fit along {} (radius_correlation.csv has rho)", axis);
+    };
+    fmt::print("ln r correlation        {}, {}", fit(rc->fit_x, "x"), fit(rc->fit_z, "z"));
     if (info.correlation && info.correlation->initial) {
       const auto& i = *info.correlation->initial;
-      fmt::print("\n  as placed             {:.3g} exp(-h / {:.4g} m) along x, {:.3g} exp(-h / {:.4g} m) along z", i.fit_x.amplitude,
-                 i.fit_x.length, i.fit_z.amplitude, i.fit_z.length);
+      fmt::print("\n  as placed             {}, {}", fit(i.fit_x, "x"), fit(i.fit_z, "z"));
     }
     fmt::print("\n");
   }

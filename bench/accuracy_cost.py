@@ -114,12 +114,14 @@ def experiments():
     out = []
     for c in ZH:
         for cpd in SC_CPD:
-            out.append((f"sc c={c} cpd={cpd}", SC_SCENE.format(c=min(c, TOUCHING)), [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
+            out.append((f"sc c={c} cpd={cpd}", SC_SCENE.format(c=min(c, TOUCHING)),
+                        [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
     for c in ZH:
         for preset in PRESETS:  # the product's defaults: a lattice at standard and fine is extrapolated
             out.append((f"sc c={c} {preset}", SC_SCENE.format(c=min(c, TOUCHING)), [f"flow.accuracy={preset}"], 1))
     for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
-        out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343), ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}"], 1))
+        out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343),
+                    ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}", "flow.extrapolate=false"], 1))
     for cpd in RANDOM_CPD[:-1]:
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
