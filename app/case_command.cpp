@@ -206,10 +206,6 @@ int run_case(const MeshOptions& opt) {
   fmt::print("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, rho = {:g} kg/m^3\n",
              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
-  if (!sc.is_lattice() && sc.mesh.cells_per_diameter >= 32)
-    fmt::print(stderr, "note: on the quick start's packing, {} cells per diameter or more made snappyHexMesh leave inverted cells "
-                       "(docs/accuracy-cost.md); if Allrun stops after checkMesh, use [flow] accuracy = \"draft\" or [mesh] "
-                       "cells_per_diameter = 24\n", 32);
   if (planned.coarse)
     fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 as h^2\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter);
