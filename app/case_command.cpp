@@ -262,6 +262,7 @@ int run_permeability(const PermeabilityOptions& opt) {
                  ref["porosity"].get<double>(), ref["k_m2"].get<double>(), ref["ratio"].get<double>());
   }
   fmt::print("wrote {}\n", results.string());
+  std::fflush(stdout);  // the notes below follow the summary, also when both go to one log
   if (const long bad = j["mesh"]["snappy_illegal_faces"].get<long>(); bad > 0)
     fmt::print(stderr, "note: snappyHexMesh left {} illegal faces and checkMesh failed {} checks (log.snappyHexMesh, log.checkMesh)\n", bad,
                j["mesh"]["checkMesh_failed_checks"].get<long>());
