@@ -19,10 +19,20 @@
 #include "io/output_dir.hpp"
 #include "io/surface_files.hpp"
 #include "meshing/mesh_plan.hpp"
-#include "packer/lattice.hpp"
 
 namespace porepack::app {
 namespace fs = std::filesystem;
+
+namespace {
+// The whole text of a file, or nothing if it cannot be opened.
+std::optional<std::string> read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
 
 std::string scene_fingerprint(const std::string& text, const std::vector<std::string>& leave_out) {
   std::istringstream in(text);
@@ -38,12 +48,10 @@ std::string scene_fingerprint(const std::string& text, const std::vector<std::st
 
 bool can_reuse(const fs::path& dir, const std::string& resolved_toml, bool reuse, bool packing_only) {
   if (!reuse) return false;
-  std::ifstream in(dir / "scene.toml");
-  if (!in) return false;
-  std::ostringstream s;
-  s << in.rdbuf();
+  const auto existing = read_text(dir / "scene.toml");
+  if (!existing) return false;
   const std::vector<std::string> leave_out = packing_only ? std::vector<std::string>{"mesh", "flow"} : std::vector<std::string>{};
-  if (scene_fingerprint(s.str(), leave_out) != scene_fingerprint(resolved_toml, leave_out)) return false;
+  if (scene_fingerprint(*existing, leave_out) != scene_fingerprint(resolved_toml, leave_out)) return false;
   fmt::print("porepack: {} was made from the same scene: reused (--reuse)\n", dir.string());
   return true;
 }
@@ -63,12 +71,9 @@ Planned plan_for(const MeshOptions& opt) {
   // The packing is made: a scene given with --scene, and --set, may change how it is meshed and
   // solved ([mesh], [flow]), not the packing itself.
   const fs::path made_with = p.loaded.csv.parent_path() / "scene.toml";
-  if (fs::exists(made_with)) {
-    std::ifstream in(made_with);
-    std::ostringstream text;
-    text << in.rdbuf();
+  if (const auto text = read_text(made_with)) {
     const std::vector<std::string> how = {"mesh", "flow", "analysis"};  // how it is meshed, solved and cut
-    if (scene_fingerprint(text.str(), how) != scene_fingerprint(scene::to_toml(p.loaded.scene), how))
+    if (scene_fingerprint(*text, how) != scene_fingerprint(scene::to_toml(p.loaded.scene), how))
       throw common::InputError(fmt::format(
           "{}{}{} describes another packing than the one in '{}' (made with {}): only [mesh], [flow] and [analysis] may "
           "differ here; pack again to change the rest",
@@ -79,15 +84,9 @@ Planned plan_for(const MeshOptions& opt) {
   sc.has_flow = true;  // a case's scene says how it was meshed and solved
   const auto& spheres = p.loaded.packing.spheres;
   meshing::Box box;
-  std::string extra;
+  double bulk_porosity = -1;
   if (sc.is_lattice()) {
-    const auto kind = packer::lattice_kind_from(sc.packing.lattice);
-    const double a = *sc.sizes.median_radius;
-    const double L = packer::lattice_spacing(kind, a, sc.packing.solid_fraction);
-    box.hi = {sc.domain.size_x, sc.domain.size_y, L * sc.packing.lattice_cells[2]};
-    extra = fmt::format(R"({{"lattice": {{"kind": "{}", "solid_fraction": {}, "radius": {}, "spacing": {}, "cells": [{}, {}, {}]}}}})",
-                        sc.packing.lattice, sc.packing.solid_fraction, a, L, sc.packing.lattice_cells[0],
-                        sc.packing.lattice_cells[1], sc.packing.lattice_cells[2]);
+    box.hi = {sc.domain.size_x, sc.domain.size_y, *sc.domain.height};  // the lattice's period
   } else {
     double top = 0, sum_d = 0;
     for (const auto& s : spheres) top = std::max(top, s.centre.z() + s.radius), sum_d += 2 * s.radius;
@@ -113,13 +112,7 @@ Planned plan_for(const MeshOptions& opt) {
     }
     box.lo = {0, 0, z0};
     box.hi = {sc.domain.size_x, sc.domain.size_y, z1};
-    // For the Kozeny-Carman estimate: the Sauter mean diameter of the spheres centred in the box.
-    double s2 = 0, s3 = 0;
-    for (const auto& s : spheres)
-      if (s.centre.z() >= z0 && s.centre.z() < z1) s2 += s.radius * s.radius, s3 += s.radius * s.radius * s.radius;
-    const double bulk_porosity = bulk.thickness() > 0 ? analysis::slab_porosity(p.loaded.packing, bulk) : -1;
-    extra = fmt::format(R"({{"packing": "{}", "sauter_diameter": {}, "packing_bulk_porosity": {}}})", p.loaded.csv.string(),
-                        s2 > 0 ? 2 * s3 / s2 : 0.0, bulk_porosity);
+    if (bulk.thickness() > 0) bulk_porosity = analysis::slab_porosity(p.loaded.packing, bulk);
   }
   meshing::MeshSpec spec;
   spec.cells_per_diameter = sc.mesh.cells_per_diameter;
@@ -141,8 +134,17 @@ Planned plan_for(const MeshOptions& opt) {
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
   }
-  // The scene goes into case.json as JSON, beside the lattice or packing facts.
-  p.extra_json = extra.substr(0, extra.size() - 1) + ", \"scene\": " + scene::to_json(sc) + "}";
+  // The scene goes into case.json, beside the lattice's facts or the packing's (its Sauter diameter is
+  // for the Kozeny-Carman estimate).
+  const std::string facts =
+      sc.is_lattice()
+          ? fmt::format(R"("lattice": {{"kind": "{}", "solid_fraction": {}, "radius": {}, "spacing": {}, "cells": [{}, {}, {}]}})",
+                        sc.packing.lattice, sc.packing.solid_fraction, *sc.sizes.median_radius,
+                        sc.domain.size_x / sc.packing.lattice_cells[0], sc.packing.lattice_cells[0], sc.packing.lattice_cells[1],
+                        sc.packing.lattice_cells[2])
+          : fmt::format(R"("packing": "{}", "sauter_diameter": {}, "packing_bulk_porosity": {})", p.loaded.csv.string(),
+                        p.plan.sauter_diameter, bulk_porosity);
+  p.extra_json = fmt::format(R"({{{}, "scene": {}}})", facts, scene::to_json(sc));
   p.scene_toml = scene::to_toml(sc, {fmt::format("meshed from {}", p.loaded.csv.string())});
   return p;
 }

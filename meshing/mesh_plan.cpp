@@ -58,9 +58,10 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
   const auto tile = periodic_tile(spheres, box);
   if (tile.empty())
     throw std::invalid_argument(fmt::format("the sample box z = [{}, {}] m holds no sphere centre", box.lo.z(), box.hi.z()));
-  double sum_d = 0;
-  for (const auto& s : tile) sum_d += 2 * s.radius;
+  double sum_d = 0, sum_r2 = 0, sum_r3 = 0;
+  for (const auto& s : tile) sum_d += 2 * s.radius, sum_r2 += s.radius * s.radius, sum_r3 += s.radius * s.radius * s.radius;
   plan.diameter = sum_d / static_cast<double>(tile.size());
+  plan.sauter_diameter = 2 * sum_r3 / sum_r2;
   plan.surface_cell = plan.diameter / spec.cells_per_diameter;
   const double background = plan.surface_cell * std::ldexp(1.0, spec.refinement);
   for (int k = 0; k < 3; ++k) {

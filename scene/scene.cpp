@@ -460,6 +460,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const double L = packer::lattice_spacing(kind, *sc.sizes.median_radius, pk.solid_fraction);
     sc.domain.size_x = L * pk.lattice_cells[0];
     sc.domain.size_y = L * pk.lattice_cells[1];
+    sc.domain.height = L * pk.lattice_cells[2];
   } else {
     for (const char* key : {"solid_fraction", "lattice_cells"})
       if (packing.has(key)) packing.fail(key, "applies only with lattice = \"sc\", \"bcc\" or \"fcc\"");
@@ -618,8 +619,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   out += "\n[packing]\n";
   if (sc.is_lattice()) {
     out += fmt::format("lattice = {}  # period {} x {} x {} m\nsolid_fraction = {}\nlattice_cells = [{}, {}, {}]\nseed = {}\n",
-                       toml_string(p.lattice), sc.domain.size_x, sc.domain.size_y,
-                       sc.domain.size_x / p.lattice_cells[0] * p.lattice_cells[2], toml_number(p.solid_fraction),
+                       toml_string(p.lattice), sc.domain.size_x, sc.domain.size_y, *sc.domain.height, toml_number(p.solid_fraction),
                        p.lattice_cells[0], p.lattice_cells[1], p.lattice_cells[2], p.seed);
   } else {
   if (p.count) out += fmt::format("count = {}\n", *p.count);

@@ -21,7 +21,7 @@ namespace porepack::scene {
 /// [domain]: the periodic box of Sec. III.A.
 struct DomainSection {
   double size_x = 0, size_y = 0;  ///< size = [X, Y] (m), lateral period, periodic in x and y
-  std::optional<double> height;   ///< height = Z (m), initial depth; else it follows from [packing] count
+  std::optional<double> height;   ///< height = Z (m), initial depth; else it follows from [packing] count (a lattice: its period)
 };
 
 /// [sizes]: the particle-size distribution.
