@@ -84,6 +84,7 @@ Planned plan_for(const MeshOptions& opt) {
   sc.has_flow = true;  // a case's scene says how it was meshed and solved
   const auto& spheres = p.loaded.packing.spheres;
   meshing::Box box;
+  std::optional<meshing::FaceClearance> clearance;  // packings only: a lattice's box is its period
   double bulk_porosity = -1;
   if (sc.is_lattice()) {
     box.hi = {sc.domain.size_x, sc.domain.size_y, *sc.domain.height};  // the lattice's period
@@ -93,25 +94,30 @@ Planned plan_for(const MeshOptions& opt) {
     const double D = sum_d / static_cast<double>(std::max<std::size_t>(1, spheres.size()));
     const analysis::Slab bulk{sc.analysis.margin * D, top - sc.analysis.margin * D};
     const double period = std::max(sc.domain.size_x, sc.domain.size_y);
-    double z0, z1;
+    double z_min, z_max, h;  // the range of the box's lo.z, and its height
     if (sc.mesh.box_z) {
-      std::tie(z0, z1) = *sc.mesh.box_z;
+      const auto [z0, z1] = *sc.mesh.box_z;
       if (z1 > top)
         throw common::InputError(fmt::format("{}: [mesh] box_z = [{}, {}] reaches above the packing's top {} m", sc.source, z0, z1, top));
       if (z0 < bulk.z_lo || z1 > bulk.z_hi)
         fmt::print(stderr, "warning: [mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m ([analysis] margin = {} D): "
                            "the box holds floor or top layers\n", z0, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin);
+      z_min = z_max = z0, h = z1 - z0;
     } else {
       if (!(bulk.thickness() > 0))
         throw common::InputError(fmt::format("{}: the packing ({} spheres, top {:.6g} m) has no bulk window with [analysis] margin = {} "
                                              "mean diameters; pack more spheres, lower the margin or give [mesh] box_z",
                                              sc.source, spheres.size(), top, sc.analysis.margin));
-      const double h = std::min(bulk.thickness(), period);
-      const double mid = 0.5 * (bulk.z_lo + bulk.z_hi);
-      z0 = mid - h / 2, z1 = mid + h / 2;
+      h = std::min(bulk.thickness(), period);
+      z_min = bulk.z_lo, z_max = bulk.z_hi - h;  // anywhere in the bulk window
     }
-    box.lo = {0, 0, z0};
-    box.hi = {sc.domain.size_x, sc.domain.size_y, z1};
+    // Where the faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp); what the box
+    // samples does not, so its origin is chosen where the faces are clearest.
+    try {
+      std::tie(box, clearance) = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z_min, z_max);
+    } catch (const std::invalid_argument& e) {
+      throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+    }
     if (bulk.thickness() > 0) bulk_porosity = analysis::slab_porosity(p.loaded.packing, bulk);
   }
   meshing::MeshSpec spec;
@@ -123,6 +129,7 @@ Planned plan_for(const MeshOptions& opt) {
   spec.facet_size = sc.mesh.facet_size;
   try {
     p.plan = meshing::plan_mesh(spheres, box, spec);
+    p.plan.face_clearance = clearance;
     if (sc.flow.extrapolate) {
       auto half = spec;
       half.cells_per_diameter /= 2;
@@ -130,6 +137,7 @@ Planned plan_for(const MeshOptions& opt) {
         fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
                            "k was measured to converge as h^2 (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
       p.coarse = meshing::plan_mesh(spheres, box, half);
+      p.coarse->face_clearance = clearance;
     }
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
@@ -151,8 +159,13 @@ Planned plan_for(const MeshOptions& opt) {
 
 void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface) {
   const auto size = plan.box.size();
-  fmt::print("  box {:.6g} x {:.6g} x {:.6g} m at z = [{:.6g}, {:.6g}] m, periodic along x, y and z\n", size.x(), size.y(), size.z(),
-             plan.box.lo.z(), plan.box.hi.z());
+  fmt::print("  box {:.6g} x {:.6g} x {:.6g} m from ({:.6g}, {:.6g}, {:.6g}) m, periodic along x, y and z\n", size.x(), size.y(), size.z(),
+             plan.box.lo.x(), plan.box.lo.y(), plan.box.lo.z());
+  if (const auto& c = plan.face_clearance)
+    fmt::print("  its faces pass {:.2f}, {:.2f}, {:.2f} surface cells (x, y, z) from the nearest sphere tangent or contact; "
+               "the z tiling's tightest gap is {:.2f}\n",
+               c->faces[0] / plan.surface_cell, c->faces[1] / plan.surface_cell, c->faces[2] / plan.surface_cell,
+               c->tiling_gap / plan.surface_cell);
   fmt::print("  {} spheres centred in the box, {} with their images; D = {:.6g} m; {} contacts ({}; solid volume {:+.3f}%)\n",
              plan.tile.spheres.size(), plan.spheres.size(), plan.diameter, plan.tile.contacts, meshing::to_string(plan.spec.contacts),
              100 * (plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1));
@@ -268,6 +281,8 @@ int run_permeability(const PermeabilityOptions& opt) {
   if (const long bad = j["mesh"]["snappy_illegal_faces"].get<long>(); bad > 0)
     fmt::print(stderr, "note: snappyHexMesh left {} illegal faces and checkMesh failed {} checks (log.snappyHexMesh, log.checkMesh)\n", bad,
                j["mesh"]["checkMesh_failed_checks"].get<long>());
+  if (const long cut = j["mesh"]["inverted_cells_cut"].get<long>(); cut > 0)
+    fmt::print(stderr, "note: {} inverted cells that snappyHexMesh left were cut out of the mesh (log.checkMesh, log.checkMesh.cut)\n", cut);
   if (!j["converged"].get<bool>())
     fmt::print(stderr, "warning: simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
   return 0;

@@ -250,21 +250,23 @@ def report(cache):
     if fine:
         out += ["", "## A random packing", "",
                 "The quick start's packing (`tutorials/quick_start/scene.toml`: 300 uniform spheres, rcp), its default "
-                f"sample box (4 diameters, periodic), errors against the finest mesh that ran ({fine_cpd} cells per D).", "",
-                "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | mesh (s) | solve (s) |",
-                "|---|---|---|---|---|---|---|---|"]
+                "sample box (4 diameters, periodic, placed where its faces are clearest: docs/meshing.md), errors against "
+                f"the finest mesh that ran ({fine_cpd} cells per D). `inverted cells cut`: cells that snappyHexMesh left "
+                "inverted and Allrun cut out.", "",
+                "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | inverted cells cut | mesh (s) | solve (s) |",
+                "|---|---|---|---|---|---|---|---|---|"]
         xs, ys = [], []
         for cpd in RANDOM_CPD:
             rec = d.get(f"random cpd={cpd}")
             if not rec:
                 continue
             if "failed" in rec:
-                out.append(f"| {cpd} | | Allrun failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | | | |")
+                out.append(f"| {cpd} | | Allrun failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | | | | |")
                 continue
             r = rec["results"]
             e = k_of(rec) / k_of(fine) - 1
             out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
-                       f"{r['porosity']['box_packed']:.4f} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
+                       f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('inverted_cells_cut', 0)} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
             if rec is not fine:
                 xs.append(rec["allrun_wall"])
                 ys.append(100 * abs(e))

@@ -159,6 +159,15 @@ std::string field_p() {
          "    #includeEtc \"caseDicts/setConstraintTypes\"\n    spheres { type zeroGradient; }\n}\n";
 }
 
+std::string cut_dict() {
+  return header("dictionary", "system", "topoSetDict") +
+         "// Used by checkPoreMesh (run_functions) only if checkMesh finds inverted cells: cellSet keep is\n"
+         "// every cell but those (checkMesh's set zeroVolumeCells), for subsetMesh.\n"
+         "actions\n(\n"
+         "    { name keep; type cellSet; action new; source cellToCell; set zeroVolumeCells; }\n"
+         "    { name keep; type cellSet; action invert; }\n);\n";
+}
+
 std::string decompose_dict() {
   return header("dictionary", "system", "decomposeParDict") +
          "// Allrun -np N sets numberOfSubdomains and n. scotch and metis are stubs in Debian's build.\n"
@@ -186,7 +195,7 @@ NP=${NP:-1}
 
 requireOpenFOAM() {
   local app
-  for app in blockMesh snappyHexMesh checkMesh simpleFoam surfaceCheck foamDictionary; do
+  for app in blockMesh snappyHexMesh checkMesh simpleFoam surfaceCheck foamDictionary topoSet subsetMesh; do
     if ! command -v "$app" >/dev/null; then
       echo "$app not found: this case needs OpenFOAM v1912 (Debian 12: apt-get install openfoam; porepack's scripts/setup.sh installs it)" >&2
       exit 1
@@ -237,6 +246,30 @@ refuseInLog() {
   fi
 }
 
+# checkPoreMesh: checkMesh, which must find one region. snappyHexMesh can leave a few degenerate,
+# inverted cells where a face of the periodic box grazes a sphere (docs/meshing.md); up to one in
+# 10^4 cells (at least 1) are cut out (topoSet, subsetMesh: their faces join the sphere wall) and the
+# mesh is checked again (log.checkMesh.cut). More than that stops Allrun.
+checkPoreMesh() {
+  runApplication checkMesh
+  requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
+  grep -qF "Zero or negative cell volume" log.checkMesh || return 0
+  local bad cells
+  bad=$(sed -n 's/.*Number of negative volume cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
+  cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
+  if [[ -z "$bad" || -z "$cells" ]] || (( bad * 10000 > cells && bad > 1 )); then
+    echo "log.checkMesh: snappyHexMesh left ${bad:-some} inverted cells of ${cells:-?}, more than one in 10^4: the flow would not converge. Try another [mesh] cells_per_diameter or box (docs/meshing.md)" >&2
+    exit 1
+  fi
+  echo "checkMesh found $bad inverted cells of $cells: cutting them out"
+  runApplication topoSet -constant -dict system/topoSetDict.cut
+  runApplication subsetMesh keep -patch spheres -overwrite
+  rm -rf constant/polyMesh/sets
+  runApplication -s cut checkMesh
+  requireInLog log.checkMesh.cut "Number of regions: 1 (OK)" "the pore space is not one connected region once the inverted cells are cut out"
+  refuseInLog log.checkMesh.cut "Zero or negative cell volume" "inverted cells are left after cutting out those checkMesh found"
+}
+
 runParallel() {
   local suffix=""
   if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
@@ -245,7 +278,7 @@ runParallel() {
 }
 
 runFlow() {
-  rm -rf 0 && cp -r 0.orig 0
+  rm -rf 0 postProcessing && cp -r 0.orig 0  # no earlier run's flow rates left for porepack permeability to read
   if (( NP > 1 )); then
     foamDictionary -entry numberOfSubdomains -set "$NP" system/decomposeParDict >/dev/null
     foamDictionary -entry coeffs/n -set "($NP 1 1)" system/decomposeParDict >/dev/null
@@ -283,9 +316,7 @@ requireInLog log.surfaceCheck "Surface is closed." "the sphere surface has open 
 requireInLog log.surfaceCheck "Surface has no illegal triangles." "the sphere surface has illegal triangles"
 runApplication blockMesh
 runApplication snappyHexMesh -overwrite
-runApplication checkMesh
-requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
-refuseInLog log.checkMesh "Zero or negative cell volume" "snappyHexMesh left inverted cells (see the illegal faces at the end of log.snappyHexMesh); the flow would not converge. Try another [mesh] cells_per_diameter"
+checkPoreMesh
 )SH";
   s += fmt::format("\n# Flow along {}.\nrunFlow\n", kAxes[flow.directions[0]]);
   for (std::size_t k = 1; k < flow.directions.size(); ++k) {
@@ -297,8 +328,7 @@ refuseInLog log.checkMesh "Zero or negative cell volume" "snappyHexMesh left inv
   if (coarse) {
     s += "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
          "(cd coarse && mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && . ../run_functions &&\n"
-         " runApplication blockMesh && runApplication snappyHexMesh -overwrite && runApplication checkMesh &&\n"
-         " refuseInLog log.checkMesh \"Zero or negative cell volume\" \"snappyHexMesh left inverted cells in coarse/\" && runFlow) || exit $?\n";
+         " runApplication blockMesh && runApplication snappyHexMesh -overwrite && checkPoreMesh && runFlow) || exit $?\n";
   }
   return s;
 }
@@ -367,11 +397,13 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       write_flow_files(dir / "coarse", flow, ubar);
       write_text(dir / "coarse/system/blockMeshDict", block_mesh_dict(*coarse));
       write_text(dir / "coarse/system/snappyHexMeshDict", snappy_dict(*coarse));
+      write_text(dir / "coarse/system/topoSetDict.cut", cut_dict());
     }
     runs.push_back({{"folder", run_folder(flow, k)}, {"direction", kAxes[axis]}, {"ubar", u_interstitial}});
   }
   write_text(dir / "system/blockMeshDict", block_mesh_dict(plan));
   write_text(dir / "system/snappyHexMeshDict", snappy_dict(plan));
+  write_text(dir / "system/topoSetDict.cut", cut_dict());
   fs::create_directories(dir / "constant/triSurface");
   io::write_stl(dir / "constant/triSurface/spheres.stl", surface, "spheres", ascii_stl);
   io::write_surface_vtp(dir / "spheres.vtp", surface);
@@ -385,6 +417,12 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   j["box"] = {{"lo", {plan.box.lo.x(), plan.box.lo.y(), plan.box.lo.z()}},
               {"hi", {plan.box.hi.x(), plan.box.hi.y(), plan.box.hi.z()}},
               {"volume", plan.box.volume()}};
+  if (const auto& c = plan.face_clearance) {
+    // Distances (m) from the faces to the nearest sphere tangent plane or contact point (sample_box.hpp).
+    auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["box"]["face_clearance"] = {{"x", finite(c->faces[0])}, {"y", finite(c->faces[1])}, {"z", finite(c->faces[2])},
+                                  {"tiling_gap", finite(c->tiling_gap)}, {"surface_cells", finite(c->overall() / plan.surface_cell)}};
+  }
   j["diameter"] = plan.diameter;
   j["fluid"] = {{"viscosity", flow.viscosity}, {"density", flow.density}, {"nu", flow.nu()}};
   j["regime"] = flow.creeping() ? "creeping" : "inertial";

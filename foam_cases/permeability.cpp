@@ -116,9 +116,13 @@ std::string permeability_results(const fs::path& case_dir) {
   const double v_box = info.at("box").at("volume"), D = info.at("diameter");
 
   const std::string boundary = read_file(case_dir / "constant/polyMesh/boundary", "run ./Allrun in the case first");
-  const std::string check = read_file(case_dir / "log.checkMesh", "run ./Allrun in the case first");
+  // Allrun's checkPoreMesh may have cut out inverted cells: log.checkMesh.cut then checks the mesh solved on.
+  const std::string first_check = read_file(case_dir / "log.checkMesh", "run ./Allrun in the case first");
+  const bool was_cut = fs::exists(case_dir / "log.checkMesh.cut");
+  const std::string check = was_cut ? read_file(case_dir / "log.checkMesh.cut", "run ./Allrun in the case first") : first_check;
   std::smatch m;
-  long regions = -1, failed_checks = 0;
+  long regions = -1, failed_checks = 0, cells_cut = 0;
+  if (was_cut && std::regex_search(first_check, m, std::regex(R"(Number of negative volume cells: (\d+))"))) cells_cut = std::stol(m[1]);
   if (std::regex_search(check, m, std::regex(R"(Number of regions: (\d+))"))) regions = std::stol(m[1]);
   if (std::regex_search(check, m, std::regex(R"(Failed (\d+) mesh checks)"))) failed_checks = std::stol(m[1]);
   const std::string snappy = read_file(case_dir / "log.snappyHexMesh", "run ./Allrun in the case first");
@@ -207,6 +211,7 @@ std::string permeability_results(const fs::path& case_dir) {
   if (info.contains("packing_bulk_porosity")) out["porosity"]["packing_bulk"] = info["packing_bulk_porosity"];
   out["mesh"] = {{"cells", first.cells}, {"regions", regions}, {"cells_per_diameter", info.at("mesh").at("cells_per_diameter")},
                  {"surface_cell", info.at("mesh").at("surface_cell")}, {"checkMesh_failed_checks", failed_checks},
+                 {"inverted_cells_cut", cells_cut},
                  {"snappy_illegal_faces", illegal_faces}};
   bool converged = true;
   int iterations = 0;

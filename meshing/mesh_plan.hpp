@@ -35,6 +35,7 @@ struct MeshPlan {
   std::vector<Bridge> bridges;        ///< every image of the bridges that meets the box
   Vec3 location = Vec3::Zero();       ///< locationInMesh: a point in the pore space
   double clearance = 0;               ///< its distance to the nearest sphere surface (m)
+  std::optional<FaceClearance> face_clearance;  ///< how clear the box's faces are (packings; a lattice's box is its period)
   double porosity_packed() const { return 1 - tile.solid_volume_packed / box.volume(); }
   double porosity_treated() const { return 1 - tile.solid_volume_treated / box.volume(); }
 };

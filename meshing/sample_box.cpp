@@ -1,8 +1,13 @@
 #include "meshing/sample_box.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
+#include <limits>
 #include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "packer/cell_grid.hpp"
 
 namespace porepack::meshing {
 
@@ -56,6 +61,160 @@ Vec3 minimum_image(const Vec3& a, const Vec3& b, const Box& box) {
   const Vec3 size = box.size();
   for (int k = 0; k < 3; ++k) d[k] -= size[k] * std::round(d[k] / size[k]);
   return d;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// What a box's faces must keep clear of, for the tile of one box height: along each axis, the
+// positions (relative to the box's lo, wrapped into the period) of the spheres' tangent planes and of
+// the contact points; and the smallest |gap| between spheres that the z tiling made neighbours.
+struct Obstacles {
+  std::array<std::vector<double>, 3> at;
+  double tiling_gap = kInf;
+};
+
+Obstacles obstacles(const std::vector<PlacedSphere>& tile, const Box& box, double near_gap) {
+  const Vec3 size = box.size();
+  Obstacles out;
+  auto put = [&](int axis, double x) { out.at[axis].push_back(packer::wrap_periodic(x - box.lo[axis], size[axis])); };
+  double r_max = 0;
+  for (const auto& s : tile) {
+    r_max = std::max(r_max, s.radius);
+    for (int a = 0; a < 3; ++a) put(a, s.centre[a] - s.radius), put(a, s.centre[a] + s.radius);
+  }
+  // Pairs from a cell grid over the tile: laterally periodic by the grid itself; along z the tiling's
+  // neighbours are found by querying one box height up.
+  const double reach = 2 * r_max * (1 + near_gap);
+  packer::CellGrid grid(size.x(), size.y(), box.lo.z(), box.hi.z(), reach, tile.size());
+  auto local = [&](const Vec3& c) {
+    return Vec3(packer::wrap_periodic(c.x() - box.lo.x(), size.x()), packer::wrap_periodic(c.y() - box.lo.y(), size.y()), c.z());
+  };
+  for (std::uint32_t i = 0; i < tile.size(); ++i) grid.insert(i, local(tile[i].centre));
+  for (std::uint32_t i = 0; i < tile.size(); ++i) {
+    const Vec3 ci = local(tile[i].centre);
+    for (const double up : {0.0, size.z()}) {
+      grid.for_each_candidate(ci + Vec3(0, 0, up), reach, [&](std::uint32_t j, const Vec3& shift) {
+        if (up == 0 && j <= i) return;  // each pair once; a pair across the z face is found from below only
+        const Vec3 d = local(tile[j].centre) + shift - Vec3(0, 0, up) - ci;
+        const double sum = tile[i].radius + tile[j].radius;
+        const double gap = d.norm() - sum;
+        if (up > 0) out.tiling_gap = std::min(out.tiling_gap, std::abs(gap));
+        if (gap > near_gap * sum) return;
+        const Vec3 point = tile[i].centre + d * (tile[i].radius / sum);
+        for (int a = 0; a < 3; ++a) put(a, point[a]);
+      });
+    }
+  }
+  return out;
+}
+
+// Distance from the face at 0 (and at the period) to the nearest obstacle.
+double distance_to_face(const std::vector<double>& at, double period) {
+  double d = kInf;
+  for (const double x : at) d = std::min({d, x, period - x});
+  return d;
+}
+
+// The face position in [0, period) farthest from every obstacle, and that distance: the middle of
+// the widest gap between neighbouring obstacles around the period.
+std::pair<double, double> clearest_position(std::vector<double> at, double period) {
+  if (at.empty()) return {0.0, kInf};
+  std::sort(at.begin(), at.end());
+  double best_gap = at.front() + period - at.back(), best_from = at.back();
+  for (std::size_t k = 1; k < at.size(); ++k)
+    if (at[k] - at[k - 1] > best_gap) best_gap = at[k] - at[k - 1], best_from = at[k - 1];
+  return {packer::wrap_periodic(best_from + best_gap / 2, period), best_gap / 2};
+}
+
+}  // namespace
+
+double FaceClearance::overall() const { return std::min({faces[0], faces[1], faces[2], tiling_gap}); }
+
+FaceClearance face_clearance(const std::vector<packer::Sphere>& spheres, const Box& box, double near_gap) {
+  const auto obs = obstacles(periodic_tile(spheres, box), box, near_gap);
+  FaceClearance c;
+  for (int a = 0; a < 3; ++a) c.faces[a] = distance_to_face(obs.at[a], box.size()[a]);
+  c.tiling_gap = obs.tiling_gap;
+  return c;
+}
+
+std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& spheres, const Vec3& size,
+                                           std::optional<std::array<double, 2>> xy, double z_min, double z_max, int max_tiles,
+                                           double near_gap) {
+  if (!(size.minCoeff() > 0)) throw std::invalid_argument("clearest_box: the box must have a positive size");
+  // The tile changes only where a sphere centre crosses the bottom or the top face; between two such
+  // heights its obstacles are fixed, and the bottom face may go anywhere in between.
+  std::vector<double> cuts{z_min, z_max};
+  for (const auto& s : spheres)
+    for (const double c : {s.centre.z(), s.centre.z() - size.z()})
+      if (c > z_min && c < z_max) cuts.push_back(c);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  const std::size_t intervals = std::max<std::size_t>(1, cuts.size() - 1);
+  const std::size_t stride = (intervals + max_tiles - 1) / std::max(1, max_tiles);
+  // Intervals from the middle of [z_min, z_max] outwards, so that a tie keeps the box central.
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < intervals; k += std::max<std::size_t>(1, stride)) order.push_back(k);
+  const double mid = 0.5 * (z_min + z_max);
+  auto centre_of = [&](std::size_t k) { return cuts.size() < 2 ? z_min : 0.5 * (cuts[k] + cuts[k + 1]); };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::abs(centre_of(a) - mid) < std::abs(centre_of(b) - mid); });
+
+  Box best;
+  FaceClearance best_c;
+  double best_overall = -kInf;
+  for (const std::size_t k : order) {
+    const double a = cuts[k], b = cuts.size() < 2 ? cuts[k] : cuts[k + 1];
+    Box box;
+    box.lo = {xy ? (*xy)[0] : 0.0, xy ? (*xy)[1] : 0.0, 0.5 * (a + b)};  // a height inside the interval names its tile
+    box.hi = box.lo + size;
+    const auto tile = periodic_tile(spheres, box);
+    if (tile.empty()) continue;
+    auto obs = obstacles(tile, box, near_gap);
+    FaceClearance c;
+    c.tiling_gap = obs.tiling_gap;
+    for (int axis = 0; axis < 2; ++axis) {
+      if (xy) {
+        c.faces[axis] = distance_to_face(obs.at[axis], size[axis]);
+      } else {
+        const auto [offset, clear] = clearest_position(obs.at[axis], size[axis]);
+        box.lo[axis] = offset;  // the obstacles are relative to lo = 0 here
+        c.faces[axis] = clear;
+      }
+    }
+    // Along z: the bottom face at lo.z + t, t in [a - lo.z, b - lo.z], moves past fixed obstacles. The
+    // best t is an end of that range or the middle between two neighbouring obstacles.
+    auto& at = obs.at[2];
+    const double H = size.z();
+    std::sort(at.begin(), at.end());
+    auto clear_at = [&](double t) {  // distance from the face at t (mod H) to the nearest obstacle
+      if (at.empty()) return kInf;
+      const double u = packer::wrap_periodic(t, H);
+      const auto hi = std::lower_bound(at.begin(), at.end(), u);
+      const double above = hi == at.end() ? at.front() + H - u : *hi - u;
+      const double below = hi == at.begin() ? u - (at.back() - H) : u - *(hi - 1);
+      return std::min(above, below);
+    };
+    const double t0 = a - box.lo.z(), t1 = b - box.lo.z();
+    double best_t = t0, best_z = clear_at(t0);
+    auto consider = [&](double t) {
+      if (t < t0 || t > t1) return;
+      if (const double cz = clear_at(t); cz > best_z) best_z = cz, best_t = t;
+    };
+    consider(t1);
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      const double m = i + 1 < at.size() ? 0.5 * (at[i] + at[i + 1]) : 0.5 * (at[i] + at.front() + H);
+      for (const double shift : {-H, 0.0, H}) consider(m + shift);
+    }
+    box.lo.z() += best_t;
+    c.faces[2] = best_z;
+    box.hi = box.lo + size;
+    if (c.overall() > best_overall) best_overall = c.overall(), best = box, best_c = c;
+  }
+  if (!(best_overall > -kInf)) throw std::invalid_argument(fmt::format("no box of height {} m with z0 in [{}, {}] m holds a sphere centre",
+                                                                       size.z(), z_min, z_max));
+  return {best, best_c};
 }
 
 }  // namespace porepack::meshing

@@ -2,6 +2,7 @@
 // The sample box cut from a packing, and the spheres that meet it with their periodic images.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "meshing/triangle_surface.hpp"
@@ -36,5 +37,30 @@ std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& ti
 
 /// The vector from a to b, each component wrapped to the nearest periodic image (periods = box size).
 Vec3 minimum_image(const Vec3& a, const Vec3& b, const Box& box);
+
+/// How clear of trouble the faces of a box are. Where a face grazes a sphere (cuts off a cap thinner
+/// than a cell, or passes less than a cell above it) or passes through a contact, snappyHexMesh pulls
+/// points of the cyclic face towards the sphere, off the face, and can leave inverted cells there
+/// (docs/meshing.md, "Where the box is cut"). Along z the tiling adds gaps between spheres that were
+/// not neighbours in the packing; a gap much thinner than a cell is as hard to mesh.
+struct FaceClearance {
+  std::array<double, 3> faces{0, 0, 0};  ///< per axis (m): the smallest distance from the face to a sphere's tangent plane or a contact point
+  double tiling_gap = 0;  ///< (m) the smallest |gap| between two spheres that the z tiling made neighbours (+inf if none)
+  /// The smallest of them all (m).
+  double overall() const;
+};
+
+/// The clearance of `box`'s faces for the periodic tile of `spheres` in it. Contacts are pairs closer
+/// than `near_gap` times their radii sum.
+FaceClearance face_clearance(const std::vector<packer::Sphere>& spheres, const Box& box, double near_gap = 0.05);
+
+/// The box of `size` whose faces are clearest (the largest FaceClearance::overall): lo.x and lo.y over
+/// the lateral period (whose size they must be) unless `xy` fixes them, lo.z anywhere in [z_min, z_max]
+/// (exactly, between the heights where the tile changes; at most `max_tiles` tiles are tried, evenly).
+/// The packing is periodic laterally, so every lateral origin samples it equally; the choice uses no
+/// mesh size, so every resolution of a scene meshes the same box.
+std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& spheres, const Vec3& size,
+                                           std::optional<std::array<double, 2>> xy, double z_min, double z_max,
+                                           int max_tiles = 512, double near_gap = 0.05);
 
 }  // namespace porepack::meshing

@@ -559,12 +559,19 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [mesh]
   const SectionReader me(section_table(root, "mesh", loc), "mesh", loc,
-                         {"box_z", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "stl"});
+                         {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "stl"});
   auto& m = sc.mesh;
   if (auto z = me.numbers("box_z", 2)) {
     if (lattice) me.fail("box_z", "does not apply to a lattice: the box is its period");
     if (!((*z)[0] >= 0 && (*z)[1] > (*z)[0])) me.fail("box_z", fmt::format("must be [z0, z1] with 0 <= z0 < z1 (metres), got [{}, {}]", (*z)[0], (*z)[1]));
     m.box_z = std::make_pair((*z)[0], (*z)[1]);
+  }
+  if (auto xy = me.numbers("box_xy", 2)) {
+    if (lattice) me.fail("box_xy", "does not apply to a lattice: the box is its period");
+    if (!((*xy)[0] >= 0 && (*xy)[0] < sc.domain.size_x && (*xy)[1] >= 0 && (*xy)[1] < sc.domain.size_y))
+      me.fail("box_xy", fmt::format("must be [x0, y0] with 0 <= x0 < {} and 0 <= y0 < {} (metres, within the period), got [{}, {}]",
+                                    sc.domain.size_x, sc.domain.size_y, (*xy)[0], (*xy)[1]));
+    m.box_xy = std::array<double, 2>{(*xy)[0], (*xy)[1]};
   }
   m.cells_per_diameter = me.number("cells_per_diameter", [](double v) { return v >= 2 && v <= 512; }, "in [2, 512]").value_or(acc.cells_per_diameter);
   m.refinement = static_cast<int>(me.integer("refinement", 0, 4).value_or(1));
@@ -665,6 +672,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     const bool extrapolate_default = extrapolate_by_default(sc);
     out += "\n[mesh]\n";
     if (m.box_z) out += fmt::format("box_z = [{}, {}]\n", toml_number(m.box_z->first), toml_number(m.box_z->second));
+    if (m.box_xy) out += fmt::format("box_xy = [{}, {}]\n", toml_number((*m.box_xy)[0]), toml_number((*m.box_xy)[1]));
     if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
     out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(m.contacts));
     if (m.contacts != "exact") out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));

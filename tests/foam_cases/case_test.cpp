@@ -2,11 +2,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "common/error.hpp"
 #include "foam_cases/case_writer.hpp"
@@ -62,6 +64,46 @@ TEST(CaseWriter, WritesACompleteCase) {
   EXPECT_EQ(info["lattice"]["kind"], "sc");
   EXPECT_EQ(info["regime"], "creeping");
   EXPECT_NEAR(info["reynolds"].get<double>(), 1e-3, 1e-15);
+}
+
+// checkPoreMesh (run_functions) with OpenFOAM replaced by stubs: the first checkMesh reports `bad`
+// inverted cells of 100000, the one after subsetMesh a clean mesh. Returns the exit code.
+int check_pore_mesh_with_stubs(const fs::path& case_dir, int bad) {
+  const fs::path bin = case_dir / "stub-bin";
+  fs::create_directories(bin);
+  auto stub = [&](const std::string& name, const std::string& body) {
+    std::ofstream(bin / name) << "#!/usr/bin/env bash\n" << body << "\n";
+    fs::permissions(bin / name, fs::perms::owner_all);
+  };
+  stub("checkMesh", fmt::format("echo '    cells:            100000'\necho '    Number of regions: 1 (OK).'\n"
+                                "if (( {0} > 0 )) && [[ ! -f log.subsetMesh ]]; then echo ' ***Zero or negative cell volume detected.  Minimum negative "
+                                "volume: -3.5e-16, Number of negative volume cells: {0}'; fi",
+                                bad));
+  stub("topoSet", "test -f system/topoSetDict.cut");
+  stub("subsetMesh", "[[ \"$*\" == 'keep -patch spheres -overwrite' ]]");
+  const std::string cmd = fmt::format("cd '{}' && PATH='{}':$PATH bash -c '. ./run_functions && checkPoreMesh' >stub.out 2>&1",
+                                      case_dir.string(), bin.string());
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CaseWriter, AFewInvertedCellsAreCutOutAndManyStopAllrun) {
+  const auto plan = sc_plan();
+  for (const int bad : {0, 2, 11}) {
+    TempDir dir;
+    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+    EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("\ncheckPoreMesh\n"));
+    const int rc = check_pore_mesh_with_stubs(dir.path, bad);
+    if (bad <= 10) {  // one in 10^4 of the stub's 100000 cells
+      EXPECT_EQ(rc, 0) << bad << slurp(dir.path / "stub.out");
+      EXPECT_EQ(fs::exists(dir.path / "log.subsetMesh"), bad > 0) << bad;
+      EXPECT_EQ(fs::exists(dir.path / "log.checkMesh.cut"), bad > 0) << bad;
+    } else {
+      EXPECT_EQ(rc, 1) << slurp(dir.path / "stub.out");
+      EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("11 inverted cells of 100000"));
+      EXPECT_FALSE(fs::exists(dir.path / "log.subsetMesh"));
+    }
+  }
 }
 
 TEST(CaseWriter, InertiaOnlyWhenReynoldsMatters) {

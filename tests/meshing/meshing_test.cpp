@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -115,6 +116,94 @@ TEST(PeriodicSample, RejectsASphereWiderThanTheBox) {
   const Box box{Vec3(0, 0, 0), Vec3(1, 1, 1)};
   EXPECT_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.6}}, box), std::invalid_argument);
   EXPECT_NO_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.5}}, box));  // SC at touching
+}
+
+// Brute force for face_clearance: every sphere's tangent planes and every near contact, with the
+// z tiling's pairs found over all images.
+FaceClearance brute_clearance(const std::vector<packer::Sphere>& spheres, const Box& box, double near_gap) {
+  const auto tile = periodic_tile(spheres, box);
+  const Vec3 size = box.size();
+  FaceClearance c;
+  c.faces = {1e300, 1e300, 1e300};
+  c.tiling_gap = std::numeric_limits<double>::infinity();
+  auto face_distance = [&](int a, double x) {
+    const double u = x - box.lo[a] - size[a] * std::floor((x - box.lo[a]) / size[a]);
+    return std::min(u, size[a] - u);
+  };
+  for (const auto& s : tile)
+    for (int a = 0; a < 3; ++a)
+      c.faces[a] = std::min({c.faces[a], face_distance(a, s.centre[a] - s.radius), face_distance(a, s.centre[a] + s.radius)});
+  for (std::size_t i = 0; i < tile.size(); ++i) {
+    for (std::size_t j = i + 1; j < tile.size(); ++j) {
+      const Vec3 d = minimum_image(tile[i].centre, tile[j].centre, box);
+      const double sum = tile[i].radius + tile[j].radius, gap = d.norm() - sum;
+      const double dz = tile[j].centre.z() - tile[i].centre.z();
+      if (std::abs(d.z() - dz) > 0.5 * size.z()) c.tiling_gap = std::min(c.tiling_gap, std::abs(gap));  // across the z face
+      if (gap > near_gap * sum) continue;
+      const Vec3 p = tile[i].centre + d * (tile[i].radius / sum);
+      for (int a = 0; a < 3; ++a) c.faces[a] = std::min(c.faces[a], face_distance(a, p[a]));
+    }
+  }
+  return c;
+}
+
+std::vector<packer::Sphere> random_pile(int n, double x, double y, double z, std::uint64_t seed) {
+  std::vector<packer::Sphere> spheres;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  for (int k = 0; k < n; ++k) spheres.push_back({Vec3(uniform() * x, uniform() * y, uniform() * z), 0.2 + 0.2 * uniform()});
+  return spheres;
+}
+
+TEST(FaceClearance, MatchesBruteForce) {
+  const auto spheres = random_pile(300, 3, 3, 12, 7);
+  for (const Box& box : {Box{Vec3(0, 0, 4), Vec3(3, 3, 7)}, Box{Vec3(1.3, 2.9, 5.1), Vec3(4.3, 5.9, 8.1)}}) {
+    const auto got = face_clearance(spheres, box, 0.05);
+    const auto want = brute_clearance(spheres, box, 0.05);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(got.faces[a], want.faces[a], 1e-12) << a;
+    // The grid finds the tiling's pairs within its reach only; the nearest ones are what matters.
+    if (want.tiling_gap < 0.4) {
+      EXPECT_NEAR(got.tiling_gap, want.tiling_gap, 1e-12);
+    }
+  }
+}
+
+TEST(FaceClearance, TheClearestBoxBeatsEveryBoxOfAFineScan) {
+  const auto spheres = random_pile(300, 3, 3, 12, 11);
+  const Vec3 size(3, 3, 3);
+  const auto [box, clear] = clearest_box(spheres, size, std::nullopt, 4, 6);
+  EXPECT_GE(box.lo.z(), 4);
+  EXPECT_LE(box.lo.z(), 6);
+  EXPECT_NEAR((box.hi - box.lo - size).norm(), 0, 1e-12);
+  // What it reports is what the box has.
+  const auto check = face_clearance(spheres, box, 0.05);
+  EXPECT_NEAR(check.overall(), clear.overall(), 1e-12);
+  // No box of a 24 x 24 x 41 scan of origins is clearer.
+  double scan_best = 0;
+  for (int i = 0; i < 24; ++i)
+    for (int j = 0; j < 24; ++j)
+      for (int k = 0; k <= 40; ++k) {
+        const Vec3 lo(3.0 * i / 24, 3.0 * j / 24, 4 + 2.0 * k / 40);
+        scan_best = std::max(scan_best, face_clearance(spheres, Box{lo, lo + size}, 0.05).overall());
+      }
+  EXPECT_GE(clear.overall(), scan_best - 1e-12);
+  EXPECT_GT(clear.overall(), face_clearance(spheres, Box{Vec3(0, 0, 5), Vec3(3, 3, 8)}, 0.05).overall());
+}
+
+TEST(FaceClearance, AFixedOriginIsKeptAndAGrazedFaceIsAvoided) {
+  // A sphere whose top is 1e-9 below the face y = 0 of the default origin: the choice moves the face.
+  const std::vector<packer::Sphere> spheres = {{Vec3(0.5, -0.3 + 2 - 1e-9, 0.5), 0.3}, {Vec3(1.5, 1.0, 0.6), 0.3}};
+  const Vec3 size(2, 2, 2);
+  EXPECT_LT(face_clearance(spheres, Box{Vec3(0, 0, 0), Vec3(2, 2, 2)}).faces[1], 1e-8);
+  const auto [box, clear] = clearest_box(spheres, size, std::nullopt, 0, 0);
+  EXPECT_GT(clear.faces[1], 0.1);
+  EXPECT_EQ(box.lo.z(), 0);
+  const auto [fixed, fixed_clear] = clearest_box(spheres, size, std::array<double, 2>{0, 0}, 0, 0);
+  EXPECT_EQ(fixed.lo, Vec3(0, 0, 0));
+  EXPECT_LT(fixed_clear.faces[1], 1e-8);
+  EXPECT_THROW(clearest_box(spheres, size, std::nullopt, 10, 12), std::invalid_argument);  // no centre there
 }
 
 TEST(Lens, KnownCases) {

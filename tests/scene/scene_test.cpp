@@ -280,6 +280,17 @@ TEST(Scene, MeshAndFlowKeysAreChecked) {
   EXPECT_THAT(error_of(kMinimal + "[flow]\nreynolds = 500\n"), HasSubstr("(0, 100]"));
   EXPECT_THAT(error_of(kMinimal + "[flow]\nviscosty = 1\n"), HasSubstr("did you mean 'viscosity'"));
   EXPECT_THAT(error_of(kLattice + "[mesh]\nbox_z = [0, 1]\n"), HasSubstr("does not apply to a lattice"));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nbox_xy = [0.01, 0]\n"), HasSubstr("0 <= x0 < 0.01 and 0 <= y0 < 0.02"));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nbox_xy = [0]\n"), HasSubstr("box_xy"));
+  EXPECT_THAT(error_of(kLattice + "[mesh]\nbox_xy = [0, 0]\n"), HasSubstr("does not apply to a lattice"));
+  // A fixed lateral origin is echoed, and read back the same.
+  auto s = parse_scene(kMinimal + "[mesh]\nbox_xy = [0.001, 0.0125]\n", "s.toml");
+  s.has_flow = true;
+  const auto echo = parse_scene(to_toml(s), "echo");
+  ASSERT_TRUE(echo.mesh.box_xy);
+  EXPECT_EQ((*echo.mesh.box_xy)[0], 0.001);
+  EXPECT_EQ((*echo.mesh.box_xy)[1], 0.0125);
+  EXPECT_FALSE(parse_scene(kMinimal, "s.toml").mesh.box_xy);
 }
 
 TEST(Scene, MissingFileIsAnInputError) {
