@@ -108,11 +108,15 @@ Planned plan_for(const MeshOptions& opt) {
         throw common::InputError(fmt::format("{}: the packing ({} spheres, top {:.6g} m) has no bulk window with [analysis] margin = {} "
                                              "mean diameters; pack more spheres, lower the margin or give [mesh] box_z",
                                              sc.source, spheres.size(), top, sc.analysis.margin));
+      // In the middle of the bulk window. Not chosen for clear faces: the height decides which spheres
+      // the tile holds and how the z tiling joins them, and the clearest heights are where few spheres
+      // cross the faces, i.e. loose seams (measured: docs/meshing.md).
       h = std::min(bulk.thickness(), period);
-      z_min = bulk.z_lo, z_max = bulk.z_hi - h;  // anywhere in the bulk window
+      z_min = z_max = 0.5 * (bulk.z_lo + bulk.z_hi) - h / 2;
     }
-    // Where the faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp); what the box
-    // samples does not, so its origin is chosen where the faces are clearest.
+    // Where the lateral faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp), and the
+    // packing is periodic laterally, so every lateral origin samples the same medium: the origin is
+    // chosen where the faces are clearest.
     try {
       std::tie(box, clearance) = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z_min, z_max);
     } catch (const std::invalid_argument& e) {

@@ -59,7 +59,7 @@ struct PackingSection {
 
 /// [mesh]: the sample box and the surfaces snappyHexMesh meshes (docs/meshing.md).
 struct MeshSection {
-  std::optional<std::pair<double, double>> box_z;  ///< [z0, z1] (m); default: the clearest height in the bulk window
+  std::optional<std::pair<double, double>> box_z;  ///< [z0, z1] (m); default: centred in the bulk window
   std::optional<std::array<double, 2>> box_xy;  ///< lateral origin [x0, y0] (m); default: the clearest (meshing/sample_box.hpp)
   double cells_per_diameter = 0;       ///< surface cells per mean diameter; default from [flow] accuracy
   int refinement = 1;                  ///< snappy surface refinement level
