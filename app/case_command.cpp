@@ -94,15 +94,15 @@ Planned plan_for(const MeshOptions& opt) {
     const double D = sum_d / static_cast<double>(std::max<std::size_t>(1, spheres.size()));
     const analysis::Slab bulk{sc.analysis.margin * D, top - sc.analysis.margin * D};
     const double period = std::max(sc.domain.size_x, sc.domain.size_y);
-    double z_min, z_max, h;  // the range of the box's lo.z, and its height
+    double z0, h;  // the box's lo.z and its height
     if (sc.mesh.box_z) {
-      const auto [z0, z1] = *sc.mesh.box_z;
+      const auto [lo_z, z1] = *sc.mesh.box_z;
       if (z1 > top)
-        throw common::InputError(fmt::format("{}: [mesh] box_z = [{}, {}] reaches above the packing's top {} m", sc.source, z0, z1, top));
-      if (z0 < bulk.z_lo || z1 > bulk.z_hi)
+        throw common::InputError(fmt::format("{}: [mesh] box_z = [{}, {}] reaches above the packing's top {} m", sc.source, lo_z, z1, top));
+      if (lo_z < bulk.z_lo || z1 > bulk.z_hi)
         fmt::print(stderr, "warning: [mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m ([analysis] margin = {} D): "
-                           "the box holds floor or top layers\n", z0, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin);
-      z_min = z_max = z0, h = z1 - z0;
+                           "the box holds floor or top layers\n", lo_z, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin);
+      z0 = lo_z, h = z1 - lo_z;
     } else {
       if (!(bulk.thickness() > 0))
         throw common::InputError(fmt::format("{}: the packing ({} spheres, top {:.6g} m) has no bulk window with [analysis] margin = {} "
@@ -112,13 +112,13 @@ Planned plan_for(const MeshOptions& opt) {
       // the tile holds and how the z tiling joins them, and the clearest heights are where few spheres
       // cross the faces, i.e. loose seams (measured: docs/meshing.md).
       h = std::min(bulk.thickness(), period);
-      z_min = z_max = 0.5 * (bulk.z_lo + bulk.z_hi) - h / 2;
+      z0 = 0.5 * (bulk.z_lo + bulk.z_hi) - h / 2;
     }
     // Where the lateral faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp), and the
     // packing is periodic laterally, so every lateral origin samples the same medium: the origin is
     // chosen where the faces are clearest.
     try {
-      std::tie(box, clearance) = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z_min, z_max);
+      std::tie(box, clearance) = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0);
     } catch (const std::invalid_argument& e) {
       throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
     }
@@ -141,7 +141,6 @@ Planned plan_for(const MeshOptions& opt) {
         fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
                            "k was measured to converge as h^2 (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
       p.coarse = meshing::plan_mesh(spheres, box, half);
-      p.coarse->face_clearance = clearance;
     }
   } catch (const std::invalid_argument& e) {
     throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));

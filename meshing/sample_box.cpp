@@ -141,80 +141,30 @@ FaceClearance face_clearance(const std::vector<packer::Sphere>& spheres, const B
 }
 
 std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& spheres, const Vec3& size,
-                                           std::optional<std::array<double, 2>> xy, double z_min, double z_max, int max_tiles,
-                                           double near_gap) {
+                                           std::optional<std::array<double, 2>> xy, double z0, double near_gap) {
   if (!(size.minCoeff() > 0)) throw std::invalid_argument("clearest_box: the box must have a positive size");
-  // The tile changes only where a sphere centre crosses the bottom or the top face; between two such
-  // heights its obstacles are fixed, and the bottom face may go anywhere in between.
-  std::vector<double> cuts{z_min, z_max};
-  for (const auto& s : spheres)
-    for (const double c : {s.centre.z(), s.centre.z() - size.z()})
-      if (c > z_min && c < z_max) cuts.push_back(c);
-  std::sort(cuts.begin(), cuts.end());
-  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-  const std::size_t intervals = std::max<std::size_t>(1, cuts.size() - 1);
-  const std::size_t stride = (intervals + max_tiles - 1) / std::max(1, max_tiles);
-  // Intervals from the middle of [z_min, z_max] outwards, so that a tie keeps the box central.
-  std::vector<std::size_t> order;
-  for (std::size_t k = 0; k < intervals; k += std::max<std::size_t>(1, stride)) order.push_back(k);
-  const double mid = 0.5 * (z_min + z_max);
-  auto centre_of = [&](std::size_t k) { return cuts.size() < 2 ? z_min : 0.5 * (cuts[k] + cuts[k + 1]); };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::abs(centre_of(a) - mid) < std::abs(centre_of(b) - mid); });
-
-  Box best;
-  FaceClearance best_c;
-  double best_overall = -kInf;
-  for (const std::size_t k : order) {
-    const double a = cuts[k], b = cuts.size() < 2 ? cuts[k] : cuts[k + 1];
-    Box box;
-    box.lo = {xy ? (*xy)[0] : 0.0, xy ? (*xy)[1] : 0.0, 0.5 * (a + b)};  // a height inside the interval names its tile
-    box.hi = box.lo + size;
-    const auto tile = periodic_tile(spheres, box);
-    if (tile.empty()) continue;
-    auto obs = obstacles(tile, box, near_gap);
-    FaceClearance c;
-    c.tiling_gap = obs.tiling_gap;
-    for (int axis = 0; axis < 2; ++axis) {
-      if (xy) {
-        c.faces[axis] = distance_to_face(obs.at[axis], size[axis]);
-      } else {
-        const auto [offset, clear] = clearest_position(obs.at[axis], size[axis]);
-        box.lo[axis] = offset;  // the obstacles are relative to lo = 0 here
-        c.faces[axis] = clear;
-      }
+  Box box;
+  box.lo = {xy ? (*xy)[0] : 0.0, xy ? (*xy)[1] : 0.0, z0};
+  box.hi = box.lo + size;
+  const auto tile = periodic_tile(spheres, box);
+  if (tile.empty())
+    throw std::invalid_argument(fmt::format("no sphere centre lies in the box of height {} m from z = {} m", size.z(), z0));
+  // The obstacles are relative to lo, so the clearest lateral offsets are added to it.
+  const auto obs = obstacles(tile, box, near_gap);
+  FaceClearance c;
+  c.tiling_gap = obs.tiling_gap;
+  c.faces[2] = distance_to_face(obs.at[2], size.z());
+  for (int axis = 0; axis < 2; ++axis) {
+    if (xy) {
+      c.faces[axis] = distance_to_face(obs.at[axis], size[axis]);
+    } else {
+      const auto [offset, clear] = clearest_position(obs.at[axis], size[axis]);
+      box.lo[axis] = offset;
+      c.faces[axis] = clear;
     }
-    // Along z: the bottom face at lo.z + t, t in [a - lo.z, b - lo.z], moves past fixed obstacles. The
-    // best t is an end of that range or the middle between two neighbouring obstacles.
-    auto& at = obs.at[2];
-    const double H = size.z();
-    std::sort(at.begin(), at.end());
-    auto clear_at = [&](double t) {  // distance from the face at t (mod H) to the nearest obstacle
-      if (at.empty()) return kInf;
-      const double u = packer::wrap_periodic(t, H);
-      const auto hi = std::lower_bound(at.begin(), at.end(), u);
-      const double above = hi == at.end() ? at.front() + H - u : *hi - u;
-      const double below = hi == at.begin() ? u - (at.back() - H) : u - *(hi - 1);
-      return std::min(above, below);
-    };
-    const double t0 = a - box.lo.z(), t1 = b - box.lo.z();
-    double best_t = t0, best_z = clear_at(t0);
-    auto consider = [&](double t) {
-      if (t < t0 || t > t1) return;
-      if (const double cz = clear_at(t); cz > best_z) best_z = cz, best_t = t;
-    };
-    consider(t1);
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      const double m = i + 1 < at.size() ? 0.5 * (at[i] + at[i + 1]) : 0.5 * (at[i] + at.front() + H);
-      for (const double shift : {-H, 0.0, H}) consider(m + shift);
-    }
-    box.lo.z() += best_t;
-    c.faces[2] = best_z;
-    box.hi = box.lo + size;
-    if (c.overall() > best_overall) best_overall = c.overall(), best = box, best_c = c;
   }
-  if (!(best_overall > -kInf)) throw std::invalid_argument(fmt::format("no box of height {} m with z0 in [{}, {}] m holds a sphere centre",
-                                                                       size.z(), z_min, z_max));
-  return {best, best_c};
+  box.hi = box.lo + size;
+  return {box, c};
 }
 
 }  // namespace porepack::meshing

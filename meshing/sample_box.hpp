@@ -54,13 +54,13 @@ struct FaceClearance {
 /// than `near_gap` times their radii sum.
 FaceClearance face_clearance(const std::vector<packer::Sphere>& spheres, const Box& box, double near_gap = 0.05);
 
-/// The box of `size` whose faces are clearest (the largest FaceClearance::overall): lo.x and lo.y over
-/// the lateral period (whose size they must be) unless `xy` fixes them, lo.z anywhere in [z_min, z_max]
-/// (exactly, between the heights where the tile changes; at most `max_tiles` tiles are tried, evenly).
-/// The packing is periodic laterally, so every lateral origin samples it equally; the choice uses no
-/// mesh size, so every resolution of a scene meshes the same box.
+/// The box of `size` from height `z0` whose lateral faces are clearest (the largest
+/// FaceClearance::faces along x and y): lo.x and lo.y over the lateral period (whose size they must
+/// be) unless `xy` fixes them. The packing is periodic laterally, so every lateral origin samples it
+/// equally; the choice uses no mesh size, so every resolution of a scene meshes the same box. The
+/// height is the caller's: the clearest heights are loose seams (docs/meshing.md). Throws
+/// std::invalid_argument if no sphere centre lies in the box.
 std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& spheres, const Vec3& size,
-                                           std::optional<std::array<double, 2>> xy, double z_min, double z_max,
-                                           int max_tiles = 512, double near_gap = 0.05);
+                                           std::optional<std::array<double, 2>> xy, double z0, double near_gap = 0.05);
 
 }  // namespace porepack::meshing

@@ -170,26 +170,28 @@ TEST(FaceClearance, MatchesBruteForce) {
   }
 }
 
-TEST(FaceClearance, TheClearestBoxBeatsEveryBoxOfAFineScan) {
+TEST(FaceClearance, TheClearestBoxBeatsEveryLateralOriginOfAFineScan) {
   const auto spheres = random_pile(300, 3, 3, 12, 11);
   const Vec3 size(3, 3, 3);
-  const auto [box, clear] = clearest_box(spheres, size, std::nullopt, 4, 6);
-  EXPECT_GE(box.lo.z(), 4);
-  EXPECT_LE(box.lo.z(), 6);
+  const auto [box, clear] = clearest_box(spheres, size, std::nullopt, 5);
+  EXPECT_EQ(box.lo.z(), 5);
   EXPECT_NEAR((box.hi - box.lo - size).norm(), 0, 1e-12);
   // What it reports is what the box has.
   const auto check = face_clearance(spheres, box, 0.05);
-  EXPECT_NEAR(check.overall(), clear.overall(), 1e-12);
-  // No box of a 24 x 24 x 41 scan of origins is clearer.
-  double scan_best = 0;
-  for (int i = 0; i < 24; ++i)
-    for (int j = 0; j < 24; ++j)
-      for (int k = 0; k <= 40; ++k) {
-        const Vec3 lo(3.0 * i / 24, 3.0 * j / 24, 4 + 2.0 * k / 40);
-        scan_best = std::max(scan_best, face_clearance(spheres, Box{lo, lo + size}, 0.05).overall());
-      }
-  EXPECT_GE(clear.overall(), scan_best - 1e-12);
-  EXPECT_GT(clear.overall(), face_clearance(spheres, Box{Vec3(0, 0, 5), Vec3(3, 3, 8)}, 0.05).overall());
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(check.faces[a], clear.faces[a], 1e-12) << a;
+  EXPECT_NEAR(check.tiling_gap, clear.tiling_gap, 1e-12);
+  // No lateral origin of a 48 x 48 scan has clearer x or y faces.
+  double scan_x = 0, scan_y = 0;
+  for (int i = 0; i < 48; ++i)
+    for (int j = 0; j < 48; ++j) {
+      const Vec3 lo(3.0 * i / 48, 3.0 * j / 48, 5);
+      const auto c = face_clearance(spheres, Box{lo, lo + size}, 0.05);
+      scan_x = std::max(scan_x, c.faces[0]), scan_y = std::max(scan_y, c.faces[1]);
+    }
+  EXPECT_GE(clear.faces[0], scan_x - 1e-12);
+  EXPECT_GE(clear.faces[1], scan_y - 1e-12);
+  const auto origin = face_clearance(spheres, Box{Vec3(0, 0, 5), Vec3(3, 3, 8)}, 0.05);
+  EXPECT_GT(std::min(clear.faces[0], clear.faces[1]), std::min(origin.faces[0], origin.faces[1]));
 }
 
 TEST(FaceClearance, AFixedOriginIsKeptAndAGrazedFaceIsAvoided) {
@@ -197,13 +199,13 @@ TEST(FaceClearance, AFixedOriginIsKeptAndAGrazedFaceIsAvoided) {
   const std::vector<packer::Sphere> spheres = {{Vec3(0.5, -0.3 + 2 - 1e-9, 0.5), 0.3}, {Vec3(1.5, 1.0, 0.6), 0.3}};
   const Vec3 size(2, 2, 2);
   EXPECT_LT(face_clearance(spheres, Box{Vec3(0, 0, 0), Vec3(2, 2, 2)}).faces[1], 1e-8);
-  const auto [box, clear] = clearest_box(spheres, size, std::nullopt, 0, 0);
+  const auto [box, clear] = clearest_box(spheres, size, std::nullopt, 0);
   EXPECT_GT(clear.faces[1], 0.1);
   EXPECT_EQ(box.lo.z(), 0);
-  const auto [fixed, fixed_clear] = clearest_box(spheres, size, std::array<double, 2>{0, 0}, 0, 0);
+  const auto [fixed, fixed_clear] = clearest_box(spheres, size, std::array<double, 2>{0, 0}, 0);
   EXPECT_EQ(fixed.lo, Vec3(0, 0, 0));
   EXPECT_LT(fixed_clear.faces[1], 1e-8);
-  EXPECT_THROW(clearest_box(spheres, size, std::nullopt, 10, 12), std::invalid_argument);  // no centre there
+  EXPECT_THROW(clearest_box(spheres, size, std::nullopt, 10), std::invalid_argument);  // no centre there
 }
 
 TEST(Lens, KnownCases) {
