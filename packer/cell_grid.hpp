@@ -97,16 +97,22 @@ void CellGrid::for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const {
   const long x0 = static_cast<long>(std::floor((lo.x() - slack_x) / ex_)), x1 = static_cast<long>(std::floor((hi.x() + slack_x) / ex_));
   const long y0 = static_cast<long>(std::floor((lo.y() - slack_y) / ey_)), y1 = static_cast<long>(std::floor((hi.y() + slack_y) / ey_));
   const int z0 = cell_z(lo.z() - 1e-9 * ez_), z1 = cell_z(hi.z() + 1e-9 * ez_);
+  // The wrapped index and the period count advance with the raw index, so the loops divide once per
+  // query, not per cell (integer division was a third of the rearrangement's time).
+  auto floor_div = [](long k, long n) { return k >= 0 ? k / n : -((-k + n - 1) / n); };
+  const long py0 = floor_div(y0, ny_), px0 = floor_div(x0, nx_);
   for (int iz = z0; iz <= z1; ++iz) {
+    long wy = y0 - py0 * ny_, py = py0;
     for (long ry = y0; ry <= y1; ++ry) {
-      const long wy = ((ry % ny_) + ny_) % ny_;
-      const double shift_y = size_y_ * static_cast<double>((ry - wy) / ny_);
+      const double shift_y = size_y_ * static_cast<double>(py);
+      const std::uint32_t row = cell_index(0, static_cast<int>(wy), iz);
+      long wx = x0 - px0 * nx_, px = px0;
       for (long rx = x0; rx <= x1; ++rx) {
-        const long wx = ((rx % nx_) + nx_) % nx_;
-        const double shift_x = size_x_ * static_cast<double>((rx - wx) / nx_);
-        const Vec3 shift(shift_x, shift_y, 0.0);
-        for (std::uint32_t id = head_[cell_index(static_cast<int>(wx), static_cast<int>(wy), iz)]; id != kNone; id = next_[id]) f(id, shift);
+        const Vec3 shift(size_x_ * static_cast<double>(px), shift_y, 0.0);
+        for (std::uint32_t id = head_[row + static_cast<std::uint32_t>(wx)]; id != kNone; id = next_[id]) f(id, shift);
+        if (++wx == nx_) wx = 0, ++px;
       }
+      if (++wy == ny_) wy = 0, ++py;
     }
   }
 }
