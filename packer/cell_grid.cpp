@@ -28,6 +28,7 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
   next_.assign(capacity, kNone);
   prev_.assign(capacity, kNone);
   cell_of_.assign(capacity, kNone);
+  column_top_.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<double>::infinity());
 }
 
 CellGrid CellGrid::for_packing(const Packing& packing, double min_edge) {
@@ -57,7 +58,22 @@ void CellGrid::insert(std::uint32_t id, const Vec3& centre) {
   if (head_[c] != kNone) prev_[head_[c]] = id;
   head_[c] = id;
   cell_of_[id] = c;
+  double& top = column_top_[c % (static_cast<std::uint32_t>(nx_) * static_cast<std::uint32_t>(ny_))];
+  top = std::max(top, centre.z());
   ++version_;
+}
+
+double CellGrid::highest_centre(double x0, double x1, double y0, double y1) const {
+  // Raw column indices as in for_each_in_box; a range as wide as the period covers every column.
+  const long i0 = static_cast<long>(std::floor(x0 / ex_ - 1e-9)), i1 = static_cast<long>(std::floor(x1 / ex_ + 1e-9));
+  const long j0 = static_cast<long>(std::floor(y0 / ey_ - 1e-9)), j1 = static_cast<long>(std::floor(y1 / ey_ + 1e-9));
+  const long ni = std::min<long>(i1 - i0 + 1, nx_), nj = std::min<long>(j1 - j0 + 1, ny_);
+  double top = -std::numeric_limits<double>::infinity();
+  for (long j = 0; j < nj; ++j) {
+    const long wy = (((j0 + j) % ny_) + ny_) % ny_;
+    for (long i = 0; i < ni; ++i) top = std::max(top, column_top_[static_cast<std::size_t>(wy * nx_ + (((i0 + i) % nx_) + nx_) % nx_)]);
+  }
+  return top;
 }
 
 void CellGrid::remove(std::uint32_t id) {

@@ -48,6 +48,11 @@ class CellGrid {
   template <class F>
   void for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const;
 
+  /// An upper bound (m) on the centre height of every held sphere whose cell column meets the
+  /// rectangle [x0, x1] x [y0, y1] (periodic, any width): the highest centre ever inserted into those
+  /// columns (removals do not lower it); -infinity if none was. A falling sphere meets nothing above it.
+  double highest_centre(double x0, double x1, double y0, double y1) const;
+
   /// Counts insertions, removals and moves: a cache of the grid's contents is stale when it changed.
   std::uint64_t version() const { return version_; }
   double period_x() const { return size_x_; }  ///< X (m)
@@ -80,6 +85,7 @@ class CellGrid {
   std::vector<std::uint32_t> next_;     // next id in the same cell
   std::vector<std::uint32_t> prev_;     // previous id in the same cell (kNone for the head)
   std::vector<std::uint32_t> cell_of_;  // cell of each id (kNone if not held)
+  std::vector<double> column_top_;      // highest centre z ever inserted into each (x, y) column
   std::uint64_t version_ = 0;
 };
 

@@ -27,32 +27,30 @@ class Rearranger {
       : packing_(packing),
         spec_(spec),
         rng_(spec.seed, Stream::rearrangement),
+        order_(lowest_first(packing)),
+        work_(in_order(packing, order_)),
         r_max_(max_radius(packing)),
         d_c_(2 * r_max_ * (1 + 1e-6)),
         grid_(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), d_c_, packing.spheres.size()),
-        roller_(packing.spheres, grid_, r_max_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
+        roller_(work_, grid_, r_max_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
 
   RearrangementStats run(std::vector<SupportKind>* kinds) {
     auto& sp = packing_.spheres;
     const std::size_t n = sp.size();
     std::vector<SupportKind> kind(n, SupportKind::none);
-    // Lowest first (Fig. 1); registered spheres never move, so one sort gives the whole order.
-    std::vector<std::uint32_t> order(n);
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return sp[a].centre.z() < sp[b].centre.z(); });
-
     double volume0 = 0, volume1 = 0;
     std::vector<bool> removed(n, false);
     common::Progress progress("pack", n);
     for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t i = order[k];
-      volume0 += cube(sp[i].radius);
-      if (!settle(i, kind[i])) {
+      const std::uint32_t i = order_[k];
+      volume0 += cube(work_[k].radius);
+      if (!settle(static_cast<std::uint32_t>(k), kind[i])) {
         removed[i] = true;
         ++stats_.removed;
       } else {
-        volume1 += cube(sp[i].radius);
+        volume1 += cube(work_[k].radius);
       }
+      sp[i] = work_[k];
       progress.update(k + 1);
     }
     progress.finish();
@@ -73,6 +71,21 @@ class Rearranger {
 
  private:
   static double cube(double r) { return r * r * r; }
+  // Lowest first (Fig. 1); registered spheres never move, so one sort gives the whole order.
+  static std::vector<std::uint32_t> lowest_first(const Packing& p) {
+    std::vector<std::uint32_t> order(p.spheres.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return p.spheres[a].centre.z() < p.spheres[b].centre.z(); });
+    return order;
+  }
+  // The spheres in that order: the registered spheres near the front are then neighbours in memory
+  // too, which keeps the descents' working set in cache at 10^6 spheres.
+  static std::vector<Sphere> in_order(const Packing& p, const std::vector<std::uint32_t>& order) {
+    std::vector<Sphere> out;
+    out.reserve(order.size());
+    for (const auto i : order) out.push_back(p.spheres[i]);
+    return out;
+  }
   static double max_radius(const Packing& p) {
     double r = 0;
     for (const auto& s : p.spheres) r = std::max(r, s.radius);
@@ -108,8 +121,8 @@ class Rearranger {
       }
       const Vec3 margin = Vec3::Constant(r + r_max_);
       grid_.for_each_in_box(p - margin, p + margin, [&](std::uint32_t j, const Vec3& shift) {
-        const Vec3 delta = p - (packing_.spheres[j].centre + shift);
-        const double sum = r + packing_.spheres[j].radius;
+        const Vec3 delta = p - (work_[j].centre + shift);
+        const double sum = r + work_[j].radius;
         const double d2 = delta.squaredNorm();
         if (d2 >= sum * sum * (1 - kOverlapTol) * (1 - kOverlapTol)) return;
         const double d = std::sqrt(d2);
@@ -129,9 +142,9 @@ class Rearranger {
     return false;
   }
 
-  // Finds N_s stable sites for sphere i, registers it at site I; false if it had to be given up.
+  // Finds N_s stable sites for sphere i (of work_), registers it at site I; false if it had to be given up.
   bool settle(std::uint32_t i, SupportKind& kind_out) {
-    auto& s = packing_.spheres[i];
+    auto& s = work_[i];
     Vec3 p = wrapped(s.centre);
     double r = s.radius;
     int kicks = 0;
@@ -179,6 +192,8 @@ class Rearranger {
   Packing& packing_;
   const RearrangementSpec& spec_;
   RandomStream rng_;
+  std::vector<std::uint32_t> order_;  // processing order: order_[k] is the packing index of work_[k]
+  std::vector<Sphere> work_;          // the spheres in that order; the grid's ids index it
   double r_max_, d_c_;
   CellGrid grid_;
   Roller roller_;

@@ -76,25 +76,40 @@ struct Arc {
   }
 };
 
+}  // namespace
+
+// The buffers of a descent, kept by the Roller so that its descents do not allocate.
+struct DescentScratch {
+  std::vector<Obstacle> near, touching, touching_copy, forced, active;
+  std::vector<Contact> cs;
+  std::vector<Vec3> normals;
+};
+
+namespace {
+
 class Descent {
  public:
-  Descent(Neighbourhood& hood, const CellGrid& grid, double r_max, const RollingSpec& spec, double r, RandomStream& rng)
-      : hood_(hood), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng) {}
+  Descent(Neighbourhood& hood, const CellGrid& grid, double r_max, const RollingSpec& spec, double r, RandomStream& rng,
+          DescentScratch& scratch)
+      : hood_(hood), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), near_(scratch.near) {}
 
   RollResult run(Vec3 p) {
     RollResult out;
-    std::vector<Obstacle> forced;  // contacts a curved path would enter at once: roll on them too
-    std::vector<Contact> cs;
+    auto& forced = sc_.forced;  // contacts a curved path would enter at once: roll on them too
+    auto& cs = sc_.cs;
+    auto& touching = sc_.touching_copy;  // a copy: the buffers are reused by the motion below
+    auto& active = sc_.active;
+    forced.clear();
     for (out.events = 0; out.events < spec_.max_events; ++out.events) {
       const bool on_floor = p.z() - r_ <= kContactTol * r_;
-      const auto touching = contacts(p);  // a copy: the buffers are reused by the motion below
+      touching = contacts(p);
       cs.clear();
       for (const auto& o : touching) cs.push_back({o.centre, o.radius});
       out.kind = stable_kind(p, r_, cs, on_floor, spec_.rules);
       if (out.kind != SupportKind::none) break;
 
       // Which contacts to keep: gravity projected onto the cone of feasible directions.
-      std::vector<Obstacle> active = project(p, touching);
+      project(p, touching, active);
       for (const auto& f : forced)
         if (std::none_of(active.begin(), active.end(), [&](const Obstacle& a) { return same(a, f); })) active.push_back(f);
       forced.clear();
@@ -134,38 +149,54 @@ class Descent {
 
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
-  // Registered sphere images whose centres lie within their reach of the box [lo, hi].
-  void gather(const Vec3& lo, const Vec3& hi, std::vector<Obstacle>& out) {
-    out.clear();
-    for (const auto& e : hood_.around(lo, hi, r_ + r_max_)) {
+  // Registered sphere images whose centres lie within their reach of the box [lo, hi], into near_.
+  // The filter is branchless: which entries pass is unpredictable, and mispredicted branches made it
+  // the largest cost of a descent.
+  void gather(const Vec3& lo, const Vec3& hi) {
+    const auto& all = hood_.around(lo, hi, r_ + r_max_);
+    near_.resize(all.size());
+    std::size_t k = 0;
+    for (const auto& e : all) {
       const double reach = r_ + e.radius;
-      if ((e.centre.array() < lo.array() - reach).any() || (e.centre.array() > hi.array() + reach).any()) continue;
-      out.push_back({e.centre, reach, e.radius});
+      const bool keep = (e.centre.x() >= lo.x() - reach) & (e.centre.x() <= hi.x() + reach) & (e.centre.y() >= lo.y() - reach) &
+                        (e.centre.y() <= hi.y() + reach) & (e.centre.z() >= lo.z() - reach) & (e.centre.z() <= hi.z() + reach);
+      near_[k] = {e.centre, reach, e.radius};
+      k += keep;
     }
+    near_.resize(k);
+    near_lo_ = lo, near_hi_ = hi;
   }
 
+  // The contacts at p. After a motion, p lies in the box the motion gathered (unless rounding put it
+  // a hair outside), so near_ already holds every candidate, in the order a new gather would give.
   const std::vector<Obstacle>& contacts(const Vec3& p) {
-    gather(p, p, near_);
-    touching_.clear();
-    for (const auto& o : near_)
-      if ((p - o.centre).squaredNorm() <= o.reach * o.reach * (1 + kContactTol) * (1 + kContactTol)) touching_.push_back(o);
-    return touching_;
+    const bool inside = (p.array() >= near_lo_.array()).all() && (p.array() <= near_hi_.array()).all();
+    if (!inside) gather(p, p);
+    auto& touching = sc_.touching;
+    touching.clear();
+    for (const auto& o : near_) {
+      if (inside && ((o.centre.array() < p.array() - o.reach).any() || (o.centre.array() > p.array() + o.reach).any())) continue;
+      if ((p - o.centre).squaredNorm() <= o.reach * o.reach * (1 + kContactTol) * (1 + kContactTol)) touching.push_back(o);
+    }
+    return touching;
   }
 
   // The contacts with a positive multiplier in the projection of -e_z onto {d : d.n_j >= 0}.
-  std::vector<Obstacle> project(const Vec3& p, const std::vector<Obstacle>& touching) const {
+  void project(const Vec3& p, const std::vector<Obstacle>& touching, std::vector<Obstacle>& out) const {
+    out.clear();
     const std::size_t n = touching.size();
-    std::vector<Vec3> normals(n);
+    auto& normals = sc_.normals;
+    normals.resize(n);
     for (std::size_t j = 0; j < n; ++j) normals[j] = (p - touching[j].centre).normalized();
     auto feasible = [&](const Vec3& d) {
       for (const auto& nj : normals)
         if (d.dot(nj) < -1e-12) return false;
       return true;
     };
-    if (feasible(-kUp)) return {};
+    if (feasible(-kUp)) return;
     for (std::size_t i = 0; i < n; ++i) {
       const double mu = normals[i].z();
-      if (mu > 0 && feasible(-kUp + mu * normals[i])) return {touching[i]};
+      if (mu > 0 && feasible(-kUp + mu * normals[i])) return out.push_back(touching[i]);
     }
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) {
@@ -173,19 +204,26 @@ class Descent {
         if (1 - c * c < 1e-14) continue;
         const double mi = (normals[i].z() - c * normals[j].z()) / (1 - c * c);
         const double mj = (normals[j].z() - c * normals[i].z()) / (1 - c * c);
-        if (mi > 0 && mj > 0 && feasible(-kUp + mi * normals[i] + mj * normals[j])) return {touching[i], touching[j]};
+        if (mi > 0 && mj > 0 && feasible(-kUp + mi * normals[i] + mj * normals[j])) {
+          out.push_back(touching[i]);
+          return out.push_back(touching[j]);
+        }
       }
     // No subset of one or two keeps descending: three or more contacts hold it.
-    return touching.size() >= 3 ? touching : std::vector<Obstacle>{};
+    if (touching.size() >= 3) out = touching;
   }
 
   // Vertical drop to the first contact or the floor, searched one cell layer at a time.
   Vec3 fall(const Vec3& p) {
     double best = p.z() - r_;  // drop to the floor
     const double layer = 2 * r_max_ + 2 * r_;
-    for (double s0 = 0; s0 < best; s0 += layer) {
+    // Nothing is touched above the highest centre below, plus both radii: the scan starts there
+    // instead of stepping through the empty space between the start and the packing's surface.
+    const double reach = r_ + r_max_;
+    const double ceiling = grid_.highest_centre(p.x() - reach, p.x() + reach, p.y() - reach, p.y() + reach) + reach * (1 + 1e-9);
+    for (double s0 = std::max(0.0, p.z() - ceiling); s0 < best; s0 += layer) {
       const double s1 = std::min(best, s0 + layer);
-      gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0), near_);
+      gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0));
       for (const auto& o : near_) {
         const double h2 = (p.head<2>() - o.centre.head<2>()).squaredNorm();
         if (h2 >= o.reach * o.reach) continue;
@@ -202,7 +240,7 @@ class Descent {
                  const std::vector<std::array<double, 3>>& releases, std::optional<Obstacle>& blocked) {
     Vec3 lo, hi;
     arc.bounds(lo, hi);
-    gather(lo, hi, near_);
+    gather(lo, hi);
     double best = arc.end;
     // The floor: z(phi) - r = 0.
     best = std::min(best, first_entry(arc.rho * arc.e1.z(), arc.rho * arc.e2.z(), arc.m.z() - r_, best));
@@ -294,7 +332,9 @@ class Descent {
   const RollingSpec& spec_;
   double r_;
   RandomStream& rng_;
-  std::vector<Obstacle> near_, touching_;  // reused buffers
+  DescentScratch& sc_;
+  std::vector<Obstacle>& near_;
+  Vec3 near_lo_ = Vec3::Constant(kInf), near_hi_ = Vec3::Constant(-kInf);  // the box near_ was gathered for (empty at first)
 };
 
 }  // namespace
@@ -317,10 +357,12 @@ const std::vector<Neighbourhood::Entry>& Neighbourhood::around(const Vec3& lo, c
 }
 
 Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec)
-    : grid_(grid), r_max_(r_max), spec_(spec), near_(spheres, grid) {}
+    : grid_(grid), r_max_(r_max), spec_(spec), near_(spheres, grid), scratch_(std::make_unique<DescentScratch>()) {}
+
+Roller::~Roller() = default;
 
 RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng) {
-  return Descent(near_, grid_, r_max_, spec_, r, rng).run(start);
+  return Descent(near_, grid_, r_max_, spec_, r, rng, *scratch_).run(start);
 }
 
 }  // namespace porepack::packer

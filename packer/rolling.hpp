@@ -13,6 +13,7 @@
 // that do not enter any contact (a non-negative least-squares over at most three contact normals): the
 // contacts with a positive multiplier are the ones it keeps. A zero projection is a static equilibrium.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "packer/cell_grid.hpp"
@@ -22,6 +23,7 @@
 namespace porepack::packer {
 
 class RandomStream;
+struct DescentScratch;
 
 /// A local copy of the registered spheres near a descent, refilled from the cell grid only when a
 /// query leaves it or the grid changed. The N_s descents of one sphere share it.
@@ -62,6 +64,7 @@ class Roller {
  public:
   /// `r_max`: largest radius of any sphere the grid may hold (sets the search margins).
   Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec);
+  ~Roller();
 
   /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
   /// tolerance) to a stable site. `rng` breaks exact symmetries (a sphere balanced on top of another).
@@ -72,6 +75,7 @@ class Roller {
   double r_max_;
   RollingSpec spec_;
   Neighbourhood near_;
+  std::unique_ptr<DescentScratch> scratch_;
 };
 
 }  // namespace porepack::packer
