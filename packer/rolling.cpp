@@ -43,10 +43,20 @@ double first_entry(double a, double b, double c, double end) {
   const double x = -c / rho;
   if (x > 1 || x < -1) return kInf;
   const double psi = std::atan2(b, a), alpha = std::acos(x);
+  auto in_turn = [](double phi) {
+    phi = std::fmod(phi, 2 * kPi);
+    return phi < 0 ? phi + 2 * kPi : phi;
+  };
+  // F = rho cos(phi - psi) + c has F' = -rho sin(alpha) at psi + alpha and +rho sin(alpha) at
+  // psi - alpha. Away from a tangency the first root enters and the second leaves, beyond what
+  // rounding in the test below could change, so the test is needed only near one.
+  if (alpha > 1e-6 && alpha < kPi - 1e-6) {
+    const double phi = in_turn(psi + alpha);
+    return phi < kPhiMin || phi > end ? kInf : phi;
+  }
   double best = kInf;
   for (double phi : {psi + alpha, psi - alpha}) {
-    phi = std::fmod(phi, 2 * kPi);
-    if (phi < 0) phi += 2 * kPi;
+    phi = in_turn(phi);
     if (phi < kPhiMin || phi > end) continue;
     if (-a * std::sin(phi) + b * std::cos(phi) > 0) continue;  // leaving, not entering
     best = std::min(best, phi);
@@ -59,20 +69,24 @@ struct Arc {
   Vec3 m, e1, e2;
   double rho = 0, end = 0;
   Vec3 at(double phi) const { return m + rho * (std::cos(phi) * e1 + std::sin(phi) * e2); }
-  // Axis-aligned bounds of the arc.
+  // Axis-aligned bounds of the arc (end <= pi): its ends, and along each axis the circle's extreme
+  // where it lies inside the arc. A direction (cos t, sin t) is inside (0, end) when sin t > 0 and
+  // cos t > cos(end).
   void bounds(Vec3& lo, Vec3& hi) const {
-    lo = hi = at(0);
-    auto take = [&](double phi) {
-      const Vec3 q = at(phi);
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    };
-    take(end);
+    const Vec3 a = at(0), b = at(end);
+    lo = a.cwiseMin(b);
+    hi = a.cwiseMax(b);
+    const double cos_end = std::cos(end);
     for (int k = 0; k < 3; ++k) {
-      const double phi0 = std::atan2(e2[k], e1[k]);
-      for (double phi : {phi0, phi0 + kPi, phi0 - kPi, phi0 + 2 * kPi})
-        if (phi > 0 && phi < end) take(phi);
+      const double n = std::sqrt(e1[k] * e1[k] + e2[k] * e2[k]);
+      if (!(n > 0)) continue;
+      const double c = e1[k] / n, s = e2[k] / n;  // the direction of the maximum; the minimum is opposite
+      if (s > 0 && c > cos_end) hi[k] = std::max(hi[k], m[k] + rho * n);
+      if (-s > 0 && -c > cos_end) lo[k] = std::min(lo[k], m[k] - rho * n);
     }
+    // Rounding must not shrink the box below the arc.
+    lo.array() -= 1e-12 * rho;
+    hi.array() += 1e-12 * rho;
   }
 };
 
