@@ -38,6 +38,8 @@ double first_entry(double a, double b, double c, double end) {
   const double f0 = a + c;
   const double scale = std::abs(a) + std::abs(b) + std::abs(c);
   if (f0 <= 1e-12 * scale && (b < 0 || (b <= 1e-12 * scale && a > 0))) return 0.0;
+  // Most candidates miss the circle (|c| > rho): tell them without hypot, by more than rounding.
+  if (c * c > (a * a + b * b) * (1 + 1e-12)) return kInf;
   const double rho = std::hypot(a, b);
   if (!(rho > 0)) return kInf;
   const double x = -c / rho;
@@ -103,9 +105,9 @@ namespace {
 
 class Descent {
  public:
-  Descent(Neighbourhood& hood, const CellGrid& grid, double r_max, const RollingSpec& spec, double r, RandomStream& rng,
-          DescentScratch& scratch)
-      : hood_(hood), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), near_(scratch.near) {}
+  Descent(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, const RollingSpec& spec, double r,
+          RandomStream& rng, DescentScratch& scratch)
+      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), near_(scratch.near) {}
 
   RollResult run(Vec3 p) {
     RollResult out;
@@ -163,20 +165,24 @@ class Descent {
 
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
-  // Registered sphere images whose centres lie within their reach of the box [lo, hi], into near_.
-  // The filter is branchless: which entries pass is unpredictable, and mispredicted branches made it
-  // the largest cost of a descent.
+  // Registered sphere images whose centres lie within their reach of the box [lo, hi], into near_,
+  // straight from the grid. The filter is branchless (each candidate is written, and kept by moving
+  // the end past it): which candidates pass is unpredictable, and mispredicted branches made it the
+  // largest cost of a descent.
   void gather(const Vec3& lo, const Vec3& hi) {
-    const auto& all = hood_.around(lo, hi, r_ + r_max_);
-    near_.resize(all.size());
+    const Vec3 margin = Vec3::Constant(r_ + r_max_);
+    const auto& spheres = spheres_;
+    if (near_.size() < 64) near_.resize(64);  // room for the write past the end
     std::size_t k = 0;
-    for (const auto& e : all) {
-      const double reach = r_ + e.radius;
-      const bool keep = (e.centre.x() >= lo.x() - reach) & (e.centre.x() <= hi.x() + reach) & (e.centre.y() >= lo.y() - reach) &
-                        (e.centre.y() <= hi.y() + reach) & (e.centre.z() >= lo.z() - reach) & (e.centre.z() <= hi.z() + reach);
-      near_[k] = {e.centre, reach, e.radius};
+    grid_.for_each_in_box(lo - margin, hi + margin, [&](std::uint32_t j, const Vec3& shift) {
+      const Vec3 c = spheres[j].centre + shift;
+      const double reach = r_ + spheres[j].radius;
+      const bool keep = (c.x() >= lo.x() - reach) & (c.x() <= hi.x() + reach) & (c.y() >= lo.y() - reach) &
+                        (c.y() <= hi.y() + reach) & (c.z() >= lo.z() - reach) & (c.z() <= hi.z() + reach);
+      near_[k] = {c, reach, spheres[j].radius};
       k += keep;
-    }
+      if (k == near_.size()) near_.resize(2 * k);
+    });
     near_.resize(k);
     near_lo_ = lo, near_hi_ = hi;
   }
@@ -340,7 +346,7 @@ class Descent {
     return Step::moved;
   }
 
-  Neighbourhood& hood_;
+  const std::vector<Sphere>& spheres_;
   const CellGrid& grid_;
   double r_max_;
   const RollingSpec& spec_;
@@ -353,30 +359,13 @@ class Descent {
 
 }  // namespace
 
-const std::vector<Neighbourhood::Entry>& Neighbourhood::around(const Vec3& lo, const Vec3& hi, double margin) {
-  const Vec3 need_lo = lo - Vec3::Constant(margin), need_hi = hi + Vec3::Constant(margin);
-  if (valid_ && version_ == grid_.version() && (need_lo.array() >= lo_.array()).all() && (need_hi.array() <= hi_.array()).all())
-    return entries_;
-  // Refill with some room around the query: the next events of a descent are close by.
-  const Vec3 room = Vec3::Constant(margin);
-  lo_ = need_lo - room;
-  hi_ = need_hi + room;
-  entries_.clear();
-  grid_.for_each_in_box(lo_, hi_, [&](std::uint32_t j, const Vec3& shift) {
-    entries_.push_back({spheres_[j].centre + shift, spheres_[j].radius});
-  });
-  version_ = grid_.version();
-  valid_ = true;
-  return entries_;
-}
-
 Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec)
-    : grid_(grid), r_max_(r_max), spec_(spec), near_(spheres, grid), scratch_(std::make_unique<DescentScratch>()) {}
+    : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), scratch_(std::make_unique<DescentScratch>()) {}
 
 Roller::~Roller() = default;
 
 RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng) {
-  return Descent(near_, grid_, r_max_, spec_, r, rng, *scratch_).run(start);
+  return Descent(spheres_, grid_, r_max_, spec_, r, rng, *scratch_).run(start);
 }
 
 }  // namespace porepack::packer

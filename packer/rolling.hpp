@@ -25,27 +25,6 @@ namespace porepack::packer {
 class RandomStream;
 struct DescentScratch;
 
-/// A local copy of the registered spheres near a descent, refilled from the cell grid only when a
-/// query leaves it or the grid changed. The N_s descents of one sphere share it.
-class Neighbourhood {
- public:
-  struct Entry {
-    Vec3 centre;  ///< the periodic image's centre
-    double radius;
-  };
-  Neighbourhood(const std::vector<Sphere>& spheres, const CellGrid& grid) : spheres_(spheres), grid_(grid) {}
-  /// The entries whose centres lie in [lo - margin, hi + margin]; the returned list may hold more.
-  const std::vector<Entry>& around(const Vec3& lo, const Vec3& hi, double margin);
-
- private:
-  const std::vector<Sphere>& spheres_;
-  const CellGrid& grid_;
-  std::vector<Entry> entries_;
-  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
-  std::uint64_t version_ = 0;
-  bool valid_ = false;
-};
-
 /// Parameters of the descent.
 struct RollingSpec {
   StabilityRules rules;
@@ -71,10 +50,10 @@ class Roller {
   RollResult roll(const Vec3& start, double r, RandomStream& rng);
 
  private:
+  const std::vector<Sphere>& spheres_;
   const CellGrid& grid_;
   double r_max_;
   RollingSpec spec_;
-  Neighbourhood near_;
   std::unique_ptr<DescentScratch> scratch_;
 };
 
