@@ -20,6 +20,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kContactTol = 1e-9;
 // Arc events closer than this (radians) to the start are the start itself.
 constexpr double kPhiMin = 1e-12;
+// The fraction of an arc searched first (Descent::advance): 0.2 to 0.35 ran 9% faster than the whole
+// arc at once, 0.1 4% faster (20 000 uniform spheres, rcp, fastest of 9 runs each).
+constexpr double kFirstPiece = 0.3;
 
 const Vec3 kUp(0, 0, 1);
 
@@ -71,20 +74,20 @@ struct Arc {
   Vec3 m, e1, e2;
   double rho = 0, end = 0;
   Vec3 at(double phi) const { return m + rho * (std::cos(phi) * e1 + std::sin(phi) * e2); }
-  // Axis-aligned bounds of the arc (end <= pi): its ends, and along each axis the circle's extreme
-  // where it lies inside the arc. A direction (cos t, sin t) is inside (0, end) when sin t > 0 and
-  // cos t > cos(end).
-  void bounds(Vec3& lo, Vec3& hi) const {
-    const Vec3 a = at(0), b = at(end);
+  // Axis-aligned bounds of the piece [from, to] of the arc (0 <= from < to <= pi): its ends, and along
+  // each axis the circle's extreme where it lies inside the piece. A direction (cos t, sin t) is
+  // inside (from, to) when sin t > 0 and cos(to) < cos t < cos(from).
+  void bounds(double from, double to, Vec3& lo, Vec3& hi) const {
+    const Vec3 a = at(from), b = at(to);
     lo = a.cwiseMin(b);
     hi = a.cwiseMax(b);
-    const double cos_end = std::cos(end);
+    const double cos_from = std::cos(from), cos_to = std::cos(to);
     for (int k = 0; k < 3; ++k) {
       const double n = std::sqrt(e1[k] * e1[k] + e2[k] * e2[k]);
       if (!(n > 0)) continue;
       const double c = e1[k] / n, s = e2[k] / n;  // the direction of the maximum; the minimum is opposite
-      if (s > 0 && c > cos_end) hi[k] = std::max(hi[k], m[k] + rho * n);
-      if (-s > 0 && -c > cos_end) lo[k] = std::min(lo[k], m[k] - rho * n);
+      if (s > 0 && c > cos_to && c < cos_from) hi[k] = std::max(hi[k], m[k] + rho * n);
+      if (-s > 0 && -c > cos_to && -c < cos_from) lo[k] = std::min(lo[k], m[k] - rho * n);
     }
     // Rounding must not shrink the box below the arc.
     lo.array() -= 1e-12 * rho;
@@ -256,32 +259,42 @@ class Descent {
   }
 
   // Moves p along the arc to its first event; returns the angle moved (0 when `blocked` is set).
+  // Most events come early (20 000 uniform spheres, rcp: 37% in the first tenth of the arc, 63% in the
+  // first fifth), so the spheres are gathered for a first piece of the arc, and for the rest only if
+  // nothing stops the sphere in that piece. Every sphere that the arc meets in a piece lies in that
+  // piece's box, so the first event is the same as over the whole arc.
   double advance(Vec3& p, const Arc& arc, const std::vector<Obstacle>& rolling,
                  const std::vector<std::array<double, 3>>& releases, std::optional<Obstacle>& blocked) {
-    Vec3 lo, hi;
-    arc.bounds(lo, hi);
-    gather(lo, hi);
-    double best = arc.end;
-    // The floor: z(phi) - r = 0.
-    best = std::min(best, first_entry(arc.rho * arc.e1.z(), arc.rho * arc.e2.z(), arc.m.z() - r_, best));
-    for (const auto& o : near_) {
-      // |p(phi) - c|^2 - R^2 = |w|^2 + rho^2 - R^2 + 2 rho (w.e1 cos + w.e2 sin), w = m - c; scaled by 1/(2 rho R).
-      const Vec3 w = arc.m - o.centre;
-      const double reach_all = arc.rho + o.reach;
-      if (w.squaredNorm() > reach_all * reach_all) continue;  // cannot touch any point of the circle
-      if (std::any_of(rolling.begin(), rolling.end(), [&](const Obstacle& r) { return same(r, o); })) continue;
-      const double s = 1.0 / (2 * arc.rho * o.reach);
-      const double phi = first_entry(2 * arc.rho * w.dot(arc.e1) * s, 2 * arc.rho * w.dot(arc.e2) * s,
-                                     (w.squaredNorm() + arc.rho * arc.rho - o.reach * o.reach) * s, best);
-      if (phi < kPhiMin) {
-        blocked = o;
-        return 0.0;
-      }
-      best = std::min(best, phi);
-    }
+    // The floor, z(phi) - r = 0, and the contact forces that fall to zero do not need the neighbours.
+    double best = std::min(arc.end, first_entry(arc.rho * arc.e1.z(), arc.rho * arc.e2.z(), arc.m.z() - r_, arc.end));
     for (const auto& f : releases) {
       if (f[0] + f[2] <= 0) continue;  // the multiplier starts at zero: the projection already decided
       best = std::min(best, std::max(kPhiMin, first_entry(f[0], f[1], f[2], best)));
+    }
+    double from = 0;
+    for (const double piece_end : {kFirstPiece * arc.end, arc.end}) {
+      const double to = std::min(piece_end, best);
+      if (!(to > from)) continue;
+      Vec3 lo, hi;
+      arc.bounds(from, to, lo, hi);
+      gather(lo, hi);
+      for (const auto& o : near_) {
+        // |p(phi) - c|^2 - R^2 = |w|^2 + rho^2 - R^2 + 2 rho (w.e1 cos + w.e2 sin), w = m - c; scaled by 1/(2 rho R).
+        const Vec3 w = arc.m - o.centre;
+        const double reach_all = arc.rho + o.reach;
+        if (w.squaredNorm() > reach_all * reach_all) continue;  // cannot touch any point of the circle
+        if (std::any_of(rolling.begin(), rolling.end(), [&](const Obstacle& r) { return same(r, o); })) continue;
+        const double s = 1.0 / (2 * arc.rho * o.reach);
+        const double phi = first_entry(2 * arc.rho * w.dot(arc.e1) * s, 2 * arc.rho * w.dot(arc.e2) * s,
+                                       (w.squaredNorm() + arc.rho * arc.rho - o.reach * o.reach) * s, best);
+        if (phi < kPhiMin) {
+          blocked = o;
+          return 0.0;
+        }
+        best = std::min(best, phi);
+      }
+      if (best <= to) break;  // stopped in this piece
+      from = to;
     }
     p = arc.at(best);
     return best;
