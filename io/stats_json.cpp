@@ -67,6 +67,7 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
                           {"volume_lost_fraction", r->volume_lost_fraction},
                           {"failed_descents", r->failed_descents},
                           {"sites_found", r->sites_found},
+                          {"stopped_descents", r->stopped_descents},
                           {"removed_spheres", r->removed},
                           {"stability_violations", r->stability_violations}};
   }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -150,21 +152,37 @@ class Rearranger {
     int kicks = 0;
     bool shrunk = false;
     std::vector<RollResult> sites;
+    std::vector<double> heights;
     for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
       if (remove_overlaps(p, r)) {
         sites.clear();
+        // Once I sites are found, a lower site cannot be the I-th highest, so a descent stops as soon
+        // as it is below the I-th highest so far (it only goes down). Exact: the same site is chosen.
+        // This shortens rlp (I = 1); rcp (I = N_s) never has I sites before its last descent.
+        double stop_below = -std::numeric_limits<double>::infinity();
+        const auto rank = static_cast<std::size_t>(spec_.porosity_index);
         for (int t = 0; t < spec_.stable_sites; ++t) {
           Vec3 q = p;
           if (t > 0) {
             kick(q, spec_.site_spread);
             if (!remove_overlaps(q, r)) continue;
           }
-          const auto site = roller_.roll(q, r, rng_);
+          const auto site = roller_.roll(q, r, rng_, stop_below);
+          if (site.stopped) {
+            ++stats_.stopped_descents;
+            continue;
+          }
           if (site.kind == SupportKind::none) {
             ++stats_.failed_descents;
             continue;
           }
           sites.push_back(site);
+          if (sites.size() >= rank) {
+            heights.clear();
+            for (const auto& x : sites) heights.push_back(x.centre.z());
+            std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(rank - 1), heights.end(), std::greater<>());
+            stop_below = heights[rank - 1] - 1e-9 * r;  // the margin: snapping onto a contact circle may lift a centre by rounding
+          }
         }
         if (!sites.empty()) {
           stats_.sites_found += sites.size();

@@ -41,7 +41,8 @@ struct RearrangementStats {
   std::uint64_t shrinks = 0;          ///< shrinks in all
   double volume_lost_fraction = 0;    ///< solid volume lost to shrinking (and removal) / initial solid volume
   std::uint64_t failed_descents = 0;  ///< descents that gave up in a degenerate configuration (then kicked)
-  std::uint64_t sites_found = 0;      ///< stable sites found (N_s per sphere when none fails)
+  std::uint64_t sites_found = 0;      ///< stable sites found (N_s per sphere when none fails or stops)
+  std::uint64_t stopped_descents = 0; ///< descents stopped below the I-th highest site already found (they could not be chosen)
   std::uint64_t removed = 0;          ///< spheres given up on after 1000 attempts (should stay 0)
   std::uint64_t stability_violations = 0;  ///< spheres whose rule fails in the finished packing (must be 0)
 };

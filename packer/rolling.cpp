@@ -112,7 +112,7 @@ class Descent {
           RandomStream& rng, DescentScratch& scratch)
       : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), near_(scratch.near) {}
 
-  RollResult run(Vec3 p) {
+  RollResult run(Vec3 p, double stop_below) {
     RollResult out;
     auto& forced = sc_.forced;  // contacts a curved path would enter at once: roll on them too
     auto& cs = sc_.cs;
@@ -120,6 +120,10 @@ class Descent {
     auto& active = sc_.active;
     forced.clear();
     for (out.events = 0; out.events < spec_.max_events; ++out.events) {
+      if (p.z() < stop_below) {
+        out.stopped = true;
+        break;
+      }
       const bool on_floor = p.z() - r_ <= kContactTol * r_;
       touching = contacts(p);
       cs.clear();
@@ -158,7 +162,7 @@ class Descent {
         forced.push_back(*blocked);
       }
     }
-    if (out.events >= spec_.max_events) out.kind = SupportKind::none;
+    if (out.events >= spec_.max_events || out.stopped) out.kind = SupportKind::none;
     out.centre = Vec3(wrap_periodic(p.x(), grid_.period_x()), wrap_periodic(p.y(), grid_.period_y()), p.z());
     return out;
   }
@@ -377,8 +381,8 @@ Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double 
 
 Roller::~Roller() = default;
 
-RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng) {
-  return Descent(spheres_, grid_, r_max_, spec_, r, rng, *scratch_).run(start);
+RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng, double stop_below) {
+  return Descent(spheres_, grid_, r_max_, spec_, r, rng, *scratch_).run(start, stop_below);
 }
 
 }  // namespace porepack::packer

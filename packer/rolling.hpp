@@ -13,6 +13,7 @@
 // that do not enter any contact (a non-negative least-squares over at most three contact normals): the
 // contacts with a positive multiplier are the ones it keeps. A zero projection is a static equilibrium.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -34,8 +35,9 @@ struct RollingSpec {
 /// Where the descent ended.
 struct RollResult {
   Vec3 centre;                          ///< final centre, x and y wrapped into the period
-  SupportKind kind = SupportKind::none;  ///< rule that holds there; none if the descent gave up
+  SupportKind kind = SupportKind::none;  ///< rule that holds there; none if the descent gave up or was stopped
   int events = 0;                       ///< motions made (drops and arcs)
+  bool stopped = false;                 ///< went below `stop_below` (then kind = none)
 };
 
 /// Rolls spheres over the registered spheres held in `grid` (ids index `spheres`).
@@ -47,7 +49,9 @@ class Roller {
 
   /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
   /// tolerance) to a stable site. `rng` breaks exact symmetries (a sphere balanced on top of another).
-  RollResult roll(const Vec3& start, double r, RandomStream& rng);
+  /// A descent only goes down, so once its centre is below `stop_below` (m) its site will be too: it
+  /// stops there (RollResult::stopped) for a caller that has no use for lower sites.
+  RollResult roll(const Vec3& start, double r, RandomStream& rng, double stop_below = -std::numeric_limits<double>::infinity());
 
  private:
   const std::vector<Sphere>& spheres_;

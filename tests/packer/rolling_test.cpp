@@ -1,5 +1,6 @@
 // The descent on hand-built beds with analytic answers, and its degenerate cases.
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -22,7 +23,9 @@ class Bed {
       grid_.insert(i, spheres_[i].centre);
     }
   }
-  RollResult drop(const Vec3& from, double r) { return roller_.roll(from, r, rng_); }
+  RollResult drop(const Vec3& from, double r, double stop_below = -std::numeric_limits<double>::infinity()) {
+    return roller_.roll(from, r, rng_, stop_below);
+  }
   // Smallest gap to any bed sphere (any image), relative to the radii sum.
   double min_gap(const Vec3& p, double r, double period = 10) const {
     double g = 1e300;
@@ -67,6 +70,23 @@ TEST(Rolling, DroppedOnTheNestLandsInIt) {
   EXPECT_NEAR(r.centre.z(), kNest, 1e-12);
   EXPECT_NEAR(r.centre.x(), 5, 1e-12);
   EXPECT_NEAR(r.centre.y(), 5, 1e-12);
+}
+
+TEST(Rolling, ADescentStopsOnlyBelowItsStopHeight) {
+  Bed bed(triangle(5, 5));
+  const Vec3 from(4.3, 4.6, 9);
+  const auto full = bed.drop(from, 1.0);
+  // Above the nest: the descent stops on the way, with no site.
+  const auto stopped = bed.drop(from, 1.0, kNest + 0.1);
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_EQ(stopped.kind, SupportKind::none);
+  EXPECT_GE(stopped.centre.z(), kNest);
+  // Just below it: the same descent, to the same site.
+  const auto kept = bed.drop(from, 1.0, kNest - 1e-9);
+  EXPECT_FALSE(kept.stopped);
+  EXPECT_EQ(kept.kind, full.kind);
+  EXPECT_EQ(kept.centre, full.centre);
+  EXPECT_EQ(kept.events, full.events);
 }
 
 TEST(Rolling, RollsFromOneSphereIntoTheGrooveAndTheNest) {
