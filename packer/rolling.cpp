@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 
 #include <Eigen/Dense>
 
@@ -110,7 +111,7 @@ class Descent {
  public:
   Descent(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, const RollingSpec& spec, double r,
           RandomStream& rng, DescentScratch& scratch)
-      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), near_(scratch.near) {}
+      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), buf_(scratch.near) {}
 
   RollResult run(Vec3 p, double stop_below) {
     RollResult out;
@@ -179,18 +180,18 @@ class Descent {
   void gather(const Vec3& lo, const Vec3& hi) {
     const Vec3 margin = Vec3::Constant(r_ + r_max_);
     const auto& spheres = spheres_;
-    if (near_.size() < 64) near_.resize(64);  // room for the write past the end
+    if (buf_.size() < 64) buf_.resize(64);  // room for the write past the end; never shrunk
     std::size_t k = 0;
     grid_.for_each_in_box(lo - margin, hi + margin, [&](std::uint32_t j, const Vec3& shift) {
       const Vec3 c = spheres[j].centre + shift;
       const double reach = r_ + spheres[j].radius;
       const bool keep = (c.x() >= lo.x() - reach) & (c.x() <= hi.x() + reach) & (c.y() >= lo.y() - reach) &
                         (c.y() <= hi.y() + reach) & (c.z() >= lo.z() - reach) & (c.z() <= hi.z() + reach);
-      near_[k] = {c, reach, spheres[j].radius};
+      buf_[k] = {c, reach, spheres[j].radius};
       k += keep;
-      if (k == near_.size()) near_.resize(2 * k);
+      if (k == buf_.size()) buf_.resize(2 * k);
     });
-    near_.resize(k);
+    near_ = {buf_.data(), k};
     near_lo_ = lo, near_hi_ = hi;
   }
 
@@ -370,7 +371,8 @@ class Descent {
   double r_;
   RandomStream& rng_;
   DescentScratch& sc_;
-  std::vector<Obstacle>& near_;
+  std::vector<Obstacle>& buf_;        // gathered spheres, and room beyond them
+  std::span<const Obstacle> near_;   // the gathered spheres in buf_
   Vec3 near_lo_ = Vec3::Constant(kInf), near_hi_ = Vec3::Constant(-kInf);  // the box near_ was gathered for (empty at first)
 };
 
