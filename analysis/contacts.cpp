@@ -8,21 +8,26 @@
 
 namespace porepack::analysis {
 
-Contacts find_contacts(const packer::Packing& packing, const packer::CellGrid& grid, double tolerance) {
-  const auto& sp = packing.spheres;
+Contacts find_contacts(const packer::Packing& packing, double tolerance) {
+  // Over the spheres in height order, for locality: in packing order, 10^6 spheres at sigma = 0.5 took
+  // 9 s, most of it waiting for memory.
+  const auto order = packer::height_order(packing.spheres);
+  const auto sorted = packer::reordered(packing, order);
+  const auto grid = packer::CellGrid::for_packing(sorted);
+  const auto& sp = sorted.spheres;
   Contacts c;
   c.tolerance = tolerance;
   c.count.assign(sp.size(), 0);
   c.on_floor.assign(sp.size(), 0);
   double r_max = 0;
   for (const auto& s : sp) r_max = std::max(r_max, s.radius);
-  const double cutoff = 2.0 * r_max * (1.0 + tolerance);
   common::Progress progress("contacts", sp.size());
   for (std::uint32_t i = 0; i < sp.size(); ++i) {
     const auto& a = sp[i];
-    if (a.centre.z() - a.radius <= tolerance * a.radius) c.on_floor[i] = 1;
+    if (a.centre.z() - a.radius <= tolerance * a.radius) c.on_floor[order[i]] = 1;
     c.max_floor_penetration_relative = std::max(c.max_floor_penetration_relative, (a.radius - a.centre.z()) / a.radius);
-    grid.for_each_candidate(a.centre, cutoff, [&](std::uint32_t j, const packer::Vec3& shift) {
+    // A partner j is within (r_i + r_j)(1 + tolerance) <= (r_i + r_max)(1 + tolerance).
+    grid.for_each_candidate(a.centre, (a.radius + r_max) * (1.0 + tolerance), [&](std::uint32_t j, const packer::Vec3& shift) {
       // Each unordered pair once: j > i, or j == i for a sphere touching its own periodic image.
       if (j < i || (j == i && shift.isZero(0.0))) return;
       if (j == i && (shift.x() < 0 || (shift.x() == 0 && shift.y() < 0))) return;  // one of +-shift
@@ -31,8 +36,8 @@ Contacts find_contacts(const packer::Packing& packing, const packer::CellGrid& g
       const double d = (b.centre + shift - a.centre).norm();
       if (d - sum > tolerance * sum) return;
       ++c.pairs;
-      ++c.count[i];
-      ++c.count[j];
+      ++c.count[order[i]];
+      ++c.count[order[j]];
       const double overlap = (sum - d) / sum;
       c.max_overlap_relative = std::max(c.max_overlap_relative, overlap);
       if (overlap > tolerance) ++c.overlapping_pairs;

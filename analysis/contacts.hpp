@@ -24,9 +24,9 @@ struct Contacts {
   double max_floor_penetration_relative = 0;  ///< max over spheres of (r_i - z_i) / r_i, >= 0
 };
 
-/// Finds all contacts with the cell grid (cells >= largest diameter, 27 cells around each sphere).
-/// Coincident centres count as an overlap of 1 (100%).
-Contacts find_contacts(const packer::Packing& packing, const packer::CellGrid& grid, double tolerance);
+/// Finds all contacts with a cell grid over the spheres (cells >= largest diameter). Coincident
+/// centres count as an overlap of 1 (100%).
+Contacts find_contacts(const packer::Packing& packing, double tolerance);
 
 /// Coordination numbers of the spheres whose centres lie in `window` (contacts with spheres outside it
 /// count): the bulk sample, away from the floor and the loose top. Rattlers (0 contacts) included.

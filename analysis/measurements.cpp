@@ -44,8 +44,7 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   m.timings["porosity"] = clock.seconds();
 
   clock = {};
-  const auto grid = packer::CellGrid::for_packing(packing);
-  m.contacts = find_contacts(packing, grid, spec.contact_tolerance);
+  m.contacts = find_contacts(packing, spec.contact_tolerance);
   for (auto f : m.contacts.on_floor) m.floor_contacts += f;
   const auto edges = spec.radius_class_edges.empty() ? default_radius_class_edges(median_radius, r_min, r_max)
                                                      : spec.radius_class_edges;

@@ -1,6 +1,9 @@
 #pragma once
 // The state every stage passes on: spheres in a box periodic in x and y, resting on the floor z = 0.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +39,24 @@ inline double wrap_periodic(double x, double period) {
   if (w < 0) w += period;
   if (w >= period) w = 0;  // -tiny + period rounds up to period
   return w;
+}
+
+/// The indices of `spheres` ordered by centre height, ties by index: the rearrangement's order
+/// (Fig. 1), and an order in which neighbours in space are near in memory, which keeps pair searches
+/// over 10^6 spheres in cache.
+inline std::vector<std::uint32_t> height_order(const std::vector<Sphere>& spheres) {
+  std::vector<std::uint32_t> order(spheres.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return spheres[a].centre.z() < spheres[b].centre.z(); });
+  return order;
+}
+
+/// `packing` with its spheres in `order` (see height_order).
+inline Packing reordered(const Packing& packing, const std::vector<std::uint32_t>& order) {
+  Packing out{packing.domain, {}};
+  out.spheres.reserve(order.size());
+  for (const auto i : order) out.spheres.push_back(packing.spheres[i]);
+  return out;
 }
 
 }  // namespace porepack::packer

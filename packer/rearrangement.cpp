@@ -29,8 +29,8 @@ class Rearranger {
       : packing_(packing),
         spec_(spec),
         rng_(spec.seed, Stream::rearrangement),
-        order_(lowest_first(packing)),
-        work_(in_order(packing, order_)),
+        order_(height_order(packing.spheres)),  // lowest first (Fig. 1); registered spheres never move
+        work_(reordered(packing, order_).spheres),  // neighbours near the front are then near in memory
         r_max_(max_radius(packing)),
         d_c_(2 * r_max_ * (1 + 1e-6)),
         grid_(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), d_c_, packing.spheres.size()),
@@ -73,21 +73,7 @@ class Rearranger {
 
  private:
   static double cube(double r) { return r * r * r; }
-  // Lowest first (Fig. 1); registered spheres never move, so one sort gives the whole order.
-  static std::vector<std::uint32_t> lowest_first(const Packing& p) {
-    std::vector<std::uint32_t> order(p.spheres.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return p.spheres[a].centre.z() < p.spheres[b].centre.z(); });
-    return order;
-  }
-  // The spheres in that order: the registered spheres near the front are then neighbours in memory
-  // too, which keeps the descents' working set in cache at 10^6 spheres.
-  static std::vector<Sphere> in_order(const Packing& p, const std::vector<std::uint32_t>& order) {
-    std::vector<Sphere> out;
-    out.reserve(order.size());
-    for (const auto i : order) out.push_back(p.spheres[i]);
-    return out;
-  }
+
   static double max_radius(const Packing& p) {
     double r = 0;
     for (const auto& s : p.spheres) r = std::max(r, s.radius);

@@ -19,7 +19,7 @@ Packing make(double X, double Y, std::vector<packer::Sphere> s) {
   return p;
 }
 
-Contacts contacts_of(const Packing& p, double tol = 1e-6) { return find_contacts(p, CellGrid::for_packing(p), tol); }
+Contacts contacts_of(const Packing& p, double tol = 1e-6) { return find_contacts(p, tol); }
 
 TEST(Contacts, TwoTouchingSpheres) {
   const auto p = make(10, 10, {{Vec3(2, 2, 2), 1}, {Vec3(4, 2, 2), 1}});

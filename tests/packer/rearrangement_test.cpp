@@ -32,7 +32,7 @@ void expect_valid(const Packing& p, const std::vector<SupportKind>& kinds, const
     ASSERT_GE(s.centre.y(), 0);
     ASSERT_LT(s.centre.y(), p.domain.size_y);
   }
-  const auto contacts = analysis::find_contacts(p, CellGrid::for_packing(p), 0.0);
+  const auto contacts = analysis::find_contacts(p, 0.0);
   EXPECT_LE(contacts.max_overlap_relative, 1e-9);
   EXPECT_LE(contacts.max_floor_penetration_relative, 1e-9);
   EXPECT_TRUE(unstable_spheres(p, kinds, StabilityRules{spec.small_radius, spec.bridging}).empty());
