@@ -163,7 +163,7 @@ class Rearranger {
             continue;
           }
           sites.push_back(site);
-          if (sites.size() >= rank) {
+          if (spec_.stop_early && sites.size() >= rank) {
             heights.clear();
             for (const auto& x : sites) heights.push_back(x.centre.z());
             std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(rank - 1), heights.end(), std::greater<>());

@@ -30,6 +30,7 @@ struct RearrangementSpec {
   double shrink = 0.1;           ///< fraction of the radius lost in each shrink (the paper: 10%)
   double site_spread = 1.0;      ///< starting points of sites 2..N_s: horizontal offsets up to this many d_c
   std::uint64_t seed = 1;        ///< scene seed (rearrangement stream)
+  bool stop_early = true;        ///< stop descents that cannot give the I-th site (exact; off only to test that)
 };
 
 /// What the rearrangement did.

@@ -2,6 +2,7 @@
 // the hard cases of the issue terminate with valid packings.
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -98,6 +99,30 @@ TEST(Rearrangement, SameSpecSamePackingBitForBit) {
   for (std::size_t i = 0; i < a.spheres.size(); ++i) {
     ASSERT_EQ(a.spheres[i].centre, b.spheres[i].centre) << i;
     ASSERT_EQ(a.spheres[i].radius, b.spheres[i].radius) << i;
+  }
+}
+
+// Stopping the descents that fall below the I-th highest site found is exact: the same packing as
+// running every descent to its end, for the loosest setting and for an I inside the range.
+TEST(Rearrangement, StoppingHopelessDescentsGivesTheSamePacking) {
+  const SizeDistribution sizes(LognormalSizes{1.0, 0.5, 0.005});
+  const PlacementSpec place{12, 12, std::nullopt, 600, 0.5, 13};
+  for (const auto& [ns, index] : {std::pair{10, 1}, std::pair{10, 4}}) {
+    auto spec = spec_for(1.0);
+    spec.stable_sites = ns;
+    spec.porosity_index = index;
+    auto full = place_initial(place, sizes), stopped = full;
+    spec.stop_early = false;
+    const auto full_stats = rearrange(full, spec);
+    spec.stop_early = true;
+    const auto stopped_stats = rearrange(stopped, spec);
+    EXPECT_EQ(full_stats.stopped_descents, 0u);
+    EXPECT_GT(stopped_stats.stopped_descents, 0u) << "I = " << index;
+    ASSERT_EQ(full.spheres.size(), stopped.spheres.size());
+    for (std::size_t i = 0; i < full.spheres.size(); ++i) {
+      ASSERT_EQ(full.spheres[i].centre, stopped.spheres[i].centre) << "I = " << index << ", sphere " << i;
+      ASSERT_EQ(full.spheres[i].radius, stopped.spheres[i].radius) << i;
+    }
   }
 }
 
