@@ -143,8 +143,10 @@ class Rearranger {
       if (remove_overlaps(p, r)) {
         sites.clear();
         // Once I sites are found, a lower site cannot be the I-th highest, so a descent stops as soon
-        // as it is below the I-th highest so far (it only goes down). Exact: the same site is chosen.
-        // This shortens rlp (I = 1); rcp (I = N_s) never has I sites before its last descent.
+        // as it is below the I-th highest so far (it only goes down): the same site is chosen. Only a
+        // sphere balanced exactly on top of another (a random roll-off direction) would draw from the
+        // stream differently, and so change later kicks. This shortens rlp (I = 1); rcp (I = N_s)
+        // never has I sites before its last descent.
         double stop_below = -std::numeric_limits<double>::infinity();
         const auto rank = static_cast<std::size_t>(spec_.porosity_index);
         for (int t = 0; t < spec_.stable_sites; ++t) {
@@ -167,7 +169,9 @@ class Rearranger {
             heights.clear();
             for (const auto& x : sites) heights.push_back(x.centre.z());
             std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(rank - 1), heights.end(), std::greater<>());
-            stop_below = heights[rank - 1] - 1e-9 * r;  // the margin: snapping onto a contact circle may lift a centre by rounding
+            // The margin: snapping onto a contact circle may lift a centre by up to the contact
+            // tolerance (1e-9 of a radii sum) or an overlap left within kOverlapTol.
+            stop_below = heights[rank - 1] - 1e-8 * (r + r_max_);
           }
         }
         if (!sites.empty()) {

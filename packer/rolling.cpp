@@ -279,7 +279,7 @@ class Descent {
     double from = 0;
     for (const double piece_end : {kFirstPiece * arc.end, arc.end}) {
       const double to = std::min(piece_end, best);
-      if (!(to > from)) continue;
+      if (from > 0 && !(to > from)) continue;  // the first piece always runs: a sphere may block at the start
       Vec3 lo, hi;
       arc.bounds(from, to, lo, hi);
       gather(lo, hi);

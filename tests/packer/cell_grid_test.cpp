@@ -1,6 +1,7 @@
 // The cell grid against brute force (every sphere, every image within two periods), and its boundary
 // cases pinned: periods of one and two cells, points on the periodic corner, z outside the grid.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <set>
 #include <tuple>
@@ -147,6 +148,10 @@ TEST(CellGrid, HighestCentreBoundsTheColumnsOfARectangle) {
     EXPECT_GE(got, highest_within(x0, x1, y0, y1, 0)) << q;
     EXPECT_LE(got, highest_within(x0, x1, y0, y1, 1.0 + 1e-9)) << q;
   }
+  // A sphere moved up within its own cell raises its column's bound too.
+  pts[0].z() = std::floor(pts[0].z()) + 0.999;
+  g.move(0, pts[0]);
+  EXPECT_GE(g.highest_centre(pts[0].x(), pts[0].x(), pts[0].y(), pts[0].y()), pts[0].z());
   // Removing a sphere does not lower the bound (it is an upper bound, kept cheap).
   const double all = g.highest_centre(0, X, 0, Y);
   for (std::uint32_t i = 0; i < pts.size(); ++i) g.remove(i);
