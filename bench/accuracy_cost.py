@@ -222,8 +222,7 @@ def report(cache):
     # parallel
     out += ["", "### Two MPI ranks", "",
             "The mesh is made serially either way (snappyHexMesh cannot decompose a fully periodic box); simpleFoam runs on "
-            "1 or 2 ranks. Each pair ran back to back with nothing else on the machine. The random pair was measured in the "
-            "box from the lateral origin (0, 0), before porepack placed boxes laterally.", "",
+            "1 or 2 ranks. Each pair ran back to back with nothing else of ours on the machine (which is shared).", "",
             "| case | ranks | cells | k (m²) | k vs serial | mesh (s) | solve (s) | solve speed-up |", "|---|---|---|---|---|---|---|---|"]
     for name, cpd in (("sc c=0.343", 64), ("random", 24)):
         a, b = d.get(f"parallel {name} cpd={cpd} np=1"), d.get(f"parallel {name} cpd={cpd} np=2")
@@ -277,15 +276,17 @@ def report(cache):
         axes[1].set_title("quick-start packing")
         out += ["", "### Contact treatments", "",
                 "Same packing and mesh (16 cells per D); change of k against exact contacts on that mesh, and the "
-                "solid volume the treatment adds or removes in the box. Measured in the box from the lateral origin (0, 0), "
-                "before porepack placed boxes laterally (the exact row is that box's).", "",
+                "solid volume the treatment adds or removes in the box (the placed box of the series above; the exact row "
+                "is its 16 cells per D).", "",
                 "| treatment | change | k (m²) | k vs exact | solid volume | mesh porosity |", "|---|---|---|---|---|---|"]
-        exact = d.get("random cpd=16 origin")
+        exact = d.get("random cpd=16")
         if exact:
             out.append(f"| exact | | {k_of(exact):.5g} | 0 | 0 | {exact['results']['porosity']['mesh']:.4f} |")
             for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
                 rec = d.get(f"random cpd=16 {treat} {change}")
-                if rec:
+                if rec and "failed" in rec:
+                    out.append(f"| {treat} | {change} | failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | |")
+                elif rec:
                     r = rec["results"]
                     out.append(f"| {treat} | {change} | {k_of(rec):.5g} | {100 * (k_of(rec) / k_of(exact) - 1):+.2f}% | "
                                f"{100 * r['contacts']['solid_volume_change']:+.3f}% | {r['porosity']['mesh']:.4f} |")
