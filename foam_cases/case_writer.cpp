@@ -18,6 +18,10 @@ namespace {
 
 using meshing::Vec3;
 constexpr const char* kAxes[] = {"x", "y", "z"};
+// The divergence guard of controlDict: a run whose initial p residual is still above this at this
+// iteration is stopped (the slowest converging run measured needed 196 iterations to 1e-5).
+constexpr double kDivergedResidual = 1e-2;
+constexpr int kDivergenceCheckFrom = 500;
 
 void write_text(const fs::path& file, const std::string& text, bool executable = false) {
   fs::create_directories(file.parent_path());
@@ -103,8 +107,16 @@ std::string control_dict(const FlowSpec& flow) {
       "functions\n{{\n    // The integral of U over the fluid: U_superficial = it / V_box (porepack permeability).\n"
       "    flowRate\n    {{\n        type            volFieldValue;\n        libs            (\"libfieldFunctionObjects.so\");\n"
       "        writeControl    timeStep;\n        writeInterval   1;\n        log             false;\n        writeFields     false;\n"
-      "        regionType      all;\n        operation       volIntegrate;\n        fields          (U);\n    }}\n}}\n",
-      flow.max_iterations);
+      "        regionType      all;\n        operation       volIntegrate;\n        fields          (U);\n    }}\n"
+      "    // A diverging run stops here instead of at endTime: converging runs of porepack's cases reached\n"
+      "    // 1e-5 within 200 iterations (docs/accuracy-cost.md), one whose p residual is still above {1:g}\n"
+      "    // at iteration {2} is not converging. runFlow (run_functions) then fails the Allrun.\n"
+      "    divergence\n    {{\n        type            runTimeControl;\n        libs            (\"libutilityFunctionObjects.so\");\n"
+      "        executeControl  timeStep;\n        executeInterval 50;\n        writeControl    timeStep;\n        writeInterval   50;\n"
+      "        conditions\n        {{\n            diverging\n            {{\n                type            equationInitialResidual;\n"
+      "                fields          (p);\n                value           {1:g};\n                mode            maximum;\n"
+      "                timeStart       {2};\n            }}\n        }}\n    }}\n}}\n",
+      flow.max_iterations, kDivergedResidual, kDivergenceCheckFrom);
   return s;
 }
 
@@ -287,6 +299,11 @@ runFlow() {
     runApplication reconstructPar -latestTime
   else
     runApplication simpleFoam
+  fi
+  # The divergence guard of system/controlDict stopped the run: there is no k to take from it.
+  if grep -qF "diverging condition satisfied" log.simpleFoam; then
+    echo "log.simpleFoam: simpleFoam diverged (the guard in system/controlDict found its p residual still high); look for bad cells in log.checkMesh" >&2
+    exit 1
   fi
 }
 )SH";

@@ -70,6 +70,10 @@ Run read_run(const fs::path& dir, const std::string& folder, const std::string& 
     }
   }
   if (have_gradient) r.gradient_history.push_back(last);
+  if (text.find("diverging condition satisfied") != std::string::npos)
+    throw InputError(fmt::format("'{}': simpleFoam diverged and the divergence guard of system/controlDict stopped it, so there is no "
+                                 "k to report; look for bad cells in log.checkMesh, or mesh at another resolution",
+                                 log.string()));
   if (text.find("\nEnd") == std::string::npos)
     throw InputError(fmt::format("'{}' does not end with \"End\": simpleFoam did not finish (still running, or failed)", log.string()));
   if (!have_gradient)

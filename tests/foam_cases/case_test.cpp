@@ -191,6 +191,29 @@ TEST(Permeability, UnfinishedOrMissingRunsNameTheFile) {
   }
 }
 
+TEST(Permeability, ADivergedRunIsAnError) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 1.0, "(1 0 0)", 3.0, false);
+  // What the guard of controlDict writes when it stops a run (OpenFOAM v1912, a real diverging case).
+  std::ofstream(dir.path / "log.simpleFoam", std::ios::app)
+      << "runTimeControl divergence output:\nequationInitialResidual: diverging: satisfied using threshold value: 0.01\n"
+         "    field: p, residual: 0.0527388437625\n\n    equationInitialResidual: diverging condition satisfied\n"
+         "    Stopping calculation\n    Writing fields\n\n\nEnd\n";
+  try {
+    permeability_results(dir.path);
+    FAIL();
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("diverged"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("log.simpleFoam"));
+  }
+  // The guard is in every case's controlDict, and runFlow fails the Allrun on it.
+  const auto plan = sc_plan();
+  write_case(dir.path / "c", plan, meshing::build_surface(plan), FlowSpec{}, false, "", "");
+  EXPECT_THAT(slurp(dir.path / "c/system/controlDict"), ::testing::HasSubstr("type            equationInitialResidual;"));
+  EXPECT_THAT(slurp(dir.path / "c/run_functions"), ::testing::HasSubstr("diverging condition satisfied"));
+}
+
 TEST(Permeability, NoPercolationIsAnError) {
   TempDir dir;
   fake_case(dir.path);
