@@ -301,10 +301,7 @@ runFlow() {
     runApplication simpleFoam
   fi
   # The divergence guard of system/controlDict stopped the run: there is no k to take from it.
-  if grep -qF "diverging condition satisfied" log.simpleFoam; then
-    echo "log.simpleFoam: simpleFoam diverged (the guard in system/controlDict found its p residual still high); look for bad cells in log.checkMesh" >&2
-    exit 1
-  fi
+  refuseInLog log.simpleFoam "diverging condition satisfied" "simpleFoam diverged (the guard in system/controlDict found its p residual still high); look for bad cells in log.checkMesh"
 }
 )SH";
 

@@ -58,8 +58,7 @@ void CellGrid::insert(std::uint32_t id, const Vec3& centre) {
   if (head_[c] != kNone) prev_[head_[c]] = id;
   head_[c] = id;
   cell_of_[id] = c;
-  double& top = column_top_[c % (static_cast<std::uint32_t>(nx_) * static_cast<std::uint32_t>(ny_))];
-  top = std::max(top, centre.z());
+  raise_column(c, centre.z());
   ++version_;
 }
 
@@ -88,8 +87,7 @@ void CellGrid::remove(std::uint32_t id) {
 void CellGrid::move(std::uint32_t id, const Vec3& centre) {
   const std::uint32_t c = cell_index(cell_x(centre.x()), cell_y(centre.y()), cell_z(centre.z()));
   if (contains(id) && cell_of_[id] == c) {
-    double& top = column_top_[c % (static_cast<std::uint32_t>(nx_) * static_cast<std::uint32_t>(ny_))];
-    top = std::max(top, centre.z());  // it may have moved up within its cell
+    raise_column(c, centre.z());  // it may have moved up within its cell
     ++version_;  // the centre moved even if the cell did not: caches of positions are stale
     return;
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Cell lists of Sec. III.A: the domain is cut into cells of edge d_c >= D_m + delta, so that every
 // sphere that can overlap a given one lies in the 27 cells around it.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -74,6 +75,11 @@ class CellGrid {
     return t >= nz_ ? nz_ - 1 : static_cast<int>(t);
   }
   static int clamp_index(long i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : static_cast<int>(i)); }
+  // Keeps column_top_ an upper bound for the column of cell c, now holding a centre at height z.
+  void raise_column(std::uint32_t c, double z) {
+    double& top = column_top_[c % (static_cast<std::uint32_t>(nx_) * static_cast<std::uint32_t>(ny_))];
+    top = std::max(top, z);
+  }
   std::uint32_t cell_index(int ix, int iy, int iz) const {
     return static_cast<std::uint32_t>((static_cast<long>(iz) * ny_ + iy) * nx_ + ix);
   }

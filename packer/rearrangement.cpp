@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -73,7 +73,6 @@ class Rearranger {
 
  private:
   static double cube(double r) { return r * r * r; }
-
   static double max_radius(const Packing& p) {
     double r = 0;
     for (const auto& s : p.spheres) r = std::max(r, s.radius);

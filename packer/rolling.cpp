@@ -100,7 +100,7 @@ struct Arc {
 
 // The buffers of a descent, kept by the Roller so that its descents do not allocate.
 struct DescentScratch {
-  std::vector<Obstacle> near, touching, touching_copy, forced, active;
+  std::vector<Obstacle> near, touching, forced, active;
   std::vector<Contact> cs;
   std::vector<Vec3> normals;
 };
@@ -117,7 +117,6 @@ class Descent {
     RollResult out;
     auto& forced = sc_.forced;  // contacts a curved path would enter at once: roll on them too
     auto& cs = sc_.cs;
-    auto& touching = sc_.touching_copy;  // a copy: the buffers are reused by the motion below
     auto& active = sc_.active;
     forced.clear();
     for (out.events = 0; out.events < spec_.max_events; ++out.events) {
@@ -126,7 +125,7 @@ class Descent {
         break;
       }
       const bool on_floor = p.z() - r_ <= kContactTol * r_;
-      touching = contacts(p);
+      const auto& touching = contacts(p);  // unchanged by the motion below: only contacts() writes it
       cs.clear();
       for (const auto& o : touching) cs.push_back({o.centre, o.radius});
       out.kind = stable_kind(p, r_, cs, on_floor, spec_.rules);
@@ -179,15 +178,14 @@ class Descent {
   // largest cost of a descent.
   void gather(const Vec3& lo, const Vec3& hi) {
     const Vec3 margin = Vec3::Constant(r_ + r_max_);
-    const auto& spheres = spheres_;
     if (buf_.size() < 64) buf_.resize(64);  // room for the write past the end; never shrunk
     std::size_t k = 0;
     grid_.for_each_in_box(lo - margin, hi + margin, [&](std::uint32_t j, const Vec3& shift) {
-      const Vec3 c = spheres[j].centre + shift;
-      const double reach = r_ + spheres[j].radius;
+      const Vec3 c = spheres_[j].centre + shift;
+      const double reach = r_ + spheres_[j].radius;
       const bool keep = (c.x() >= lo.x() - reach) & (c.x() <= hi.x() + reach) & (c.y() >= lo.y() - reach) &
                         (c.y() <= hi.y() + reach) & (c.z() >= lo.z() - reach) & (c.z() <= hi.z() + reach);
-      buf_[k] = {c, reach, spheres[j].radius};
+      buf_[k] = {c, reach, spheres_[j].radius};
       k += keep;
       if (k == buf_.size()) buf_.resize(2 * k);
     });
