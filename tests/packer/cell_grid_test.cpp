@@ -40,6 +40,19 @@ std::set<Hit> from_grid(const CellGrid& g, const std::vector<Vec3>& pts, const V
   return out;
 }
 
+// n points uniform in [0, X) x [0, Y) x [0, Z).
+std::vector<Vec3> random_points(RandomStream& rng, std::size_t n, double X, double Y, double Z) {
+  std::vector<Vec3> pts(n);
+  for (auto& p : pts) p = Vec3(X * rng.uniform(), Y * rng.uniform(), Z * rng.uniform());
+  return pts;
+}
+// A grid over z in [0, Z] with cell edges >= `edge`, holding every point (id = index).
+CellGrid grid_holding(const std::vector<Vec3>& pts, double X, double Y, double Z, double edge) {
+  CellGrid g(X, Y, 0.0, Z, edge, pts.size());
+  for (std::uint32_t i = 0; i < pts.size(); ++i) g.insert(i, pts[i]);
+  return g;
+}
+
 struct GridCase {
   double X, Y, edge, cutoff;
 };
@@ -49,10 +62,8 @@ class GridVsBruteForce : public ::testing::TestWithParam<GridCase> {};
 TEST_P(GridVsBruteForce, SameNeighboursEveryImageOnce) {
   const auto c = GetParam();
   RandomStream rng(11, Stream::positions);
-  std::vector<Vec3> pts(300);
-  for (auto& p : pts) p = Vec3(c.X * rng.uniform(), c.Y * rng.uniform(), 5.0 * rng.uniform());
-  CellGrid g(c.X, c.Y, 0.0, 5.0, c.edge, pts.size());
-  for (std::uint32_t i = 0; i < pts.size(); ++i) g.insert(i, pts[i]);
+  const auto pts = random_points(rng, 300, c.X, c.Y, 5.0);
+  const auto g = grid_holding(pts, c.X, c.Y, 5.0, c.edge);
   for (int q = 0; q < 200; ++q) {
     // Query points also outside [0, X) and below/above the grid.
     const Vec3 p((2 * rng.uniform() - 0.5) * c.X, (2 * rng.uniform() - 0.5) * c.Y, 7.0 * rng.uniform() - 1.0);
@@ -99,10 +110,8 @@ TEST(CellGrid, WrapPeriodicNeverReturnsThePeriod) {
 TEST(CellGrid, MoveAndRemoveKeepQueriesRight) {
   const double X = 6, Y = 6;
   RandomStream rng(5, Stream::positions);
-  std::vector<Vec3> pts(100);
-  for (auto& p : pts) p = Vec3(X * rng.uniform(), Y * rng.uniform(), 6 * rng.uniform());
-  CellGrid g(X, Y, 0, 6, 1, pts.size());
-  for (std::uint32_t i = 0; i < pts.size(); ++i) g.insert(i, pts[i]);
+  auto pts = random_points(rng, 100, X, Y, 6);
+  auto g = grid_holding(pts, X, Y, 6, 1);
   for (std::uint32_t i = 0; i < pts.size(); i += 2) {
     pts[i] = Vec3(X * rng.uniform(), Y * rng.uniform(), 6 * rng.uniform());
     g.move(i, pts[i]);
@@ -126,11 +135,9 @@ TEST(CellGrid, MoveAndRemoveKeepQueriesRight) {
 TEST(CellGrid, HighestCentreBoundsTheColumnsOfARectangle) {
   const double X = 7, Y = 5;
   RandomStream rng(9, Stream::positions);
-  std::vector<Vec3> pts(60);
-  for (auto& p : pts) p = Vec3(X * rng.uniform(), Y * rng.uniform(), 10 * rng.uniform());
-  CellGrid g(X, Y, 0, 10, 1, pts.size());
-  EXPECT_EQ(g.highest_centre(0, X, 0, Y), -std::numeric_limits<double>::infinity());
-  for (std::uint32_t i = 0; i < pts.size(); ++i) g.insert(i, pts[i]);
+  auto pts = random_points(rng, 60, X, Y, 10);
+  EXPECT_EQ(CellGrid(X, Y, 0, 10, 1, pts.size()).highest_centre(0, X, 0, Y), -std::numeric_limits<double>::infinity());
+  auto g = grid_holding(pts, X, Y, 10, 1);
   auto highest_within = [&](double x0, double x1, double y0, double y1, double pad) {
     double top = -std::numeric_limits<double>::infinity();
     for (const auto& p : pts)
