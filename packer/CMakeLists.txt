@@ -4,6 +4,7 @@ add_library(porepack_packer
   size_distribution.cpp
   initial_placement.cpp
   cell_grid.cpp
+  size_class_grid.cpp
   stability.cpp
   rolling.cpp
   rearrangement.cpp

@@ -10,25 +10,48 @@
 
 namespace porepack::packer {
 
-CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity)
+CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity, double order_edge)
     : size_x_(size_x), size_y_(size_y), z_lo_(z_lo) {
-  if (!(size_x > 0 && size_y > 0 && min_edge > 0 && z_hi >= z_lo))
-    throw std::invalid_argument(fmt::format("cell grid needs X, Y, min_edge > 0 and z_hi >= z_lo; got {}, {}, {}, [{}, {}]",
-                                            size_x, size_y, min_edge, z_lo, z_hi));
+  if (!(size_x > 0 && size_y > 0 && min_edge > 0 && z_hi >= z_lo && order_edge >= 0))
+    throw std::invalid_argument(fmt::format("cell grid needs X, Y, min_edge > 0, order_edge >= 0 and z_hi >= z_lo; got {}, {}, {}, {}, [{}, {}]",
+                                            size_x, size_y, min_edge, order_edge, z_lo, z_hi));
   if (capacity >= kNone) throw std::invalid_argument("cell grid holds fewer than 2^32 - 1 spheres");
-  nx_ = std::max(1, static_cast<int>(std::floor(size_x / min_edge)));
-  ny_ = std::max(1, static_cast<int>(std::floor(size_y / min_edge)));
-  nz_ = std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / min_edge)));
+  auto cells_along = [&](double edge, int& nx, int& ny, int& nz) {
+    nx = std::max(1, static_cast<int>(std::floor(size_x / edge)));
+    ny = std::max(1, static_cast<int>(std::floor(size_y / edge)));
+    nz = std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / edge)));
+  };
+  cells_along(min_edge, nx_, ny_, nz_);
   ex_ = size_x / nx_;
   ey_ = size_y / ny_;
   ez_ = min_edge;
+  if (order_edge == 0) order_edge = min_edge;
+  cells_along(order_edge, ncx_, ncy_, ncz_);
+  ecx_ = size_x / ncx_;
+  ecy_ = size_y / ncy_;
+  ecz_ = order_edge;
+  if (std::max({ncx_, ncy_, ncz_}) >= (1 << 21)) throw std::invalid_argument("cell grid: the reference grid needs fewer than 2^21 cells along each axis");
   const double cells = static_cast<double>(nx_) * ny_ * nz_;
   if (cells > 1e9) throw std::invalid_argument(fmt::format("cell grid of {:.3g} cells is too large", cells));
   head_.assign(static_cast<std::size_t>(cells), kNone);
   next_.assign(capacity, kNone);
   prev_.assign(capacity, kNone);
   cell_of_.assign(capacity, kNone);
+  ref_cell_.assign(capacity, 0);
   column_top_.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<double>::infinity());
+}
+
+CellGrid::RankFrame CellGrid::rank_frame(const Vec3& lo, const Vec3& hi) const {
+  // Two cells of room each side: a walk reaches a hair beyond its box, and images sit at rounding
+  // distance from their cell faces.
+  RankFrame f;
+  f.x0 = floor_index(lo.x() / ecx_) - 2;
+  f.y0 = floor_index(lo.y() / ecy_) - 2;
+  f.nx = floor_index(hi.x() / ecx_) + 3 - f.x0;
+  f.ny = floor_index(hi.y() / ecy_) + 3 - f.y0;
+  if (!(static_cast<double>(f.nx) * static_cast<double>(f.ny) * ncz_ < 4294967296.0))
+    throw std::length_error(fmt::format("cell grid: a ranked query {} by {} cells wide is not supported", f.nx, f.ny));
+  return f;
 }
 
 CellGrid CellGrid::for_packing(const Packing& packing, double min_edge) {
@@ -58,14 +81,20 @@ void CellGrid::insert(std::uint32_t id, const Vec3& centre) {
   if (head_[c] != kNone) prev_[head_[c]] = id;
   head_[c] = id;
   cell_of_[id] = c;
+  // The reference grid's cell, as that grid computes it (not from c, which may round differently).
+  const auto cx = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.x(), size_x_) / ecx_), ncx_));
+  const auto cy = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.y(), size_y_) / ecy_), ncy_));
+  const double tz = (centre.z() - z_lo_) / ecz_;
+  const auto cz = static_cast<std::uint64_t>(!(tz > 0) ? 0 : (tz >= ncz_ ? ncz_ - 1 : static_cast<int>(tz)));
+  ref_cell_[id] = cx | cy << 21 | cz << 42;
   raise_column(c, centre.z());
   ++version_;
 }
 
 double CellGrid::highest_centre(double x0, double x1, double y0, double y1) const {
   // Raw column indices as in for_each_in_box; a range as wide as the period covers every column.
-  const long i0 = static_cast<long>(std::floor(x0 / ex_ - 1e-9)), i1 = static_cast<long>(std::floor(x1 / ex_ + 1e-9));
-  const long j0 = static_cast<long>(std::floor(y0 / ey_ - 1e-9)), j1 = static_cast<long>(std::floor(y1 / ey_ + 1e-9));
+  const long i0 = floor_index(x0 / ex_ - 1e-9), i1 = floor_index(x1 / ex_ + 1e-9);
+  const long j0 = floor_index(y0 / ey_ - 1e-9), j1 = floor_index(y1 / ey_ + 1e-9);
   const long ni = std::min<long>(i1 - i0 + 1, nx_), nj = std::min<long>(j1 - j0 + 1, ny_);
   double top = -std::numeric_limits<double>::infinity();
   for (long j = 0; j < nj; ++j) {

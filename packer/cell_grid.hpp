@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -20,11 +21,16 @@ namespace porepack::packer {
 /// next to the query point. That stays right for periods of only
 /// one or two cells, where the same cell is visited with different shifts. Centres outside
 /// [z_lo, z_hi] go to the end cells; clamping never separates two points closer than an edge.
-/// Ids are dense indices 0..capacity-1; storage is 16 bytes a sphere plus 4 bytes a cell.
+/// Ids are dense indices 0..capacity-1; storage is 24 bytes a sphere plus 4 bytes a cell.
+///
+/// A query can also rank its candidates by the cells of a reference grid of another edge
+/// (order_edge): for_each_in_box_ranked. Grids of different edges over the same domain then agree
+/// on an order, so results merged from several of them can be sorted into the order one grid gives.
 class CellGrid {
  public:
-  /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m).
-  CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity);
+  /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m); ranks refer to the grid
+  /// of edge order_edge (m) over the same domain (0: this grid's own edge).
+  CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity, double order_edge = 0);
 
   /// Builds a grid holding every sphere of `packing` (id = index), with min_edge = largest diameter
   /// + delta, or `min_edge` if larger (for queries wider than a contact, such as the RDF).
@@ -48,6 +54,19 @@ class CellGrid {
   /// may extend beyond [0, X) x [0, Y) or be wider than a period: each image is reported once.
   template <class F>
   void for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const;
+
+  /// Where ranks of one query start: the reference cells about the box [lo, hi] (m).
+  struct RankFrame {
+    long x0, y0, nx, ny;
+  };
+  RankFrame rank_frame(const Vec3& lo, const Vec3& hi) const;
+
+  /// As for_each_in_box, calling f(id, shift, rank): ordered by ascending rank, the images come cell
+  /// by cell in the order in which for_each_in_box of the reference grid visits its cells (by z,
+  /// then y, then x); images in one reference cell share a rank. `frame` must come from rank_frame
+  /// of this grid, or of a grid with the same reference, for a box that holds [lo, hi].
+  template <class F>
+  void for_each_in_box_ranked(const Vec3& lo, const Vec3& hi, const RankFrame& frame, F&& f) const;
 
   /// An upper bound (m) on the centre height of every held sphere whose cell column meets the
   /// rectangle [x0, x1] x [y0, y1] (periodic, any width): the highest centre ever inserted into those
@@ -75,6 +94,13 @@ class CellGrid {
     return t >= nz_ ? nz_ - 1 : static_cast<int>(t);
   }
   static int clamp_index(long i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : static_cast<int>(i)); }
+  static long floor_div(long k, long n) { return k >= 0 ? k / n : -((-k + n - 1) / n); }
+  // floor(t) as an integer, for |t| < 2^63: the same value as std::floor, which is a library call
+  // on baseline x86-64 and cost a tenth of a query.
+  static long floor_index(double t) {
+    const auto i = static_cast<long>(t);
+    return i - static_cast<long>(t < static_cast<double>(i));
+  }
   // Keeps column_top_ an upper bound for the column of cell c, now holding a centre at height z.
   void raise_column(std::uint32_t c, double z) {
     double& top = column_top_[c % (static_cast<std::uint32_t>(nx_) * static_cast<std::uint32_t>(ny_))];
@@ -84,14 +110,21 @@ class CellGrid {
     return static_cast<std::uint32_t>((static_cast<long>(iz) * ny_ + iy) * nx_ + ix);
   }
 
+  // Walks the cells meeting [lo, hi]; g(first id of the cell, shift, period counts along x and y).
+  template <class G>
+  void walk(const Vec3& lo, const Vec3& hi, G&& g) const;
+
   double size_x_, size_y_, z_lo_;
-  int nx_, ny_, nz_;
+  int nx_, ny_, nz_;  // cells walked (subdivided)
   double ex_, ey_, ez_;
+  int ncx_, ncy_, ncz_;        // cells of the reference grid
+  double ecx_, ecy_, ecz_;     // and their edges
   std::vector<std::uint32_t> head_;     // first id in each cell
   std::vector<std::uint32_t> next_;     // next id in the same cell
   std::vector<std::uint32_t> prev_;     // previous id in the same cell (kNone for the head)
   std::vector<std::uint32_t> cell_of_;  // cell of each id (kNone if not held)
   std::vector<double> column_top_;      // highest centre z ever inserted into each (x, y) column
+  std::vector<std::uint64_t> ref_cell_;  // reference cell of each id: x | y << 21 | z << 42
   std::uint64_t version_ = 0;
 };
 
@@ -100,18 +133,17 @@ void CellGrid::for_each_candidate(const Vec3& p, double cutoff, F&& f) const {
   for_each_in_box(p - Vec3::Constant(cutoff), p + Vec3::Constant(cutoff), std::forward<F>(f));
 }
 
-template <class F>
-void CellGrid::for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const {
+template <class G>
+void CellGrid::walk(const Vec3& lo, const Vec3& hi, G&& g) const {
   // Raw (unwrapped) cell indices along x and y: cell k covers [k e, (k+1) e); a raw index maps to the
   // stored cell k mod n with the image shift floor(k / n) * period. A hair of slack covers rounding
   // at cell faces.
   const double slack_x = 1e-9 * ex_, slack_y = 1e-9 * ey_;
-  const long x0 = static_cast<long>(std::floor((lo.x() - slack_x) / ex_)), x1 = static_cast<long>(std::floor((hi.x() + slack_x) / ex_));
-  const long y0 = static_cast<long>(std::floor((lo.y() - slack_y) / ey_)), y1 = static_cast<long>(std::floor((hi.y() + slack_y) / ey_));
+  const long x0 = floor_index((lo.x() - slack_x) / ex_), x1 = floor_index((hi.x() + slack_x) / ex_);
+  const long y0 = floor_index((lo.y() - slack_y) / ey_), y1 = floor_index((hi.y() + slack_y) / ey_);
   const int z0 = cell_z(lo.z() - 1e-9 * ez_), z1 = cell_z(hi.z() + 1e-9 * ez_);
   // The wrapped index and the period count advance with the raw index, so the loops divide once per
   // query, not per cell (integer division was a third of the rearrangement's time).
-  auto floor_div = [](long k, long n) { return k >= 0 ? k / n : -((-k + n - 1) / n); };
   const long py0 = floor_div(y0, ny_), px0 = floor_div(x0, nx_);
   for (int iz = z0; iz <= z1; ++iz) {
     long wy = y0 - py0 * ny_, py = py0;
@@ -120,13 +152,35 @@ void CellGrid::for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const {
       const std::uint32_t row = cell_index(0, static_cast<int>(wy), iz);
       long wx = x0 - px0 * nx_, px = px0;
       for (long rx = x0; rx <= x1; ++rx) {
-        const Vec3 shift(size_x_ * static_cast<double>(px), shift_y, 0.0);
-        for (std::uint32_t id = head_[row + static_cast<std::uint32_t>(wx)]; id != kNone; id = next_[id]) f(id, shift);
+        const std::uint32_t first = head_[row + static_cast<std::uint32_t>(wx)];
+        if (first != kNone) g(first, Vec3(size_x_ * static_cast<double>(px), shift_y, 0.0), px, py);
         if (++wx == nx_) wx = 0, ++px;
       }
       if (++wy == ny_) wy = 0, ++py;
     }
   }
+}
+
+template <class F>
+void CellGrid::for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const {
+  walk(lo, hi, [&](std::uint32_t first, const Vec3& shift, long, long) {
+    for (std::uint32_t id = first; id != kNone; id = next_[id]) f(id, shift);
+  });
+}
+
+template <class F>
+void CellGrid::for_each_in_box_ranked(const Vec3& lo, const Vec3& hi, const RankFrame& frame, F&& f) const {
+  constexpr std::uint64_t kField = (1u << 21) - 1;
+  walk(lo, hi, [&](std::uint32_t first, const Vec3& shift, long px, long py) {
+    // The reference cell's raw indices: its stored ones plus the periods of the image.
+    const long off_x = px * ncx_ - frame.x0, off_y = py * ncy_ - frame.y0;
+    for (std::uint32_t id = first; id != kNone; id = next_[id]) {
+      const std::uint64_t c = ref_cell_[id];
+      const long rank = (static_cast<long>(c >> 42) * frame.ny + static_cast<long>((c >> 21) & kField) + off_y) * frame.nx +
+                        static_cast<long>(c & kField) + off_x;
+      f(id, shift, static_cast<std::uint64_t>(rank));
+    }
+  });
 }
 
 }  // namespace porepack::packer

@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "common/progress.hpp"
-#include "packer/cell_grid.hpp"
+#include "packer/size_class_grid.hpp"
 #include "packer/random_stream.hpp"
 #include "packer/rolling.hpp"
 
@@ -33,7 +33,9 @@ class Rearranger {
         work_(reordered(packing, order_).spheres),  // neighbours near the front are then near in memory
         r_max_(max_radius(packing)),
         d_c_(2 * r_max_ * (1 + 1e-6)),
-        grid_(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), d_c_, packing.spheres.size()),
+        grid_(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), r_max_, radii(work_),
+              spec.size_classes > 0 ? spec.size_classes
+                                    : SizeClassGrid::classes_for(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), r_max_, radii(work_))),
         roller_(work_, grid_, r_max_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
 
   RearrangementStats run(std::vector<SupportKind>* kinds) {
@@ -79,6 +81,11 @@ class Rearranger {
     if (!(r > 0)) throw std::invalid_argument("rearrangement needs spheres with radius > 0");
     return r;
   }
+  static std::vector<double> radii(const std::vector<Sphere>& spheres) {
+    std::vector<double> r(spheres.size());
+    for (std::size_t i = 0; i < spheres.size(); ++i) r[i] = spheres[i].radius;
+    return r;
+  }
   static double top(const Packing& p) {
     double z = 0;
     for (const auto& s : p.spheres) z = std::max(z, s.centre.z() + s.radius);
@@ -106,18 +113,7 @@ class Rearranger {
         o.z() += r - p.z();
         overlapping = true;
       }
-      const Vec3 margin = Vec3::Constant(r + r_max_);
-      grid_.for_each_in_box(p - margin, p + margin, [&](std::uint32_t j, const Vec3& shift) {
-        const Vec3 delta = p - (work_[j].centre + shift);
-        const double sum = r + work_[j].radius;
-        const double d2 = delta.squaredNorm();
-        if (d2 >= sum * sum * (1 - kOverlapTol) * (1 - kOverlapTol)) return;
-        const double d = std::sqrt(d2);
-        overlapping = true;
-        // Coincident centres have no overlap direction: push straight up, which the descent undoes.
-        const Vec3 dir = d > 1e-12 * sum ? Vec3(delta / d) : Vec3(0, 0, 1);
-        o += (sum - d) * dir;
-      });
+      overlapping |= roller_.overlaps(p, r, kOverlapTol, o);
       if (!overlapping) return true;
       if (move == spec_.max_moves) break;
       const double len = o.norm();
@@ -202,7 +198,7 @@ class Rearranger {
   std::vector<std::uint32_t> order_;  // processing order: order_[k] is the packing index of work_[k]
   std::vector<Sphere> work_;          // the spheres in that order; the grid's ids index it
   double r_max_, d_c_;
-  CellGrid grid_;
+  SizeClassGrid grid_;
   Roller roller_;
   RearrangementStats stats_;
 };

@@ -31,6 +31,7 @@ struct RearrangementSpec {
   double site_spread = 1.0;      ///< starting points of sites 2..N_s: horizontal offsets up to this many d_c
   std::uint64_t seed = 1;        ///< scene seed (rearrangement stream)
   bool stop_early = true;        ///< stop descents that cannot give the I-th site (exact; off only to test that)
+  int size_classes = 0;          ///< cell grids by radius class (SizeClassGrid); 0: by the radii. Speed only: any value gives the same packing
 };
 
 /// What the rearrangement did.

@@ -32,6 +32,7 @@ struct Obstacle {
   Vec3 centre;
   double reach;  // R = r_i + r_j, the centre distance at contact
   double radius;
+  std::uint64_t rank;  // SizeClassGrid::for_each_near's rank
 };
 
 // First phi in [0, end] where F(phi) = a cos(phi) + b sin(phi) + c enters F <= 0 (F' < 0 there).
@@ -103,15 +104,45 @@ struct DescentScratch {
   std::vector<Obstacle> near, touching, forced, active;
   std::vector<Contact> cs;
   std::vector<Vec3> normals;
+  // The last gather, kept across descents: it serves any later query inside its box for a sphere of
+  // the same radius while the grid is unchanged (the overlap test and the first contact test of a
+  // descent query the same point).
+  std::size_t near_count = 0;
+  Vec3 near_lo = Vec3::Constant(kInf), near_hi = Vec3::Constant(-kInf);
+  double near_r = -1;
+  std::uint64_t near_version = 0;
 };
 
 namespace {
 
 class Descent {
  public:
-  Descent(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, const RollingSpec& spec, double r,
-          RandomStream& rng, DescentScratch& scratch)
-      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), buf_(scratch.near) {}
+  Descent(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, const RollingSpec& spec, double r,
+          RandomStream* rng, DescentScratch& scratch)
+      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), buf_(scratch.near) {
+    if (sc_.near_r == r && sc_.near_version == grid.version()) {
+      near_ = {buf_.data(), sc_.near_count};
+      near_lo_ = sc_.near_lo, near_hi_ = sc_.near_hi;
+    }
+  }
+
+  // Eqs. 3.4-3.8: adds to `push`, in gather order, (R - d) times the unit vector towards p from each
+  // registered sphere that p overlaps by more than `tolerance` of the radii sum.
+  bool overlaps(const Vec3& p, double tolerance, Vec3& push) {
+    if (!inside(p)) gather(p, p);
+    bool any = false;
+    for (const auto& o : near_) {
+      const Vec3 delta = p - o.centre;
+      const double d2 = delta.squaredNorm();
+      if (d2 >= o.reach * o.reach * (1 - tolerance) * (1 - tolerance)) continue;
+      const double d = std::sqrt(d2);
+      any = true;
+      // Coincident centres have no overlap direction: push straight up, which the descent undoes.
+      const Vec3 dir = d > 1e-12 * o.reach ? Vec3(delta / d) : Vec3(0, 0, 1);
+      push += (o.reach - d) * dir;
+    }
+    return any;
+  }
 
   RollResult run(Vec3 p, double stop_below) {
     RollResult out;
@@ -176,27 +207,42 @@ class Descent {
   // straight from the grid. The filter is branchless (each candidate is written, and kept by moving
   // the end past it): which candidates pass is unpredictable, and mispredicted branches made it the
   // largest cost of a descent.
+  // With several size classes the spheres come class by class, and are sorted back into the order
+  // of the single grid: the order decides which of two simultaneous events is taken, so without the
+  // sort the packing would depend on the classes.
   void gather(const Vec3& lo, const Vec3& hi) {
-    const Vec3 margin = Vec3::Constant(r_ + r_max_);
     if (buf_.size() < 64) buf_.resize(64);  // room for the write past the end; never shrunk
     std::size_t k = 0;
-    grid_.for_each_in_box(lo - margin, hi + margin, [&](std::uint32_t j, const Vec3& shift) {
+    auto take = [&](std::uint32_t j, const Vec3& shift, std::uint64_t rank) {
       const Vec3 c = spheres_[j].centre + shift;
       const double reach = r_ + spheres_[j].radius;
       const bool keep = (c.x() >= lo.x() - reach) & (c.x() <= hi.x() + reach) & (c.y() >= lo.y() - reach) &
                         (c.y() <= hi.y() + reach) & (c.z() >= lo.z() - reach) & (c.z() <= hi.z() + reach);
-      buf_[k] = {c, reach, spheres_[j].radius};
+      buf_[k] = {c, reach, spheres_[j].radius, rank};
       k += keep;
       if (k == buf_.size()) buf_.resize(2 * k);
-    });
+    };
+    grid_.for_each_near(lo, hi, r_, take);
+    if (grid_.ranked()) {
+      const auto by_rank = [](const Obstacle& a, const Obstacle& b) { return a.rank < b.rank; };
+      if (k <= 16) {
+        for (std::size_t i = 1; i < k; ++i)  // insertion sort: a handful
+          for (std::size_t m = i; m > 0 && by_rank(buf_[m], buf_[m - 1]); --m) std::swap(buf_[m], buf_[m - 1]);
+      } else {
+        std::sort(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(k), by_rank);
+      }
+    }
     near_ = {buf_.data(), k};
     near_lo_ = lo, near_hi_ = hi;
+    sc_.near_count = k, sc_.near_lo = lo, sc_.near_hi = hi, sc_.near_r = r_, sc_.near_version = grid_.version();
   }
+
+  bool inside(const Vec3& p) const { return (p.array() >= near_lo_.array()).all() && (p.array() <= near_hi_.array()).all(); }
 
   // The contacts at p. After a motion, p lies in the box the motion gathered (unless rounding put it
   // a hair outside), so near_ already holds every candidate, in the order a new gather would give.
   const std::vector<Obstacle>& contacts(const Vec3& p) {
-    const bool inside = (p.array() >= near_lo_.array()).all() && (p.array() <= near_hi_.array()).all();
+    const bool inside = this->inside(p);
     if (!inside) gather(p, p);
     auto& touching = sc_.touching;
     touching.clear();
@@ -245,8 +291,7 @@ class Descent {
     const double layer = 2 * r_max_ + 2 * r_;
     // Nothing is touched above the highest centre below, plus both radii: the scan starts there
     // instead of stepping through the empty space between the start and the packing's surface.
-    const double reach = r_ + r_max_;
-    const double ceiling = grid_.highest_centre(p.x() - reach, p.x() + reach, p.y() - reach, p.y() + reach) + reach * (1 + 1e-9);
+    const double ceiling = grid_.highest_contact(p.x(), p.y(), r_);
     for (double s0 = std::max(0.0, p.z() - ceiling); s0 < best; s0 += layer) {
       const double s1 = std::min(best, s0 + layer);
       gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0));
@@ -309,7 +354,7 @@ class Descent {
     if (!(n.z() > 0)) return false;
     Vec3 h;
     if (nh < 1e-12) {  // balanced on top: roll off in a random direction
-      const double t = 2 * kPi * rng_.uniform();
+      const double t = 2 * kPi * rng_->uniform();
       h = Vec3(std::cos(t), std::sin(t), 0);
     } else {
       h = Vec3(n.x() / nh, n.y() / nh, 0);
@@ -343,7 +388,7 @@ class Descent {
     const double tilt = arc.e2.z();
     if (std::abs(tilt) < 1e-14) {
       if (arc.e1.z() < 0) return Step::resting;  // at the bottom of the circle: a two-contact minimum
-      if (rng_.uniform() < 0.5) arc.e2 = -arc.e2;  // balanced at the top: either way down
+      if (rng_->uniform() < 0.5) arc.e2 = -arc.e2;  // balanced at the top: either way down
     } else if (tilt > 0) {
       arc.e2 = -arc.e2;
     }
@@ -363,11 +408,11 @@ class Descent {
   }
 
   const std::vector<Sphere>& spheres_;
-  const CellGrid& grid_;
+  const SizeClassGrid& grid_;
   double r_max_;
   const RollingSpec& spec_;
   double r_;
-  RandomStream& rng_;
+  RandomStream* rng_;  // null for Roller::overlaps, which draws nothing
   DescentScratch& sc_;
   std::vector<Obstacle>& buf_;        // gathered spheres, and room beyond them
   std::span<const Obstacle> near_;   // the gathered spheres in buf_
@@ -376,13 +421,17 @@ class Descent {
 
 }  // namespace
 
-Roller::Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec)
+Roller::Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, RollingSpec spec)
     : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), scratch_(std::make_unique<DescentScratch>()) {}
 
 Roller::~Roller() = default;
 
 RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng, double stop_below) {
-  return Descent(spheres_, grid_, r_max_, spec_, r, rng, *scratch_).run(start, stop_below);
+  return Descent(spheres_, grid_, r_max_, spec_, r, &rng, *scratch_).run(start, stop_below);
+}
+
+bool Roller::overlaps(const Vec3& p, double r, double tolerance, Vec3& push) {
+  return Descent(spheres_, grid_, r_max_, spec_, r, nullptr, *scratch_).overlaps(p, tolerance, push);
 }
 
 }  // namespace porepack::packer

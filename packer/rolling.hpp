@@ -17,7 +17,7 @@
 #include <memory>
 #include <vector>
 
-#include "packer/cell_grid.hpp"
+#include "packer/size_class_grid.hpp"
 #include "packer/packing.hpp"
 #include "packer/stability.hpp"
 
@@ -44,7 +44,7 @@ struct RollResult {
 class Roller {
  public:
   /// `r_max`: largest radius of any sphere the grid may hold (sets the search margins).
-  Roller(const std::vector<Sphere>& spheres, const CellGrid& grid, double r_max, RollingSpec spec);
+  Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, RollingSpec spec);
   ~Roller();
 
   /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
@@ -53,9 +53,15 @@ class Roller {
   /// stops there (RollResult::stopped) for a caller that has no use for lower sites.
   RollResult roll(const Vec3& start, double r, RandomStream& rng, double stop_below = -std::numeric_limits<double>::infinity());
 
+  /// Whether a sphere of radius r (m) at p overlaps a registered sphere by more than `tolerance` of
+  /// the radii sum; adds O_t of Eqs. 3.4-3.8 for those overlaps to `push` (m): the sum of (R - d) n,
+  /// n the unit vector from each towards p. It gathers the neighbours as a descent does, so a
+  /// descent from p that follows does not gather them again.
+  bool overlaps(const Vec3& p, double r, double tolerance, Vec3& push);
+
  private:
   const std::vector<Sphere>& spheres_;
-  const CellGrid& grid_;
+  const SizeClassGrid& grid_;
   double r_max_;
   RollingSpec spec_;
   std::unique_ptr<DescentScratch> scratch_;

@@ -14,7 +14,7 @@ function(porepack_test name)
 endfunction()
 
 porepack_test(packer_tests
-  SOURCES packer/size_distribution_test.cpp packer/cell_grid_test.cpp packer/initial_placement_test.cpp
+  SOURCES packer/size_distribution_test.cpp packer/cell_grid_test.cpp packer/size_class_grid_test.cpp packer/initial_placement_test.cpp
           packer/correlated_field_test.cpp
   LIBS porepack::packer LABELS unit)
 porepack_test(engine_tests

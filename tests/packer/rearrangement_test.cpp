@@ -126,6 +126,31 @@ TEST(Rearrangement, StoppingHopelessDescentsGivesTheSamePacking) {
   }
 }
 
+// The size classes change only where the neighbours are looked up, never the packing: a wide
+// distribution, and one in a domain two largest diameters wide (images of images).
+TEST(Rearrangement, SizeClassesGiveTheSamePacking) {
+  for (const auto& [sigma, width] : {std::pair{0.8, 14.0}, std::pair{0.5, 2 * 2 * std::exp(2.576 * 0.5)}}) {
+    const SizeDistribution sizes(LognormalSizes{1.0, sigma, 0.005});
+    const PlacementSpec place{width, width, std::nullopt, 500, 0.5, 21};
+    auto spec = spec_for(1.0);
+    spec.stable_sites = 5;
+    spec.porosity_index = 5;
+    std::vector<Packing> packed;
+    for (int classes : {1, 2, 3}) {
+      spec.size_classes = classes;
+      packed.push_back(place_initial(place, sizes));
+      rearrange(packed.back(), spec);
+    }
+    for (std::size_t c = 1; c < packed.size(); ++c) {
+      ASSERT_EQ(packed[c].spheres.size(), packed[0].spheres.size());
+      for (std::size_t i = 0; i < packed[0].spheres.size(); ++i) {
+        ASSERT_EQ(packed[c].spheres[i].centre, packed[0].spheres[i].centre) << "sigma " << sigma << ", " << c + 1 << " classes, sphere " << i;
+        ASSERT_EQ(packed[c].spheres[i].radius, packed[0].spheres[i].radius);
+      }
+    }
+  }
+}
+
 TEST(Rearrangement, HigherPorosityIndexPacksDenser) {
   const SizeDistribution sizes(LognormalSizes{1.0, 0.0, 0.005});
   auto porosity = [&](int ns, int index) {

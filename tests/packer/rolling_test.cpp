@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "packer/cell_grid.hpp"
+#include "packer/size_class_grid.hpp"
 #include "packer/random_stream.hpp"
 #include "packer/rolling.hpp"
 
@@ -15,7 +15,7 @@ namespace {
 class Bed {
  public:
   explicit Bed(std::vector<Sphere> spheres, double small_radius = 0.2, double period = 10)
-      : spheres_(std::move(spheres)), grid_(period, period, 0, 20, 2.0 * (1 + 1e-6), spheres_.size() + 1),
+      : spheres_(std::move(spheres)), grid_(period, period, 0, 20, 1.0, radii(spheres_), 1),
         roller_(spheres_, grid_, 1.0, RollingSpec{StabilityRules{small_radius, true}}), rng_(1, Stream::rearrangement) {
     for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
       spheres_[i].centre.x() = wrap_periodic(spheres_[i].centre.x(), period);
@@ -39,8 +39,13 @@ class Bed {
   }
 
  private:
+  static std::vector<double> radii(const std::vector<Sphere>& spheres) {
+    std::vector<double> r;
+    for (const auto& s : spheres) r.push_back(s.radius);
+    return r;
+  }
   std::vector<Sphere> spheres_;
-  CellGrid grid_;
+  SizeClassGrid grid_;
   Roller roller_;
   RandomStream rng_;
 };
