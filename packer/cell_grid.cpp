@@ -25,7 +25,9 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
   ex_ = size_x / nx_;
   ey_ = size_y / ny_;
   ez_ = min_edge;
-  if (order_edge == 0) order_edge = min_edge;
+  // Ranks need each id's reference cell, 8 bytes a sphere: kept only for a grid that was given one.
+  if (order_edge > 0) ref_cell_.assign(capacity, 0);
+  else order_edge = min_edge;
   cells_along(order_edge, ncx_, ncy_, ncz_);
   ecx_ = size_x / ncx_;
   ecy_ = size_y / ncy_;
@@ -37,11 +39,11 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
   next_.assign(capacity, kNone);
   prev_.assign(capacity, kNone);
   cell_of_.assign(capacity, kNone);
-  ref_cell_.assign(capacity, 0);
   column_top_.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<double>::infinity());
 }
 
 CellGrid::RankFrame CellGrid::rank_frame(const Vec3& lo, const Vec3& hi) const {
+  if (ref_cell_.empty() && !next_.empty()) throw std::logic_error("cell grid: ranked queries need a grid made with an order_edge");
   // Two cells of room each side: a walk reaches a hair beyond its box, and images sit at rounding
   // distance from their cell faces.
   RankFrame f;
@@ -81,14 +83,18 @@ void CellGrid::insert(std::uint32_t id, const Vec3& centre) {
   if (head_[c] != kNone) prev_[head_[c]] = id;
   head_[c] = id;
   cell_of_[id] = c;
-  // The reference grid's cell, as that grid computes it (not from c, which may round differently).
+  if (!ref_cell_.empty()) set_reference_cell(id, centre);
+  raise_column(c, centre.z());
+  ++version_;
+}
+
+void CellGrid::set_reference_cell(std::uint32_t id, const Vec3& centre) {
+  // The reference grid's cell, as that grid computes it (not from the cell here, which may round differently).
   const auto cx = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.x(), size_x_) / ecx_), ncx_));
   const auto cy = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.y(), size_y_) / ecy_), ncy_));
   const double tz = (centre.z() - z_lo_) / ecz_;
   const auto cz = static_cast<std::uint64_t>(!(tz > 0) ? 0 : (tz >= ncz_ ? ncz_ - 1 : static_cast<int>(tz)));
   ref_cell_[id] = cx | cy << 21 | cz << 42;
-  raise_column(c, centre.z());
-  ++version_;
 }
 
 double CellGrid::highest_centre(double x0, double x1, double y0, double y1) const {

@@ -21,7 +21,7 @@ namespace porepack::packer {
 /// next to the query point. That stays right for periods of only
 /// one or two cells, where the same cell is visited with different shifts. Centres outside
 /// [z_lo, z_hi] go to the end cells; clamping never separates two points closer than an edge.
-/// Ids are dense indices 0..capacity-1; storage is 24 bytes a sphere plus 4 bytes a cell.
+/// Ids are dense indices 0..capacity-1; storage is 16 bytes a sphere (24 with ranks) plus 4 bytes a cell.
 ///
 /// A query can also rank its candidates by the cells of a reference grid of another edge
 /// (order_edge): for_each_in_box_ranked. Grids of different edges over the same domain then agree
@@ -29,7 +29,7 @@ namespace porepack::packer {
 class CellGrid {
  public:
   /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m); ranks refer to the grid
-  /// of edge order_edge (m) over the same domain (0: this grid's own edge).
+  /// of edge order_edge (m) over the same domain (0: no ranked queries; 8 bytes a sphere less).
   CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity, double order_edge = 0);
 
   /// Builds a grid holding every sphere of `packing` (id = index), with min_edge = largest diameter
@@ -110,6 +110,7 @@ class CellGrid {
     return static_cast<std::uint32_t>((static_cast<long>(iz) * ny_ + iy) * nx_ + ix);
   }
 
+  void set_reference_cell(std::uint32_t id, const Vec3& centre);
   // Walks the cells meeting [lo, hi]; g(first id of the cell, shift, period counts along x and y).
   template <class G>
   void walk(const Vec3& lo, const Vec3& hi, G&& g) const;

@@ -33,9 +33,7 @@ class Rearranger {
         work_(reordered(packing, order_).spheres),  // neighbours near the front are then near in memory
         r_max_(max_radius(packing)),
         d_c_(2 * r_max_ * (1 + 1e-6)),
-        grid_(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), r_max_, radii(work_),
-              spec.size_classes > 0 ? spec.size_classes
-                                    : SizeClassGrid::classes_for(packing.domain.size_x, packing.domain.size_y, 0.0, top(packing), r_max_, radii(work_))),
+        grid_(make_grid(packing, work_, r_max_, spec.size_classes)),
         roller_(work_, grid_, r_max_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
 
   RearrangementStats run(std::vector<SupportKind>* kinds) {
@@ -81,10 +79,11 @@ class Rearranger {
     if (!(r > 0)) throw std::invalid_argument("rearrangement needs spheres with radius > 0");
     return r;
   }
-  static std::vector<double> radii(const std::vector<Sphere>& spheres) {
-    std::vector<double> r(spheres.size());
-    for (std::size_t i = 0; i < spheres.size(); ++i) r[i] = spheres[i].radius;
-    return r;
+  static SizeClassGrid make_grid(const Packing& p, const std::vector<Sphere>& spheres, double r_max, int classes) {
+    std::vector<double> radii(spheres.size());
+    for (std::size_t i = 0; i < spheres.size(); ++i) radii[i] = spheres[i].radius;
+    const double X = p.domain.size_x, Y = p.domain.size_y, z_hi = top(p);
+    return {X, Y, 0.0, z_hi, r_max, radii, classes > 0 ? classes : SizeClassGrid::classes_for(X, Y, 0.0, z_hi, r_max, radii)};
   }
   static double top(const Packing& p) {
     double z = 0;

@@ -38,13 +38,26 @@ struct Obstacle {
 // First phi in [0, end] where F(phi) = a cos(phi) + b sin(phi) + c enters F <= 0 (F' < 0 there).
 // A start already at or inside F = 0 (a contact, or an overlap within the tolerance that overlap
 // removal leaves) that the arc goes into, F' < 0, or curves into, F' ~ 0 and F'' < 0, counts as an
-// entry at phi = 0. Returns +inf when there is none.
-double first_entry(double a, double b, double c, double end) {
+// entry at phi = 0. Returns +inf when there is none. `cos_end`, if given, is cos(end).
+double first_entry(double a, double b, double c, double end, double cos_end = -2) {
   const double f0 = a + c;
   const double scale = std::abs(a) + std::abs(b) + std::abs(c);
   if (f0 <= 1e-12 * scale && (b < 0 || (b <= 1e-12 * scale && a > 0))) return 0.0;
   // Most candidates miss the circle (|c| > rho): tell them without hypot, by more than rounding.
-  if (c * c > (a * a + b * b) * (1 + 1e-12)) return kInf;
+  const double rho2 = a * a + b * b;
+  if (c * c > rho2 * (1 + 1e-12)) return kInf;
+  // Of the rest, 42% enter beyond `end` (20 000 uniform spheres, rcp). The entering root psi + alpha
+  // (below) has cosine and sine (a x - b s, b x + a s) / rho with x = cos(alpha), s = sin(alpha):
+  // a root clearly in (pi, 2 pi), or clearly past `end` <= pi, is told without atan2, acos and hypot,
+  // by margins far above rounding, so the answer is the one the exact code gives. Only away from a
+  // tangency (|x| < 1 - 1e-9 gives 4e-5 < alpha < pi - 4e-5), where that code takes this root alone.
+  if (end <= kPi) {
+    const double r = std::sqrt(rho2), x = -c / r;
+    if (std::abs(x) < 1 - 1e-9) {
+      const double s = std::sqrt(1 - x * x);
+      if (b * x + a * s < -1e-9 * r || a * x - b * s < (cos_end - 1e-9) * r) return kInf;
+    }
+  }
   const double rho = std::hypot(a, b);
   if (!(rho > 0)) return kInf;
   const double x = -c / rho;
@@ -326,6 +339,7 @@ class Descent {
       Vec3 lo, hi;
       arc.bounds(from, to, lo, hi);
       gather(lo, hi);
+      double cos_best = std::cos(best);
       for (const auto& o : near_) {
         // |p(phi) - c|^2 - R^2 = |w|^2 + rho^2 - R^2 + 2 rho (w.e1 cos + w.e2 sin), w = m - c; scaled by 1/(2 rho R).
         const Vec3 w = arc.m - o.centre;
@@ -334,12 +348,12 @@ class Descent {
         if (std::any_of(rolling.begin(), rolling.end(), [&](const Obstacle& r) { return same(r, o); })) continue;
         const double s = 1.0 / (2 * arc.rho * o.reach);
         const double phi = first_entry(2 * arc.rho * w.dot(arc.e1) * s, 2 * arc.rho * w.dot(arc.e2) * s,
-                                       (w.squaredNorm() + arc.rho * arc.rho - o.reach * o.reach) * s, best);
+                                       (w.squaredNorm() + arc.rho * arc.rho - o.reach * o.reach) * s, best, cos_best);
         if (phi < kPhiMin) {
           blocked = o;
           return 0.0;
         }
-        best = std::min(best, phi);
+        if (phi < best) best = phi, cos_best = std::cos(best);
       }
       if (best <= to) break;  // stopped in this piece
       from = to;

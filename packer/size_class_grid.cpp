@@ -51,7 +51,7 @@ int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double
 
 SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii,
                              int classes)
-    : size_x_(size_x), size_y_(size_y) {
+    : size_x_(size_x), size_y_(size_y), count_(radii.size()) {
   if (classes < 1 || classes > 8) throw std::invalid_argument(fmt::format("size classes must be 1 to 8, got {}", classes));
   if (radii.size() >= std::numeric_limits<std::uint32_t>::max()) throw std::invalid_argument("too many spheres for a cell grid");
   if (!(r_max > 0) || largest(radii) > r_max)
@@ -68,8 +68,14 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
   // Class 0 is the single grid itself (same edge, searched as far as r_max), and always there; the
   // others only if they have spheres, each searched as far as its own largest radius.
   largest_in[0] = r_max;
-  std::vector<int> compact(static_cast<std::size_t>(classes), -1);
   const double order_edge = cell_edge(r_max);
+  if (std::count_if(count.begin() + 1, count.end(), [](std::size_t n) { return n > 0; }) == 0) {
+    // The single grid: ids are its own, and it needs no ranks.
+    grids_.emplace_back(size_x, size_y, z_lo, z_hi, order_edge, radii.size());
+    r_max_.push_back(r_max);
+    return;
+  }
+  std::vector<int> compact(static_cast<std::size_t>(classes), -1);
   for (int k = 0; k < classes; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     if (k > 0 && count[ku] == 0) continue;
@@ -90,11 +96,12 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
 }
 
 void SizeClassGrid::insert(std::uint32_t id, const Vec3& centre) {
-  if (id >= class_of_.size()) throw std::out_of_range(fmt::format("sphere id {} beyond the {} spheres of the grid", id, class_of_.size()));
+  if (id >= count_) throw std::out_of_range(fmt::format("sphere id {} beyond the {} spheres of the grid", id, count_));
   // Order within a reference cell is by id: an id inserted twice, or out of order, would break it.
   if (static_cast<std::int64_t>(id) <= last_) throw std::logic_error(fmt::format("size class grid: id {} inserted after id {}", id, last_));
   last_ = id;
-  grids_[class_of_[id]].insert(local_[id], centre);
+  if (grids_.size() == 1) grids_[0].insert(id, centre);
+  else grids_[class_of_[id]].insert(local_[id], centre);
   ++version_;
 }
 

@@ -57,6 +57,8 @@ class SizeClassGrid {
   double size_x_, size_y_;
   std::vector<CellGrid> grids_;            // one per class
   std::vector<double> r_max_;              // largest radius of each class (m)
+  std::size_t count_;                      // ids 0..count_-1
+  // With more than one class (else empty: the single grid's ids are the ids):
   std::vector<std::uint8_t> class_of_;     // class of each id
   std::vector<std::uint32_t> local_;       // id within its class's grid
   std::vector<std::vector<std::uint32_t>> global_;  // each class's ids, by local id
