@@ -68,6 +68,7 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
                           {"failed_descents", r->failed_descents},
                           {"sites_found", r->sites_found},
                           {"stopped_descents", r->stopped_descents},
+                          {"size_classes", r->size_classes},
                           {"removed_spheres", r->removed},
                           {"stability_violations", r->stability_violations}};
   }

@@ -21,7 +21,8 @@ namespace porepack::packer {
 /// next to the query point. That stays right for periods of only
 /// one or two cells, where the same cell is visited with different shifts. Centres outside
 /// [z_lo, z_hi] go to the end cells; clamping never separates two points closer than an edge.
-/// Ids are dense indices 0..capacity-1; storage is 16 bytes a sphere (24 with ranks) plus 4 bytes a cell.
+/// Ids are dense indices 0..capacity-1; storage is 12 bytes a sphere (20 with ranks), 4 bytes a cell and
+/// 8 a column of cells.
 ///
 /// A query can also rank its candidates by the cells of a reference grid of another edge
 /// (order_edge): for_each_in_box_ranked. Grids of different edges over the same domain then agree

@@ -66,6 +66,7 @@ class Rearranger {
       sp.resize(w);
       kind.resize(w);
     }
+    stats_.size_classes = grid_.classes();
     stats_.stability_violations = unstable_spheres(packing_, kind, StabilityRules{spec_.small_radius, spec_.bridging}).size();
     if (kinds) *kinds = std::move(kind);
     return stats_;
@@ -83,7 +84,7 @@ class Rearranger {
     std::vector<double> radii(spheres.size());
     for (std::size_t i = 0; i < spheres.size(); ++i) radii[i] = spheres[i].radius;
     const double X = p.domain.size_x, Y = p.domain.size_y, z_hi = top(p);
-    return {X, Y, 0.0, z_hi, r_max, radii, classes > 0 ? classes : SizeClassGrid::classes_for(X, Y, 0.0, z_hi, r_max, radii)};
+    return {X, Y, 0.0, z_hi, r_max, radii, SizeClassGrid::classes_for(X, Y, 0.0, z_hi, r_max, radii, classes)};
   }
   static double top(const Packing& p) {
     double z = 0;
@@ -207,6 +208,8 @@ class Rearranger {
 RearrangementStats rearrange(Packing& packing, const RearrangementSpec& spec, std::vector<SupportKind>* kinds) {
   if (spec.stable_sites < 1 || spec.porosity_index < 1 || spec.porosity_index > spec.stable_sites)
     throw std::invalid_argument(fmt::format("need 1 <= I <= N_s, got I = {}, N_s = {}", spec.porosity_index, spec.stable_sites));
+  if (spec.size_classes < 0 || spec.size_classes > 8)
+    throw std::invalid_argument(fmt::format("need 0 <= size_classes <= 8, got {}", spec.size_classes));
   if (spec.max_moves < 1 || !(spec.max_step > 0) || spec.kicks_before_shrink < 1 || !(spec.shrink > 0 && spec.shrink < 1))
     throw std::invalid_argument("need N_m >= 1, O_t,m > 0, kicks_before_shrink >= 1 and 0 < shrink < 1");
   if (packing.spheres.empty()) return {};

@@ -43,7 +43,8 @@ struct RollResult {
 /// Rolls spheres over the registered spheres held in `grid` (ids index `spheres`).
 class Roller {
  public:
-  /// `r_max`: largest radius of any sphere the grid may hold (sets the search margins).
+  /// `r_max`: largest radius of any sphere the grid may hold (sets the height of a fall's search
+  /// layers; the grid's classes set how far each query reaches).
   Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, RollingSpec spec);
   ~Roller();
 

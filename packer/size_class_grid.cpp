@@ -32,7 +32,9 @@ double cells_of(double size_x, double size_y, double height, double edge) {
 
 }  // namespace
 
-int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii) {
+int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii,
+                               int wanted) {
+  if (wanted < 0 || wanted > 8) throw std::invalid_argument(fmt::format("size classes must be 0 (by the radii) to 8, got {}", wanted));
   double r_min = r_max;
   for (double x : radii) r_min = std::min(r_min, x);
   if (!(r_min > 0)) return 1;
@@ -40,7 +42,8 @@ int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double
   // at sigma = 0.2 (r_max / r_min = 2.8), 1.18x at 0.3 (4.7), 1.03x at 0.4 (7.9) and 0.82x at 0.5
   // (13); three took 0.91x at 0.5 and 0.43x at 0.8 (61), where two took 0.46x. So two classes from a
   // ratio of 8, three from 32.
-  int k = std::clamp(static_cast<int>(std::floor((std::log2(r_max / r_min) + 1) / 2)), 1, 3);
+  int k = wanted > 0 ? wanted : std::clamp(static_cast<int>(std::floor((std::log2(r_max / r_min) + 1) / 2)), 1, 3);
+  // The grids are built with these edges (the constructor), so this is their cell count.
   for (; k > 1; --k) {
     double cells = 0;
     for (int c = 0; c < k; ++c) cells += cells_of(size_x, size_y, z_hi - z_lo, cell_edge(r_max / std::ldexp(1.0, c)));
@@ -66,7 +69,9 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
     ++count[static_cast<std::size_t>(nominal[i])];
   }
   // Class 0 is the single grid itself (same edge, searched as far as r_max), and always there; the
-  // others only if they have spheres, each searched as far as its own largest radius.
+  // others only if they have spheres, each searched as far as its own largest radius. Cells are as
+  // wide as a class's upper bound r_max / 2^k, not its largest radius: a last class of a few tiny
+  // spheres would otherwise ask for cells without end (classes_for counts these).
   largest_in[0] = r_max;
   const double order_edge = cell_edge(r_max);
   if (std::count_if(count.begin() + 1, count.end(), [](std::size_t n) { return n > 0; }) == 0) {
@@ -81,7 +86,7 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
     if (k > 0 && count[ku] == 0) continue;
     compact[ku] = static_cast<int>(grids_.size());
     r_max_.push_back(largest_in[ku]);
-    grids_.emplace_back(size_x, size_y, z_lo, z_hi, cell_edge(largest_in[ku]), count[ku], order_edge);
+    grids_.emplace_back(size_x, size_y, z_lo, z_hi, cell_edge(r_max / std::ldexp(1.0, k)), count[ku], order_edge);
     global_.emplace_back();
     global_.back().reserve(count[ku]);
   }

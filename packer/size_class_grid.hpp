@@ -14,7 +14,8 @@
 
 namespace porepack::packer {
 
-/// Spheres by class of radius, each class in its own CellGrid, queried together. Every query
+/// Spheres by class of radius, each class in its own CellGrid (cells as wide as the class's upper
+/// bound, 2 r_max / 2^k), queried together. Every query
 /// reports its candidates with a rank that orders them as a single grid of edge d_c = 2 r_max
 /// (1 + 1e-6) would (cell by cell, the newest insertion first in each cell), so that an algorithm
 /// whose result depends on the order of its neighbours gives the same result for any number of
@@ -27,9 +28,11 @@ class SizeClassGrid {
   /// smaller one; class 0 is always there, the others only if they have spheres.
   SizeClassGrid(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii, int classes);
 
-  /// The number of classes worth having for these radii: 1 below r_max / r_min = 8, 2 below 32,
-  /// else 3 (measured), fewer if their cells would outnumber the spheres 16 to 1.
-  static int classes_for(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii);
+  /// The number of classes to build for these radii: `wanted` (1 to 8), or for 0 the number worth
+  /// having, 1 below r_max / r_min = 8, 2 below 32, else 3 (measured); in either case fewer if
+  /// their cells would outnumber the spheres 16 to 1.
+  static int classes_for(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii,
+                         int wanted = 0);
 
   /// Adds sphere `id` at `centre` (wrapped into the period); ids must come in increasing order.
   void insert(std::uint32_t id, const Vec3& centre);

@@ -134,6 +134,16 @@ TEST_F(Cli, SameSceneSamePackingByteForByte) {
   EXPECT_NE(slurp(dir_ / "a" / "packing.csv"), slurp(dir_ / "c" / "packing.csv"));
 }
 
+// The packing of a wide distribution in a domain 1.6 largest diameters wide, byte for byte as revision
+// 1841ed4 made it: the size classes, the gathers shared between the overlap test and the descent and
+// the early rejections of first_entry change where and how fast the engine looks, never the packing.
+TEST_F(Cli, WideSizesPackAsBeforeTheSizeClasses) {
+  const std::string data = POREPACK_TEST_DATA;
+  ASSERT_EQ(run("pack " + data + "/wide_sizes.toml -o " + out("w")).code, 0);
+  EXPECT_NE(slurp(dir_ / "w" / "stats.json").find("\"size_classes\": 3"), std::string::npos);
+  EXPECT_EQ(slurp(dir_ / "w" / "packing.csv"), slurp(std::filesystem::path(data) / "wide_sizes.packing.csv"));
+}
+
 TEST_F(Cli, ResolvedSceneReproducesThePacking) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("a") + " --set packing.initial_porosity=0.5").code, 0);
   ASSERT_EQ(run("pack " + out("a") + "/scene.toml -o " + out("b")).code, 0);

@@ -139,7 +139,7 @@ TEST(Rearrangement, SizeClassesGiveTheSamePacking) {
     for (int classes : {1, 2, 3}) {
       spec.size_classes = classes;
       packed.push_back(place_initial(place, sizes));
-      rearrange(packed.back(), spec);
+      EXPECT_EQ(rearrange(packed.back(), spec).size_classes, static_cast<std::uint64_t>(classes)) << "sigma " << sigma;
     }
     for (std::size_t c = 1; c < packed.size(); ++c) {
       ASSERT_EQ(packed[c].spheres.size(), packed[0].spheres.size());
@@ -191,6 +191,11 @@ TEST(Rearrangement, RejectsBadControls) {
   spec = spec_for(1.0);
   spec.max_step = 0;
   EXPECT_THROW(rearrange(p, spec), std::invalid_argument);
+  for (int classes : {-1, 9}) {
+    spec = spec_for(1.0);
+    spec.size_classes = classes;
+    EXPECT_THROW(rearrange(p, spec), std::invalid_argument) << classes;
+  }
 }
 
 }  // namespace

@@ -24,12 +24,13 @@ struct Bed {
   std::vector<double> radii;
 };
 
-// n spheres with radii spread over a factor of `spread` (log-uniform), centres uniform in the box.
+// n spheres with radii spread over a factor of `spread` (log-uniform), centres uniform in the box,
+// and a tenth of its height beyond each end (the grid clamps those into its end cells).
 Bed random_bed(std::uint64_t seed, std::size_t n, double X, double Y, double Z, double r_max, double spread) {
   RandomStream rng(seed, Stream::positions);
   Bed b{X, Y, Z, {}, {}};
   for (std::size_t i = 0; i < n; ++i) {
-    b.centres.emplace_back(X * rng.uniform(), Y * rng.uniform(), Z * rng.uniform());
+    b.centres.emplace_back(X * rng.uniform(), Y * rng.uniform(), Z * (1.2 * rng.uniform() - 0.1));
     b.radii.push_back(r_max * std::pow(spread, -rng.uniform()));
   }
   b.radii[0] = r_max;
@@ -95,7 +96,7 @@ TEST_P(SizeClasses, FindEveryImageInTheSingleGridsOrder) {
   RandomStream rng(11, Stream::rearrangement);
   for (int q = 0; q < 300; ++q) {
     // Boxes from a point to a few diameters, some across the periodic faces and corners.
-    const Vec3 lo(X * (1.4 * rng.uniform() - 0.2), Y * (1.4 * rng.uniform() - 0.2), Z * rng.uniform());
+    const Vec3 lo(X * (1.4 * rng.uniform() - 0.2), Y * (1.4 * rng.uniform() - 0.2), Z * (1.2 * rng.uniform() - 0.15));
     const Vec3 hi = lo + Vec3(4 * rng.uniform() * rng.uniform(), 4 * rng.uniform() * rng.uniform(), 3 * rng.uniform());
     const double r = r_max * std::pow(spread, -rng.uniform());
     const auto found = from_classes(g, b, lo, hi, r);
@@ -109,7 +110,7 @@ TEST_P(SizeClasses, FindEveryImageInTheSingleGridsOrder) {
 INSTANTIATE_TEST_SUITE_P(Cases, SizeClasses,
                          ::testing::Values(ClassCase{30, 30, 13, 2}, ClassCase{30, 30, 13, 3}, ClassCase{30, 24, 60, 3},
                                            ClassCase{25, 30, 1.5, 3},  // every radius in class 0: one class made
-                                           ClassCase{4, 4, 13, 3},     // two largest diameters wide: images of images
+                                           ClassCase{4.1, 4.1, 13, 3},  // two largest diameters wide: two cells, images of images
                                            ClassCase{2.5, 7, 13, 2}));  // a period of one cell of the single grid
 
 TEST(SizeClasses, ChoosesClassesByTheRatioOfRadii) {
@@ -124,8 +125,30 @@ TEST(SizeClasses, ChoosesClassesByTheRatioOfRadii) {
   EXPECT_EQ(classes(31), 2);
   EXPECT_EQ(classes(33), 3);
   EXPECT_EQ(classes(1000), 3);
-  // Two spheres cannot pay for the cells of three classes in a large domain.
+  // Two spheres cannot pay for the cells of three classes in a large domain, asked for or not.
   EXPECT_EQ(SizeClassGrid::classes_for(1e3, 1e3, 0, 1e3, 1.0, {1.0, 1e-3}), 1);
+  EXPECT_EQ(SizeClassGrid::classes_for(1e3, 1e3, 0, 1e3, 1.0, {1.0, 1e-3}, 3), 1);
+  std::vector<double> radii(10000, 1.0);
+  EXPECT_EQ(SizeClassGrid::classes_for(20, 20, 0, 20, 1.0, radii, 3), 3);  // asked for: equal radii too
+  EXPECT_EQ(SizeClassGrid::classes_for(20, 20, 0, 20, 1.0, radii, 8), 3);  // 8^3 times the cells: too many
+  EXPECT_THROW(SizeClassGrid::classes_for(20, 20, 0, 20, 1.0, radii, 9), std::invalid_argument);
+  EXPECT_THROW(SizeClassGrid::classes_for(20, 20, 0, 20, 1.0, radii, -1), std::invalid_argument);
+}
+
+// A few tiny spheres in the last class: its cells follow the class's bound, not its tiny radii, so
+// the grid stays as small as classes_for counted (with cells as wide as the tiny diameters this
+// domain would need 10^10 of them).
+TEST(SizeClasses, TinySpheresInTheLastClassAskForNoMoreCells) {
+  std::vector<double> radii(2000, 1.0);
+  for (int i = 0; i < 5; ++i) radii[static_cast<std::size_t>(i)] = 1e-3;
+  const int k = SizeClassGrid::classes_for(30, 30, 0, 30, 1.0, radii, 3);
+  EXPECT_EQ(k, 2);  // 3 would be 73 times the single grid's cells: more than 16 a sphere
+  SizeClassGrid g(30, 30, 0, 30, 1.0, radii, k);
+  EXPECT_EQ(g.classes(), 2u);
+  g.insert(0, Vec3(1, 1, 1));
+  int found = 0;
+  g.for_each_near(Vec3(1, 1, 1), Vec3(1, 1, 1), 1e-3, [&](std::uint32_t j, const Vec3&, std::uint64_t) { found += j == 0; });
+  EXPECT_EQ(found, 1);
 }
 
 TEST(SizeClasses, HighestContactBoundsEveryFallingContact) {
