@@ -37,10 +37,11 @@ class SizeClassGrid {
   /// Adds sphere `id` at `centre` (wrapped into the period); ids must come in increasing order.
   void insert(std::uint32_t id, const Vec3& centre);
 
-  /// Calls f(id, shift, rank) for every held sphere image whose centre may lie within r + r_j of the
-  /// box [lo, hi] (r_j its radius; the cells of its class meet the box grown by r + that class's
-  /// largest radius). Sorting by ascending rank gives the single grid's order; when ranked() is
-  /// false the calls already come in that order and every rank is 0.
+  /// Calls f(id, shift, rank) for held sphere images: every one whose centre lies within r + r_j of
+  /// the box [lo, hi] (r_j its radius), and others beyond (the cells of each class that meet the box
+  /// grown by r + that class's largest radius): test the distance. Sorting by ascending rank gives
+  /// the single grid's order; when ranked() is false the calls already come in that order and every
+  /// rank is 0.
   template <class F>
   void for_each_near(const Vec3& lo, const Vec3& hi, double r, F&& f) const;
   bool ranked() const { return grids_.size() > 1; }
@@ -51,7 +52,7 @@ class SizeClassGrid {
   double highest_contact(double x, double y, double r) const;
 
   std::size_t classes() const { return grids_.size(); }
-  double class_max_radius(std::size_t k) const { return r_max_[k]; }  ///< largest radius of class k (m)
+  double class_max_radius(std::size_t k) const { return r_max_[k]; }  ///< largest radius of the k-th class built (m)
   std::uint64_t version() const { return version_; }  ///< counts insertions
   double period_x() const { return size_x_; }
   double period_y() const { return size_y_; }
