@@ -11,9 +11,9 @@
 #include <fmt/format.h>
 
 #include "common/progress.hpp"
-#include "packer/size_class_grid.hpp"
 #include "packer/random_stream.hpp"
 #include "packer/rolling.hpp"
+#include "packer/size_class_grid.hpp"
 
 namespace porepack::packer {
 namespace {

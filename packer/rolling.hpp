@@ -17,8 +17,8 @@
 #include <memory>
 #include <vector>
 
-#include "packer/size_class_grid.hpp"
 #include "packer/packing.hpp"
+#include "packer/size_class_grid.hpp"
 #include "packer/stability.hpp"
 
 namespace porepack::packer {

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "packer/size_class_grid.hpp"
 #include "packer/random_stream.hpp"
 #include "packer/rolling.hpp"
+#include "packer/size_class_grid.hpp"
 
 namespace porepack::packer {
 namespace {
