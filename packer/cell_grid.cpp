@@ -16,30 +16,36 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
     throw std::invalid_argument(fmt::format("cell grid needs X, Y, min_edge > 0, order_edge >= 0 and z_hi >= z_lo; got {}, {}, {}, {}, [{}, {}]",
                                             size_x, size_y, min_edge, order_edge, z_lo, z_hi));
   if (capacity >= kNone) throw std::invalid_argument("cell grid holds fewer than 2^32 - 1 spheres");
-  auto cells_along = [&](double edge, int& nx, int& ny, int& nz) {
-    nx = std::max(1, static_cast<int>(std::floor(size_x / edge)));
-    ny = std::max(1, static_cast<int>(std::floor(size_y / edge)));
-    nz = std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / edge)));
-  };
-  cells_along(min_edge, nx_, ny_, nz_);
+  const auto walked = cells_along(size_x, size_y, z_hi - z_lo, min_edge);
+  const double cells = walked[0] * walked[1] * walked[2];
+  if (cells > 1e9) throw std::invalid_argument(fmt::format("cell grid of {:.3g} cells is too large", cells));
+  nx_ = static_cast<int>(walked[0]);
+  ny_ = static_cast<int>(walked[1]);
+  nz_ = static_cast<int>(walked[2]);
   ex_ = size_x / nx_;
   ey_ = size_y / ny_;
   ez_ = min_edge;
   // Ranks need each id's reference cell, 8 bytes a sphere: kept only for a grid that was given one.
   if (order_edge > 0) ref_cell_.assign(capacity, 0);
   else order_edge = min_edge;
-  cells_along(order_edge, ncx_, ncy_, ncz_);
+  const auto reference = cells_along(size_x, size_y, z_hi - z_lo, order_edge);
+  if (std::max({reference[0], reference[1], reference[2]}) >= (1 << 21))
+    throw std::invalid_argument("cell grid: the reference grid needs fewer than 2^21 cells along each axis");
+  ncx_ = static_cast<int>(reference[0]);
+  ncy_ = static_cast<int>(reference[1]);
+  ncz_ = static_cast<int>(reference[2]);
   ecx_ = size_x / ncx_;
   ecy_ = size_y / ncy_;
   ecz_ = order_edge;
-  if (std::max({ncx_, ncy_, ncz_}) >= (1 << 21)) throw std::invalid_argument("cell grid: the reference grid needs fewer than 2^21 cells along each axis");
-  const double cells = static_cast<double>(nx_) * ny_ * nz_;
-  if (cells > 1e9) throw std::invalid_argument(fmt::format("cell grid of {:.3g} cells is too large", cells));
   head_.assign(static_cast<std::size_t>(cells), kNone);
   next_.assign(capacity, kNone);
   prev_.assign(capacity, kNone);
   cell_of_.assign(capacity, kNone);
   column_top_.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<double>::infinity());
+}
+
+std::array<double, 3> CellGrid::cells_along(double size_x, double size_y, double height, double edge) {
+  return {std::max(1.0, std::floor(size_x / edge)), std::max(1.0, std::floor(size_y / edge)), std::max(1.0, std::ceil(height / edge))};
 }
 
 CellGrid::RankFrame CellGrid::rank_frame(const Vec3& lo, const Vec3& hi) const {
@@ -64,8 +70,7 @@ CellGrid CellGrid::for_packing(const Packing& packing, double min_edge) {
     z_hi = std::max(z_hi, s.centre.z());
   }
   if (packing.spheres.empty()) z_lo = z_hi = 0;
-  // d_c = D_m + delta with delta = 1e-6 D_m: strictly larger than any contact distance.
-  const double edge = std::max(2.0 * r_max * (1.0 + 1e-6), min_edge);
+  const double edge = std::max(contact_cell_edge(r_max), min_edge);
   const double safe_edge = edge > 0 ? edge : 1.0;
   CellGrid grid(packing.domain.size_x, packing.domain.size_y, z_lo, z_hi, safe_edge, packing.spheres.size());
   for (std::size_t i = 0; i < packing.spheres.size(); ++i) grid.insert(static_cast<std::uint32_t>(i), packing.spheres[i].centre);

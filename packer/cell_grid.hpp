@@ -2,6 +2,7 @@
 // Cell lists of Sec. III.A: the domain is cut into cells of edge d_c >= D_m + delta, so that every
 // sphere that can overlap a given one lies in the 27 cells around it.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -27,6 +28,10 @@ namespace porepack::packer {
 /// A query can also rank its candidates by the cells of a reference grid of another edge
 /// (order_edge): for_each_in_box_ranked. Grids of different edges over the same domain then agree
 /// on an order, so results merged from several of them can be sorted into the order one grid gives.
+/// d_c = D_m + delta with delta = 1e-6 D_m (m): the cell edge of Sec. III.A for spheres of radius at
+/// most r_max (m), strictly larger than any contact distance.
+inline double contact_cell_edge(double r_max) { return 2 * r_max * (1 + 1e-6); }
+
 class CellGrid {
  public:
   /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m); ranks refer to the grid
@@ -36,6 +41,11 @@ class CellGrid {
   /// Builds a grid holding every sphere of `packing` (id = index), with min_edge = largest diameter
   /// + delta, or `min_edge` if larger (for queries wider than a contact, such as the RDF).
   static CellGrid for_packing(const Packing& packing, double min_edge = 0);
+
+  /// Cells along x, y and z of a grid with cell edges >= edge (m) over [0,X) x [0,Y) and a height
+  /// (m): max(1, floor(X / edge)), likewise y, and max(1, ceil(height / edge)). As doubles, so that a
+  /// count too large for the grid can be told before it is made.
+  static std::array<double, 3> cells_along(double size_x, double size_y, double height, double edge);
 
   /// Adds (or re-adds) an id; its centre must lie in [0,X) x [0,Y) (wrap_periodic it first).
   void insert(std::uint32_t id, const Vec3& centre);

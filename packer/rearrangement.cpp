@@ -32,9 +32,9 @@ class Rearranger {
         order_(height_order(packing.spheres)),  // lowest first (Fig. 1); registered spheres never move
         work_(reordered(packing, order_).spheres),  // neighbours near the front are then near in memory
         r_max_(max_radius(packing)),
-        d_c_(2 * r_max_ * (1 + 1e-6)),
+        d_c_(contact_cell_edge(r_max_)),
         grid_(make_grid(packing, work_, r_max_, spec.size_classes)),
-        roller_(work_, grid_, r_max_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
+        roller_(work_, grid_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
 
   RearrangementStats run(std::vector<SupportKind>* kinds) {
     auto& sp = packing_.spheres;

@@ -130,12 +130,13 @@ namespace {
 
 class Descent {
  public:
-  Descent(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, const RollingSpec& spec, double r,
-          RandomStream* rng, DescentScratch& scratch)
-      : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), r_(r), rng_(rng), sc_(scratch), buf_(scratch.near) {
-    if (sc_.near_r == r && sc_.near_version == grid.version()) {
-      near_ = {buf_.data(), sc_.near_count};
-      near_lo_ = sc_.near_lo, near_hi_ = sc_.near_hi;
+  // r_max: the largest radius the grid holds (class 0's); it sets the height of a fall's search layers.
+  Descent(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, const RollingSpec& spec, double r, RandomStream* rng,
+          DescentScratch& scratch)
+      : spheres_(spheres), grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r), rng_(rng), sc_(scratch), buf_(scratch.near) {
+    if (sc_.near_r != r || sc_.near_version != grid.version()) {  // the kept gather is stale: none
+      sc_.near_count = 0;
+      sc_.near_lo = Vec3::Constant(kInf), sc_.near_hi = Vec3::Constant(-kInf);
     }
   }
 
@@ -144,7 +145,7 @@ class Descent {
   bool overlaps(const Vec3& p, double tolerance, Vec3& push) {
     if (!inside(p)) gather(p, p);
     bool any = false;
-    for (const auto& o : near_) {
+    for (const auto& o : near()) {
       const Vec3 delta = p - o.centre;
       const double d2 = delta.squaredNorm();
       if (d2 >= o.reach * o.reach * (1 - tolerance) * (1 - tolerance)) continue;
@@ -216,7 +217,7 @@ class Descent {
 
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
-  // Registered sphere images whose centres lie within their reach of the box [lo, hi], into near_,
+  // Registered sphere images whose centres lie within their reach of the box [lo, hi], into near(),
   // straight from the grid. The filter is branchless (each candidate is written, and kept by moving
   // the end past it): which candidates pass is unpredictable, and mispredicted branches made it the
   // largest cost of a descent.
@@ -245,21 +246,21 @@ class Descent {
         std::sort(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(k), by_rank);
       }
     }
-    near_ = {buf_.data(), k};
-    near_lo_ = lo, near_hi_ = hi;
     sc_.near_count = k, sc_.near_lo = lo, sc_.near_hi = hi, sc_.near_r = r_, sc_.near_version = grid_.version();
   }
 
-  bool inside(const Vec3& p) const { return (p.array() >= near_lo_.array()).all() && (p.array() <= near_hi_.array()).all(); }
+  // The spheres of the last gather, and whether p lies in the box it was made for.
+  std::span<const Obstacle> near() const { return {buf_.data(), sc_.near_count}; }
+  bool inside(const Vec3& p) const { return (p.array() >= sc_.near_lo.array()).all() && (p.array() <= sc_.near_hi.array()).all(); }
 
   // The contacts at p. After a motion, p lies in the box the motion gathered (unless rounding put it
-  // a hair outside), so near_ already holds every candidate, in the order a new gather would give.
+  // a hair outside), so near() already holds every candidate, in the order a new gather would give.
   const std::vector<Obstacle>& contacts(const Vec3& p) {
     const bool inside = this->inside(p);
     if (!inside) gather(p, p);
     auto& touching = sc_.touching;
     touching.clear();
-    for (const auto& o : near_) {
+    for (const auto& o : near()) {
       if (inside && ((o.centre.array() < p.array() - o.reach).any() || (o.centre.array() > p.array() + o.reach).any())) continue;
       if ((p - o.centre).squaredNorm() <= o.reach * o.reach * (1 + kContactTol) * (1 + kContactTol)) touching.push_back(o);
     }
@@ -308,7 +309,7 @@ class Descent {
     for (double s0 = std::max(0.0, p.z() - ceiling); s0 < best; s0 += layer) {
       const double s1 = std::min(best, s0 + layer);
       gather(Vec3(p.x(), p.y(), p.z() - s1), Vec3(p.x(), p.y(), p.z() - s0));
-      for (const auto& o : near_) {
+      for (const auto& o : near()) {
         const double h2 = (p.head<2>() - o.centre.head<2>()).squaredNorm();
         if (h2 >= o.reach * o.reach) continue;
         const double top = o.centre.z() + std::sqrt(o.reach * o.reach - h2);  // centre height at contact
@@ -340,7 +341,7 @@ class Descent {
       arc.bounds(from, to, lo, hi);
       gather(lo, hi);
       double cos_best = std::cos(best);
-      for (const auto& o : near_) {
+      for (const auto& o : near()) {
         // |p(phi) - c|^2 - R^2 = |w|^2 + rho^2 - R^2 + 2 rho (w.e1 cos + w.e2 sin), w = m - c; scaled by 1/(2 rho R).
         const Vec3 w = arc.m - o.centre;
         const double reach_all = arc.rho + o.reach;
@@ -428,24 +429,22 @@ class Descent {
   double r_;
   RandomStream* rng_;  // null for Roller::overlaps, which draws nothing
   DescentScratch& sc_;
-  std::vector<Obstacle>& buf_;        // gathered spheres, and room beyond them
-  std::span<const Obstacle> near_;   // the gathered spheres in buf_
-  Vec3 near_lo_ = Vec3::Constant(kInf), near_hi_ = Vec3::Constant(-kInf);  // the box near_ was gathered for (empty at first)
+  std::vector<Obstacle>& buf_;        // gathered spheres (near()), and room beyond them
 };
 
 }  // namespace
 
-Roller::Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, RollingSpec spec)
-    : spheres_(spheres), grid_(grid), r_max_(r_max), spec_(spec), scratch_(std::make_unique<DescentScratch>()) {}
+Roller::Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, RollingSpec spec)
+    : spheres_(spheres), grid_(grid), spec_(spec), scratch_(std::make_unique<DescentScratch>()) {}
 
 Roller::~Roller() = default;
 
 RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng, double stop_below) {
-  return Descent(spheres_, grid_, r_max_, spec_, r, &rng, *scratch_).run(start, stop_below);
+  return Descent(spheres_, grid_, spec_, r, &rng, *scratch_).run(start, stop_below);
 }
 
 bool Roller::overlaps(const Vec3& p, double r, double tolerance, Vec3& push) {
-  return Descent(spheres_, grid_, r_max_, spec_, r, nullptr, *scratch_).overlaps(p, tolerance, push);
+  return Descent(spheres_, grid_, spec_, r, nullptr, *scratch_).overlaps(p, tolerance, push);
 }
 
 }  // namespace porepack::packer

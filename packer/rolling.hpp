@@ -43,9 +43,7 @@ struct RollResult {
 /// Rolls spheres over the registered spheres held in `grid` (ids index `spheres`).
 class Roller {
  public:
-  /// `r_max`: largest radius of any sphere the grid may hold (sets the height of a fall's search
-  /// layers; the grid's classes set how far each query reaches).
-  Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, double r_max, RollingSpec spec);
+  Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, RollingSpec spec);
   ~Roller();
 
   /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
@@ -63,7 +61,6 @@ class Roller {
  private:
   const std::vector<Sphere>& spheres_;
   const SizeClassGrid& grid_;
-  double r_max_;
   RollingSpec spec_;
   std::unique_ptr<DescentScratch> scratch_;
 };

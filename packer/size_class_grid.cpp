@@ -23,12 +23,6 @@ int class_of_radius(double x, double r_max, int classes) {
   return k;
 }
 
-// d_c = D_m + delta with delta = 1e-6 D_m, as the single grid of Sec. III.A has it.
-double cell_edge(double r) { return 2 * r * (1 + 1e-6); }
-
-double cells_of(double size_x, double size_y, double height, double edge) {
-  return std::max(1.0, std::floor(size_x / edge)) * std::max(1.0, std::floor(size_y / edge)) * std::max(1.0, std::ceil(height / edge));
-}
 
 }  // namespace
 
@@ -46,7 +40,10 @@ int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double
   // The grids are built with these edges (the constructor), so this is their cell count.
   for (; k > 1; --k) {
     double cells = 0;
-    for (int c = 0; c < k; ++c) cells += cells_of(size_x, size_y, z_hi - z_lo, cell_edge(r_max / std::ldexp(1.0, c)));
+    for (int c = 0; c < k; ++c) {
+      const auto n = CellGrid::cells_along(size_x, size_y, z_hi - z_lo, contact_cell_edge(r_max / std::ldexp(1.0, c)));
+      cells += n[0] * n[1] * n[2];
+    }
     if (cells <= 16.0 * static_cast<double>(radii.size())) break;
   }
   return k;
@@ -73,7 +70,7 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
   // wide as a class's upper bound r_max / 2^k, not its largest radius: a last class of a few tiny
   // spheres would otherwise ask for cells without end (classes_for counts these).
   largest_in[0] = r_max;
-  const double order_edge = cell_edge(r_max);
+  const double order_edge = contact_cell_edge(r_max);
   if (std::count_if(count.begin() + 1, count.end(), [](std::size_t n) { return n > 0; }) == 0) {
     // The single grid: ids are its own, and it needs no ranks.
     grids_.emplace_back(size_x, size_y, z_lo, z_hi, order_edge, radii.size());
@@ -86,7 +83,7 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
     if (k > 0 && count[ku] == 0) continue;
     compact[ku] = static_cast<int>(grids_.size());
     r_max_.push_back(largest_in[ku]);
-    grids_.emplace_back(size_x, size_y, z_lo, z_hi, cell_edge(r_max / std::ldexp(1.0, k)), count[ku], order_edge);
+    grids_.emplace_back(size_x, size_y, z_lo, z_hi, contact_cell_edge(r_max / std::ldexp(1.0, k)), count[ku], order_edge);
     global_.emplace_back();
     global_.back().reserve(count[ku]);
   }

@@ -16,7 +16,7 @@ class Bed {
  public:
   explicit Bed(std::vector<Sphere> spheres, double small_radius = 0.2, double period = 10)
       : spheres_(std::move(spheres)), grid_(period, period, 0, 20, 1.0, radii(spheres_), 1),
-        roller_(spheres_, grid_, 1.0, RollingSpec{StabilityRules{small_radius, true}}), rng_(1, Stream::rearrangement) {
+        roller_(spheres_, grid_, RollingSpec{StabilityRules{small_radius, true}}), rng_(1, Stream::rearrangement) {
     for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
       spheres_[i].centre.x() = wrap_periodic(spheres_[i].centre.x(), period);
       spheres_[i].centre.y() = wrap_periodic(spheres_[i].centre.y(), period);

@@ -87,7 +87,7 @@ TEST_P(SizeClasses, FindEveryImageInTheSingleGridsOrder) {
   const double r_max = 1.0, Z = 12;
   const auto b = random_bed(7, 1500, X, Y, Z, r_max, spread);
   SizeClassGrid g(X, Y, 0, Z, r_max, b.radii, classes);
-  CellGrid single(X, Y, 0, Z, 2 * r_max * (1 + 1e-6), b.radii.size());
+  CellGrid single(X, Y, 0, Z, contact_cell_edge(r_max), b.radii.size());
   for (std::uint32_t i = 0; i < b.centres.size(); ++i) {
     g.insert(i, b.centres[i]);
     single.insert(i, b.centres[i]);
