@@ -286,6 +286,9 @@ int run_permeability(const PermeabilityOptions& opt) {
                j["mesh"]["checkMesh_failed_checks"].get<long>());
   if (const long cut = j["mesh"]["inverted_cells_cut"].get<long>(); cut > 0)
     fmt::print(stderr, "note: {} inverted cells that snappyHexMesh left were cut out of the mesh (log.checkMesh, log.checkMesh.cut)\n", cut);
+  if (j["simplec_diverged"].get<bool>())
+    fmt::print(stderr, "note: simpleFoam diverged with SIMPLEC and was run again with under-relaxed SIMPLE (runs[].algorithm; "
+                       "log.simpleFoam.simplec); on a mesh where both converge their k differ by about 0.5% (docs/flow.md)\n");
   if (!j["converged"].get<bool>())
     fmt::print(stderr, "warning: simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
   return 0;

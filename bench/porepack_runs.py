@@ -35,11 +35,19 @@ class Cache:
     def __init__(self, path):
         self.path = pathlib.Path(path)
         self.data = json.loads(self.path.read_text()) if self.path.exists() else {}
+        self._loaded = json.loads(json.dumps(self.data))  # as read, to tell which records this run changed
 
     def save(self):
+        """Writes the cache, merged into what is on disk now: another script run on the same cache (a long
+        series in the background, one rerun beside it) keeps its records."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(self.data, indent=1, sort_keys=True) + "\n")
+        on_disk = json.loads(self.path.read_text()) if self.path.exists() else {}
+        changed = {k: v for k, v in self.data.items() if self._loaded.get(k) != v}
+        on_disk.update(changed)
+        self.data = {**self.data, **on_disk}
+        self._loaded = json.loads(json.dumps(self.data))
+        tmp = self.path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(json.dumps(on_disk, indent=1, sort_keys=True) + "\n")
         tmp.replace(self.path)
 
 

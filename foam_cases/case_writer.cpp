@@ -142,9 +142,21 @@ std::string fv_solution(const FlowSpec& flow) {
       "// SIMPLEC; stops when the initial residuals of p and U are below [flow] tolerance.\n"
       "SIMPLE\n{{\n    consistent yes;\n    nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;\n"
       "    residualControl {{ p {0:g}; U {0:g}; }}\n}}\n\n"
-      "relaxationFactors\n{{\n    equations {{ U 0.9; }}\n    fields {{ p 1; }}\n}}\n",
+      "relaxationFactors\n{{\n    equations {{ U 0.9; }}\n    fields {{ p 1; }}\n}}\n\n"
+      "// Only if simpleFoam diverged with the settings above: runFlow (run_functions) then copies\n"
+      "// fvSolution.simple to fvSolution.retry and runs it again. Otherwise there is no such file.\n"
+      "#includeIfPresent \"fvSolution.retry\"\n",
       flow.tolerance);
   return s;
+}
+
+// What fvSolution.retry changes: plain SIMPLE, under-relaxed. On a mesh with skewed faces where SIMPLEC
+// oscillated (residuals flat at 0.5), it converged in 53 iterations (docs/flow.md).
+std::string fv_solution_simple() {
+  return "// Included by fvSolution as fvSolution.retry once SIMPLEC has diverged (runFlow, run_functions):\n"
+         "// plain SIMPLE with the usual under-relaxation, slower per iteration but stable on skewed faces.\n"
+         "SIMPLE\n{\n    consistent no;\n}\n\n"
+         "relaxationFactors\n{\n    equations { U 0.7; }\n    fields { p 0.3; }\n}\n";
 }
 
 std::string fv_options(const Vec3& ubar) {
@@ -198,7 +210,8 @@ const char* kRunFunctions = R"SH(# Sourced by Allrun: the runApplication idiom o
 #                                             that log exists (./Allclean removes it); a failed step
 #                                             stops the script with its exit code
 #   runParallel [-s SUFFIX] APP [ARGS...]     the same on $NP MPI ranks (mpirun -np $NP APP -parallel)
-#   runFlow                                   0.orig -> 0, simpleFoam serial or on $NP ranks
+#   runFlow                                   0.orig -> 0, simpleFoam serial or on $NP ranks; if
+#                                             it diverges, once more with system/fvSolution.simple
 export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
 if [[ $(id -u) -eq 0 ]]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
@@ -289,8 +302,8 @@ runParallel() {
   _run "log.$app$suffix" mpirun -np "$NP" "$app" -parallel "$@"
 }
 
-runFlow() {
-  rm -rf 0 postProcessing && cp -r 0.orig 0  # no earlier run's flow rates left for porepack permeability to read
+_flowOnce() {
+  rm -rf 0 [1-9]* processor* postProcessing && cp -r 0.orig 0  # no earlier run's fields or flow rates left
   if (( NP > 1 )); then
     foamDictionary -entry numberOfSubdomains -set "$NP" system/decomposeParDict >/dev/null
     foamDictionary -entry coeffs/n -set "($NP 1 1)" system/decomposeParDict >/dev/null
@@ -300,8 +313,23 @@ runFlow() {
   else
     runApplication simpleFoam
   fi
-  # The divergence guard of system/controlDict stopped the run: there is no k to take from it.
-  refuseInLog log.simpleFoam "diverging condition satisfied" "simpleFoam diverged (the guard in system/controlDict found its p residual still high); look for bad cells in log.checkMesh"
+}
+
+runFlow() {
+  rm -f system/fvSolution.retry
+  _flowOnce
+  # The divergence guard of system/controlDict stopped the run: there is no k to take from it. SIMPLEC
+  # can oscillate on a few skewed faces where under-relaxed SIMPLE converges, so that runs once more.
+  if grep -qF "diverging condition satisfied" log.simpleFoam; then
+    echo "simpleFoam diverged with SIMPLEC; running it again with SIMPLE, under-relaxed (system/fvSolution.simple). The first run's logs: log.*.simplec"
+    local log
+    for log in log.simpleFoam log.decomposePar log.reconstructPar; do
+      if [[ -f $log ]]; then mv "$log" "$log.simplec"; fi
+    done
+    cp system/fvSolution.simple system/fvSolution.retry
+    _flowOnce
+  fi
+  refuseInLog log.simpleFoam "diverging condition satisfied" "simpleFoam diverged with SIMPLEC and again with under-relaxed SIMPLE (the guard in system/controlDict found its p residual still high); look for bad cells in log.checkMesh"
 }
 )SH";
 
@@ -352,7 +380,7 @@ std::string allclean(const FlowSpec& flow, bool coarse) {
 # Removes what Allrun made (mesh, time folders, logs, results.json); keeps the case as porepack wrote it.
 cd "${0%/*}" || exit 1
 clean() {
-  rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json constant/triSurface/spheres.vtp
+  rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json constant/triSurface/spheres.vtp system/fvSolution.retry
 }
 clean
 )SH";
@@ -373,6 +401,7 @@ void write_flow_files(const fs::path& run, const FlowSpec& flow, const Vec3& uba
   write_text(run / "system/controlDict", control_dict(flow));
   write_text(run / "system/fvSchemes", fv_schemes(flow));
   write_text(run / "system/fvSolution", fv_solution(flow));
+  write_text(run / "system/fvSolution.simple", fv_solution_simple());
   write_text(run / "system/decomposeParDict", decompose_dict());
   write_text(run / "constant/transportProperties", transport(flow));
   write_text(run / "constant/turbulenceProperties", header("dictionary", "constant", "turbulenceProperties") + "simulationType  laminar;\n");

@@ -38,6 +38,7 @@ struct Run {
   int iterations = 0;
   bool converged = false;
   double execution_time = 0;           // s, CPU of rank 0
+  bool retried = false;                // SIMPLEC diverged and this is runFlow's SIMPLE run (system/fvSolution.retry)
   std::vector<double> gradient_history;  // last gradient of each iteration
 };
 
@@ -46,6 +47,7 @@ Run read_run(const fs::path& dir, const std::string& folder, const std::string& 
   r.folder = folder;
   r.direction = direction;
   r.axis = direction == "x" ? 0 : direction == "y" ? 1 : 2;
+  r.retried = fs::exists(dir / "system/fvSolution.retry");
   const fs::path log = dir / "log.simpleFoam";
   const std::string text = read_file(log, "run ./Allrun in the case first");
   std::istringstream lines(text);
@@ -149,6 +151,10 @@ std::string permeability_results(const fs::path& case_dir) {
   out["case"] = fs::absolute(case_dir).lexically_normal().string();
   std::array<std::array<double, 3>, 3> tensor{};
   json run_json = json::array();
+  // Which pressure-velocity coupling gave the run: runFlow falls back to SIMPLE if SIMPLEC diverged.
+  auto algorithm = [](const Run& r) { return r.retried ? "SIMPLE (SIMPLEC diverged: log.simpleFoam.simplec)" : "SIMPLEC"; };
+  bool retried = false;
+  for (const auto& r : runs) retried = retried || r.retried;
   for (const auto& r : runs) {
     json col;
     for (int i = 0; i < 3; ++i) tensor[i][r.axis] = nu * (r.integral[i] / v_box) / r.gradient;
@@ -166,6 +172,7 @@ std::string permeability_results(const fs::path& case_dir) {
                         {"iterations", r.iterations},
                         {"converged", r.converged},
                         {"k_change_last_tenth", drift},
+                        {"algorithm", algorithm(r)},
                         {"cpu_seconds", r.execution_time}});
   }
   const auto& first = runs.front();
@@ -189,7 +196,8 @@ std::string permeability_results(const fs::path& case_dir) {
                             {"note", "k0 = (r^2 k_fine - k_coarse) / (r^2 - 1), the h^2 error the simple cubic array shows from 16 cells per "
                                      "diameter on (docs/accuracy-cost.md); the reported permeability is k0"}};
     run_json.push_back({{"folder", c.folder}, {"direction", c.direction}, {"k_m2", kc}, {"iterations", c.iterations},
-                        {"converged", c.converged}, {"cpu_seconds", c.execution_time}});
+                        {"converged", c.converged}, {"algorithm", algorithm(c)}, {"cpu_seconds", c.execution_time}});
+    retried = retried || c.retried;
     if (!c.converged) out["converged_coarse"] = false;
   }
   out["permeability"] = {{"m2", k},
@@ -221,6 +229,7 @@ std::string permeability_results(const fs::path& case_dir) {
   int iterations = 0;
   for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;
   out["converged"] = converged;
+  out["simplec_diverged"] = retried;
   out["iterations"] = iterations;
   out["regime"] = info.at("regime");
   out["contacts"] = info.at("contacts");

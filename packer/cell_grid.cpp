@@ -26,7 +26,8 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
   ey_ = size_y / ny_;
   ez_ = min_edge;
   // Ranks need each id's reference cell, 8 bytes a sphere: kept only for a grid that was given one.
-  if (order_edge > 0) ref_cell_.assign(capacity, 0);
+  ranked_ = order_edge > 0;
+  if (ranked_) ref_cell_.assign(capacity, 0);
   else order_edge = min_edge;
   const auto reference = cells_along(size_x, size_y, z_hi - z_lo, order_edge);
   if (std::max({reference[0], reference[1], reference[2]}) >= (1 << 21))
@@ -49,7 +50,7 @@ std::array<double, 3> CellGrid::cells_along(double size_x, double size_y, double
 }
 
 CellGrid::RankFrame CellGrid::rank_frame(const Vec3& lo, const Vec3& hi) const {
-  if (ref_cell_.empty() && !next_.empty()) throw std::logic_error("cell grid: ranked queries need a grid made with an order_edge");
+  if (!ranked_) throw std::logic_error("cell grid: ranked queries need a grid made with an order_edge");
   // Two cells of room each side: a walk reaches a hair beyond its box, and images sit at rounding
   // distance from their cell faces.
   RankFrame f;
@@ -88,7 +89,7 @@ void CellGrid::insert(std::uint32_t id, const Vec3& centre) {
   if (head_[c] != kNone) prev_[head_[c]] = id;
   head_[c] = id;
   cell_of_[id] = c;
-  if (!ref_cell_.empty()) set_reference_cell(id, centre);
+  if (ranked_) set_reference_cell(id, centre);
   raise_column(c, centre.z());
   ++version_;
 }

@@ -136,7 +136,8 @@ class CellGrid {
   std::vector<std::uint32_t> prev_;     // previous id in the same cell (kNone for the head)
   std::vector<std::uint32_t> cell_of_;  // cell of each id (kNone if not held)
   std::vector<double> column_top_;      // highest centre z ever inserted into each (x, y) column
-  std::vector<std::uint64_t> ref_cell_;  // reference cell of each id: x | y << 21 | z << 42
+  bool ranked_ = false;                  // made with an order_edge: ranked queries allowed
+  std::vector<std::uint64_t> ref_cell_;  // reference cell of each id: x | y << 21 | z << 42 (if ranked_)
   std::uint64_t version_ = 0;
 };
 

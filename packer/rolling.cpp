@@ -217,8 +217,8 @@ class Descent {
 
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
-  // Registered sphere images whose centres lie within their reach of the box [lo, hi], into near(),
-  // straight from the grid. The filter is branchless (each candidate is written, and kept by moving
+  // Registered sphere images whose centres lie within their reach (and the contact tolerance) of the
+  // box [lo, hi], into near(), straight from the grid. The filter is branchless (each candidate is written, and kept by moving
   // the end past it): which candidates pass is unpredictable, and mispredicted branches made it the
   // largest cost of a descent.
   // With several size classes the spheres come class by class, and are sorted back into the order
@@ -230,8 +230,10 @@ class Descent {
     auto take = [&](std::uint32_t j, const Vec3& shift, std::uint64_t rank) {
       const Vec3 c = spheres_[j].centre + shift;
       const double reach = r_ + spheres_[j].radius;
-      const bool keep = (c.x() >= lo.x() - reach) & (c.x() <= hi.x() + reach) & (c.y() >= lo.y() - reach) &
-                        (c.y() <= hi.y() + reach) & (c.z() >= lo.z() - reach) & (c.z() <= hi.z() + reach);
+      // As far as contacts() looks: a contact within the tolerance lies up to (1 + kContactTol) R away.
+      const double far = reach * (1 + 2 * kContactTol);
+      const bool keep = (c.x() >= lo.x() - far) & (c.x() <= hi.x() + far) & (c.y() >= lo.y() - far) &
+                        (c.y() <= hi.y() + far) & (c.z() >= lo.z() - far) & (c.z() <= hi.z() + far);
       buf_[k] = {c, reach, spheres_[j].radius, rank};
       k += keep;
       if (k == buf_.size()) buf_.resize(2 * k);
@@ -261,7 +263,8 @@ class Descent {
     auto& touching = sc_.touching;
     touching.clear();
     for (const auto& o : near()) {
-      if (inside && ((o.centre.array() < p.array() - o.reach).any() || (o.centre.array() > p.array() + o.reach).any())) continue;
+      const double far = o.reach * (1 + 2 * kContactTol);  // as gather() keeps them
+      if (inside && ((o.centre.array() < p.array() - far).any() || (o.centre.array() > p.array() + far).any())) continue;
       if ((p - o.centre).squaredNorm() <= o.reach * o.reach * (1 + kContactTol) * (1 + kContactTol)) touching.push_back(o);
     }
     return touching;

@@ -106,6 +106,57 @@ TEST(CaseWriter, AFewInvertedCellsAreCutOutAndManyStopAllrun) {
   }
 }
 
+// runFlow (run_functions) with OpenFOAM replaced by stubs. simpleFoam converges, diverges (the guard's
+// words in its log) unless system/fvSolution.retry exists, or always diverges. Returns the exit code.
+enum class StubFlow { converges, converges_on_retry, diverges };
+int run_flow_with_stubs(const fs::path& case_dir, int np, StubFlow mode) {
+  const fs::path bin = case_dir / "stub-bin";
+  fs::create_directories(bin);
+  auto stub = [&](const std::string& name, const std::string& body) {
+    std::ofstream(bin / name) << "#!/usr/bin/env bash\n" << body << "\n";
+    fs::permissions(bin / name, fs::perms::owner_all);
+  };
+  const char* diverges = mode == StubFlow::converges ? "false" : mode == StubFlow::diverges ? "true" : "[[ ! -f system/fvSolution.retry ]]";
+  stub("simpleFoam", fmt::format("mkdir -p 500; if {}; then echo '    equationInitialResidual: diverging condition satisfied'; "
+                                 "else echo 'SIMPLE solution converged in 53 iterations'; fi",
+                                 diverges));
+  stub("mpirun", "[[ $1 == -np ]] && shift 2; exec \"$@\"");
+  for (const char* app : {"decomposePar", "reconstructPar", "foamDictionary"}) stub(app, "true");
+  const std::string cmd = fmt::format("cd '{}' && PATH='{}':$PATH NP={} bash -c '. ./run_functions && runFlow' >stub.out 2>&1",
+                                      case_dir.string(), bin.string(), np);
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CaseWriter, ADivergedSimplecRunIsRunAgainWithSimple) {
+  const auto plan = sc_plan();
+  for (const int np : {1, 2}) {
+    TempDir dir;
+    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+    EXPECT_THAT(slurp(dir.path / "system/fvSolution"), ::testing::HasSubstr("#includeIfPresent \"fvSolution.retry\""));
+    EXPECT_THAT(slurp(dir.path / "system/fvSolution.simple"), ::testing::HasSubstr("consistent no;"));
+    EXPECT_THAT(slurp(dir.path / "Allclean"), ::testing::HasSubstr("system/fvSolution.retry"));
+    EXPECT_EQ(run_flow_with_stubs(dir.path, np, StubFlow::converges_on_retry), 0) << np << slurp(dir.path / "stub.out");
+    EXPECT_THAT(slurp(dir.path / "log.simpleFoam.simplec"), ::testing::HasSubstr("diverging condition satisfied"));
+    EXPECT_THAT(slurp(dir.path / "log.simpleFoam"), ::testing::HasSubstr("converged in 53 iterations"));
+    EXPECT_TRUE(fs::exists(dir.path / "system/fvSolution.retry"));
+    EXPECT_EQ(fs::exists(dir.path / "log.decomposePar.simplec"), np > 1);
+    EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("running it again with SIMPLE"));
+  }
+  {  // A run that converges at once keeps SIMPLEC, even where an earlier run left a retry file.
+    TempDir dir;
+    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+    std::ofstream(dir.path / "system/fvSolution.retry") << "// stale\n";
+    EXPECT_EQ(run_flow_with_stubs(dir.path, 1, StubFlow::converges), 0) << slurp(dir.path / "stub.out");
+    EXPECT_FALSE(fs::exists(dir.path / "system/fvSolution.retry"));
+    EXPECT_FALSE(fs::exists(dir.path / "log.simpleFoam.simplec"));
+  }
+  TempDir dir;
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+  EXPECT_EQ(run_flow_with_stubs(dir.path, 1, StubFlow::diverges), 1);
+  EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("diverged with SIMPLEC and again with under-relaxed SIMPLE"));
+}
+
 TEST(CaseWriter, InertiaOnlyWhenReynoldsMatters) {
   FlowSpec f;
   EXPECT_TRUE(f.creeping());
@@ -212,6 +263,21 @@ TEST(Permeability, ADivergedRunIsAnError) {
   write_case(dir.path / "c", plan, meshing::build_surface(plan), FlowSpec{}, false, "", "");
   EXPECT_THAT(slurp(dir.path / "c/system/controlDict"), ::testing::HasSubstr("type            equationInitialResidual;"));
   EXPECT_THAT(slurp(dir.path / "c/run_functions"), ::testing::HasSubstr("diverging condition satisfied"));
+}
+
+TEST(Permeability, SaysWhenSimpleRanAfterSimplecDiverged) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  auto j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_FALSE(j["simplec_diverged"].get<bool>());
+  EXPECT_EQ(j["runs"][0]["algorithm"], "SIMPLEC");
+  fs::create_directories(dir.path / "system");
+  std::ofstream(dir.path / "system/fvSolution.retry") << "SIMPLE { consistent no; }\n";
+  j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_TRUE(j["simplec_diverged"].get<bool>());
+  EXPECT_THAT(j["runs"][0]["algorithm"].get<std::string>(), ::testing::StartsWith("SIMPLE (SIMPLEC diverged"));
+  EXPECT_DOUBLE_EQ(j["permeability"]["m2"].get<double>(), 1e-6 * (3.2 / 8.0) / 2.0e-6);
 }
 
 TEST(Permeability, NoPercolationIsAnError) {
