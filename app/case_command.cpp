@@ -139,7 +139,7 @@ Planned plan_for(const MeshOptions& opt) {
       half.cells_per_diameter /= 2;
       if (half.cells_per_diameter < 16)
         fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
-                           "k was measured to converge as h^2 (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
+                           "k was measured to converge regularly (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
       p.coarse = meshing::plan_mesh(spheres, box, half);
     }
   } catch (const std::invalid_argument& e) {
@@ -189,6 +189,7 @@ foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
   f.reynolds = fl.reynolds;
   f.tolerance = f.creeping() ? fl.tolerance : fl.tolerance * 0.1;  // inertia: the nonlinear term converges slower
   f.max_iterations = fl.max_iterations;
+  f.extrapolation_order = fl.extrapolation_order;
   return f;
 }
 
@@ -225,8 +226,9 @@ int run_case(const MeshOptions& opt) {
              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
   if (planned.coarse)
-    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 as h^2\n",
-               planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter);
+    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 as h^{}\n",
+               planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
+               flow.extrapolation_order);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          planned.coarse ? &*planned.coarse : nullptr);
   out.commit();
@@ -284,8 +286,10 @@ int run_permeability(const PermeabilityOptions& opt) {
   if (const long bad = j["mesh"]["snappy_illegal_faces"].get<long>(); bad > 0)
     fmt::print(stderr, "note: snappyHexMesh left {} illegal faces and checkMesh failed {} checks (log.snappyHexMesh, log.checkMesh)\n", bad,
                j["mesh"]["checkMesh_failed_checks"].get<long>());
-  if (const long cut = j["mesh"]["inverted_cells_cut"].get<long>(); cut > 0)
-    fmt::print(stderr, "note: {} inverted cells that snappyHexMesh left were cut out of the mesh (log.checkMesh, log.checkMesh.cut)\n", cut);
+  if (const long cut = j["mesh"]["cells_cut"].get<long>(); cut > 0)
+    fmt::print(stderr, "note: {} broken cells that snappyHexMesh left (inverted, or on wrongly oriented or folded faces) were cut out of the "
+                       "mesh (log.checkMesh, log.topoSet, log.checkMesh.cut)\n",
+               cut);
   if (j["simplec_diverged"].get<bool>())
     fmt::print(stderr, "note: simpleFoam diverged with SIMPLEC and was run again with under-relaxed SIMPLE (runs[].algorithm; "
                        "log.simpleFoam.simplec); on a mesh where both converge their k differ by about 0.5% (docs/flow.md)\n");

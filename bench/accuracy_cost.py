@@ -2,6 +2,7 @@
 """Accuracy against time for the flow stage: docs/accuracy-cost.md and docs/figures/accuracy_cost.png.
 
     /usr/bin/python3 bench/accuracy_cost.py [--rerun] [--report-only] [--only NAME]
+    /usr/bin/python3 bench/accuracy_cost.py --report-only --adopt KEY CASE NOTE   (a case finished by hand)
 
 Runs porepack's own OpenFOAM cases (porepack pack, porepack case, the case's Allrun, porepack
 permeability) and records k, the mesh and the wall time of meshing and of solving from the logs:
@@ -9,7 +10,7 @@ permeability) and records k, the mesh and the wall time of meshing and of solvin
   cells per diameter 12 to 48, serial, and 2 MPI ranks at two resolutions;
 - the solver tolerance at one resolution;
 - a random packing (the quick start's: 300 uniform spheres, a 4-diameter box of ~75) for cells per
-  diameter 8 to 24, against the finest, and the contact treatments against exact contacts.
+  diameter 8 to 48, against the finest, and the contact treatments against exact contacts.
 Results are cached in bench/results/accuracy_cost.json (delete an entry or pass --rerun to measure
 again). POREPACK names the binary (default build/release/bin/porepack).
 """
@@ -104,8 +105,28 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
         shutil.rmtree(work, ignore_errors=True)
 
 
+def adopt_case(cache, key, case, overrides, note):
+    """Records a case whose Allrun was finished by hand (porepack permeability is run here): the mesh time is
+    from the case's writing to the end of the last checkMesh log, the solve time simpleFoam's ClockTime
+    (with a run that SIMPLEC stopped, both runs'). `note` says what was done by hand."""
+    case = pathlib.Path(case)
+    subprocess.run([str(BINARY), "--quiet", "permeability", str(case), "--force"], check=True, capture_output=True, text=True)
+    res = json.loads((case / "results.json").read_text())
+    res.pop("scene", None)
+    start = (case / "case.json").stat().st_mtime
+    checks = [p for p in case.glob("log.checkMesh*")]
+    mesh = max(p.stat().st_mtime for p in checks) - start
+    solve = sum(clock(p) for p in case.glob("log.simpleFoam*"))
+    cache.data[key] = {
+        "overrides": overrides, "np": 1, "results": res, "allrun_wall": mesh + solve, "solve_wall": solve, "note": note,
+        "command": f"porepack case PACK -o CASE {' '.join('--set ' + o for o in overrides)}; ./Allrun -np 1, finished by hand",
+    }
+    cache.save()
+    print(f"{key}: k = {res['permeability']['m2']:.5g}, {res['mesh']['cells']} cells, mesh {mesh:.0f} s, solve {solve:.0f} s")
+
+
 SC_CPD = [12, 16, 24, 32, 48, 64]
-RANDOM_CPD = [8, 12, 16, 20, 24, 32]
+RANDOM_CPD = [8, 12, 16, 20, 24, 32, 40, 48]
 PRESETS = ["draft", "standard", "fine"]
 
 
@@ -122,13 +143,15 @@ def experiments():
     for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
         out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343),
                     ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}", "flow.extrapolate=false"], 1))
-    for cpd in RANDOM_CPD[:-1]:
+    for cpd in (c for c in RANDOM_CPD if c <= 24):
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
         out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
                     ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], 1))
-    # The finest random mesh last: the longest run (standard's 32 cells per diameter).
-    out.append(("random cpd=32", RANDOM_SCENE, ["mesh.cells_per_diameter=32", "flow.accuracy=standard"], 1))
+    # The finest random meshes last: the longest runs (standard's 32 cells per diameter and beyond, to see
+    # whether the random packing's k settles).
+    for cpd in (c for c in RANDOM_CPD if c > 24):
+        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
     # Serial against 2 ranks, each pair back to back on an otherwise idle machine.
     for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
         for np in (1, 2):
@@ -251,11 +274,12 @@ def report(cache):
         out += ["", "## A random packing", "",
                 "The quick start's packing (`tutorials/quick_start/scene.toml`: 300 uniform spheres, rcp), its default "
                 "sample box (4 diameters, periodic, placed where its faces are clearest: docs/meshing.md), errors against "
-                f"the finest mesh that ran ({fine_cpd} cells per D). `inverted cells cut`: cells that snappyHexMesh left "
-                "inverted and Allrun cut out.", "",
-                "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | inverted cells cut | mesh (s) | solve (s) |",
-                "|---|---|---|---|---|---|---|---|---|"]
-        xs, ys = [], []
+                f"the finest mesh that ran ({fine_cpd} cells per D). `cells cut`: broken cells that snappyHexMesh left "
+                "(inverted, or on wrongly oriented or folded faces) and Allrun cut out. `coupling`: SIMPLEC, or SIMPLE "
+                "where SIMPLEC diverged (docs/flow.md).", "",
+                "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | cells cut | coupling | mesh (s) | solve (s) |",
+                "|---|---|---|---|---|---|---|---|---|---|"]
+        xs, ys, notes = [], [], []
         for cpd in RANDOM_CPD:
             rec = d.get(f"random cpd={cpd}")
             if not rec:
@@ -265,11 +289,19 @@ def report(cache):
                 continue
             r = rec["results"]
             e = k_of(rec) / k_of(fine) - 1
-            out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
-                       f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('inverted_cells_cut', 0)} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
+            coupling = r["runs"][0].get("algorithm", "SIMPLEC").split(" ")[0]
+            mark = ""
+            if "note" in rec:
+                notes.append(f"- {cpd} cells per D: {rec['note']}")
+                mark = " (by hand)"
+            out.append(f"| {cpd}{mark} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
+                       f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('cells_cut', r['mesh'].get('inverted_cells_cut', 0))} | "
+                       f"{coupling} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
             if rec is not fine:
                 xs.append(rec["allrun_wall"])
                 ys.append(100 * abs(e))
+        if notes:
+            out += [""] + notes
         axes[1].loglog(xs, ys, "s-", label="random, vs finest")
         axes[1].set_xlabel("wall time of the Allrun (s)")
         axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
@@ -306,8 +338,14 @@ def main():
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--only", default="", help="run only experiments whose key starts with this")
+    ap.add_argument("--adopt", nargs=3, metavar=("KEY", "CASE", "NOTE"),
+                    help="record the case CASE, run by hand, as experiment KEY (its overrides from experiments())")
     a = ap.parse_args()
     cache = Cache(CACHE)
+    if a.adopt:
+        key, case, note = a.adopt
+        overrides = next(o for k, _, o, _ in experiments() if k == key)
+        adopt_case(cache, key, case, overrides, note)
     if not a.report_only:
         for key, scene, overrides, np in experiments():
             if key.startswith(a.only):

@@ -19,9 +19,10 @@ namespace {
 using meshing::Vec3;
 constexpr const char* kAxes[] = {"x", "y", "z"};
 // The divergence guard of controlDict: a run whose initial p residual is still above this at this
-// iteration is stopped (the slowest converging run measured needed 196 iterations to 1e-5).
+// iteration or later is stopped (the slowest converging run measured needed 196 iterations to 1e-5;
+// the diverging ones were at 0.5 to 0.9 by then).
 constexpr double kDivergedResidual = 1e-2;
-constexpr int kDivergenceCheckFrom = 500;
+constexpr int kDivergenceCheckFrom = 200;
 
 void write_text(const fs::path& file, const std::string& text, bool executable = false) {
   fs::create_directories(file.parent_path());
@@ -185,10 +186,14 @@ std::string field_p() {
 
 std::string cut_dict() {
   return header("dictionary", "system", "topoSetDict") +
-         "// Used by checkPoreMesh (run_functions) only if checkMesh finds inverted cells: cellSet keep is\n"
-         "// every cell but those (checkMesh's set zeroVolumeCells), for subsetMesh.\n"
+         "// Used by checkPoreMesh (run_functions) only if checkMesh finds broken cells: cellSet keep is every\n"
+         "// cell but the inverted ones (checkMesh's set zeroVolumeCells) and those on a face that is wrongly\n"
+         "// oriented or more than 70 degrees non-orthogonal (wrongOrientedFaces, nonOrthoFaces), for\n"
+         "// subsetMesh. checkPoreMesh writes an empty set for each that checkMesh did not write.\n"
          "actions\n(\n"
          "    { name keep; type cellSet; action new; source cellToCell; set zeroVolumeCells; }\n"
+         "    { name keep; type cellSet; action add; source faceToCell; set wrongOrientedFaces; option any; }\n"
+         "    { name keep; type cellSet; action add; source faceToCell; set nonOrthoFaces; option any; }\n"
          "    { name keep; type cellSet; action invert; }\n);\n";
 }
 
@@ -271,28 +276,48 @@ refuseInLog() {
   fi
 }
 
-# checkPoreMesh: checkMesh, which must find one region. snappyHexMesh can leave a few degenerate,
-# inverted cells where a face of the periodic box grazes a sphere (docs/meshing.md); up to one in
-# 10^4 cells (at least 1) are cut out (topoSet, subsetMesh: their faces join the sphere wall) and the
-# mesh is checked again (log.checkMesh.cut). More than that stops Allrun.
+# checkPoreMesh: checkMesh, which must find one region. snappyHexMesh can leave a few broken cells
+# (inverted, or with faces wrongly oriented or folded beyond 90 degrees) where a face of the periodic
+# box grazes a sphere (docs/meshing.md). If checkMesh finds any, the cells it flags (inverted, and on
+# its wrongly oriented and non-orthogonal faces), up to one in 10^4 (at least 1), are cut out
+# (topoSet, subsetMesh: their faces join the sphere wall) and the mesh is checked again
+# (log.checkMesh.cut). More than that stops Allrun.
+_brokenIn() {
+  grep -qE "Zero or negative cell volume|faces are incorrectly oriented|Number of non-orthogonality errors" "$1"
+}
+
+_emptySet() {  # CLASS NAME: a set of nothing where checkMesh wrote none, for topoSetDict.cut
+  local f=constant/polyMesh/sets/$2
+  [[ -f $f ]] && return 0
+  mkdir -p constant/polyMesh/sets
+  printf 'FoamFile\n{\n    version 2.0;\n    format ascii;\n    class %s;\n    location "constant/polyMesh/sets";\n    object %s;\n}\n0()\n' "$1" "$2" >"$f"
+}
+
 checkPoreMesh() {
   runApplication checkMesh
   requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
-  grep -qF "Zero or negative cell volume" log.checkMesh || return 0
+  _brokenIn log.checkMesh || return 0
   local bad cells
-  bad=$(sed -n 's/.*Number of negative volume cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
   cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
+  _emptySet cellSet zeroVolumeCells
+  _emptySet faceSet wrongOrientedFaces
+  _emptySet faceSet nonOrthoFaces
+  runApplication topoSet -constant -dict system/topoSetDict.cut
+  # The size of keep before it is inverted: the cells to cut.
+  bad=$(sed -n 's/.*cellSet keep now size *\([0-9]*\).*/\1/p' log.topoSet | sed -n 3p)
   if [[ -z "$bad" || -z "$cells" ]] || (( bad * 10000 > cells && bad > 1 )); then
-    echo "log.checkMesh: snappyHexMesh left ${bad:-some} inverted cells of ${cells:-?}, more than one in 10^4: the flow would not converge. Try another [mesh] cells_per_diameter or box (docs/meshing.md)" >&2
+    echo "log.checkMesh: snappyHexMesh left ${bad:-some} broken cells of ${cells:-?} (inverted, or on wrongly oriented or folded faces), more than one in 10^4: the flow would not converge. Try another [mesh] cells_per_diameter or box (docs/meshing.md)" >&2
     exit 1
   fi
-  echo "checkMesh found $bad inverted cells of $cells: cutting them out"
-  runApplication topoSet -constant -dict system/topoSetDict.cut
+  echo "checkMesh found $bad broken cells of $cells (inverted, or on wrongly oriented or folded faces): cutting them out"
   runApplication subsetMesh keep -patch spheres -overwrite
   rm -rf constant/polyMesh/sets
   runApplication -s cut checkMesh
-  requireInLog log.checkMesh.cut "Number of regions: 1 (OK)" "the pore space is not one connected region once the inverted cells are cut out"
-  refuseInLog log.checkMesh.cut "Zero or negative cell volume" "inverted cells are left after cutting out those checkMesh found"
+  requireInLog log.checkMesh.cut "Number of regions: 1 (OK)" "the pore space is not one connected region once the broken cells are cut out"
+  if _brokenIn log.checkMesh.cut; then
+    echo "log.checkMesh.cut: broken cells are left after cutting out those checkMesh found" >&2
+    exit 1
+  fi
 }
 
 runParallel() {
@@ -476,7 +501,7 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   j["runs"] = runs;
   j["mesh"] = mesh_json(plan);
   j["mesh"]["triangles"] = surface.triangles.size();
-  if (coarse) j["extrapolation"] = {{"folder", "coarse"}, {"mesh", mesh_json(*coarse)}};
+  if (coarse) j["extrapolation"] = {{"folder", "coarse"}, {"mesh", mesh_json(*coarse)}, {"order", flow.extrapolation_order}};
   j["spheres"] = {{"tile", plan.tile.spheres.size()}, {"in_surface", plan.spheres.size()}, {"bridges", plan.bridges.size()}};
   j["contacts"] = {{"treatment", meshing::to_string(plan.spec.contacts)},
                    {"change", plan.spec.contacts == meshing::ContactTreatment::exact ? 0.0 : plan.spec.contact_change},

@@ -20,6 +20,7 @@ struct FlowSpec {
   std::optional<double> reynolds;   ///< Re = rho U_s D / mu asked for; absent: creeping flow
   double tolerance = 1e-4;          ///< initial residual of p and U at which SIMPLE stops
   int max_iterations = 6000;        ///< SIMPLE iterations at most
+  int extrapolation_order = 2;      ///< with a coarse mesh: k(h) = k0 + C h^p, p this (1 or 2)
 
   double nu() const { return viscosity / density; }  ///< kinematic viscosity (m^2/s)
   /// Creeping flow: Re below 0.01 (or none asked for). Inertia changes k by O(Re^2) there.

@@ -128,7 +128,11 @@ std::string permeability_results(const fs::path& case_dir) {
   const std::string check = was_cut ? read_file(case_dir / "log.checkMesh.cut", "run ./Allrun in the case first") : first_check;
   std::smatch m;
   long regions = -1, failed_checks = 0, cells_cut = 0;
-  if (was_cut && std::regex_search(first_check, m, std::regex(R"(Number of negative volume cells: (\d+))"))) cells_cut = std::stol(m[1]);
+  // The cells cut out (inverted, or on broken faces): the first check's count less the second's.
+  static const std::regex cells_re(R"(\n\s*cells:\s*(\d+))");
+  std::smatch m2;
+  if (was_cut && std::regex_search(first_check, m, cells_re) && std::regex_search(check, m2, cells_re))
+    cells_cut = std::stol(m[1]) - std::stol(m2[1]);
   if (std::regex_search(check, m, std::regex(R"(Number of regions: (\d+))"))) regions = std::stol(m[1]);
   if (std::regex_search(check, m, std::regex(R"(Failed (\d+) mesh checks)"))) failed_checks = std::stol(m[1]);
   const std::string snappy = read_file(case_dir / "log.snappyHexMesh", "run ./Allrun in the case first");
@@ -179,22 +183,28 @@ std::string permeability_results(const fs::path& case_dir) {
   const double k_fine = tensor[first.axis][first.axis];
   double k = k_fine;
   if (info.contains("extrapolation")) {
-    // Richardson: k(h) = k0 + C h^2 on the fine mesh (h) and the coarse one (r h).
+    // Richardson: k(h) = k0 + C h^p on the fine mesh (h) and the coarse one (r h); cases written before
+    // the order was recorded used p = 2.
     const auto& ex = info["extrapolation"];
+    const int p = ex.value("order", 2);
     const Run c = read_run(case_dir / ex.at("folder").get<std::string>(), ex.at("folder"), first.direction);
     const double kc = nu * (c.integral[c.axis] / v_box) / c.gradient;
     const double r = ex.at("mesh").at("surface_cell").get<double>() / info.at("mesh").at("surface_cell").get<double>();
-    k = (r * r * k_fine - kc) / (r * r - 1);
+    const double rp = std::pow(r, p);
+    k = (rp * k_fine - kc) / (rp - 1);
     out["extrapolation"] = {{"k_fine_m2", k_fine},
                             {"k_coarse_m2", kc},
                             {"cell_ratio", r},
+                            {"order", p},
                             {"k_m2", k},
                             {"fine_minus_extrapolated", k_fine / k - 1},
                             {"coarse_cells", c.cells},
                             {"coarse_iterations", c.iterations},
                             {"coarse_converged", c.converged},
-                            {"note", "k0 = (r^2 k_fine - k_coarse) / (r^2 - 1), the h^2 error the simple cubic array shows from 16 cells per "
-                                     "diameter on (docs/accuracy-cost.md); the reported permeability is k0"}};
+                            {"note", p == 2 ? "k0 = (r^2 k_fine - k_coarse) / (r^2 - 1), the h^2 error the simple cubic array shows from 16 "
+                                              "cells per diameter on (docs/accuracy-cost.md); the reported permeability is k0"
+                                            : "k0 = (r k_fine - k_coarse) / (r - 1), the error linear in h that the quick start's random packing "
+                                              "shows from 20 cells per diameter on (docs/accuracy-cost.md); the reported permeability is k0"}};
     run_json.push_back({{"folder", c.folder}, {"direction", c.direction}, {"k_m2", kc}, {"iterations", c.iterations},
                         {"converged", c.converged}, {"algorithm", algorithm(c)}, {"cpu_seconds", c.execution_time}});
     retried = retried || c.retried;
@@ -223,7 +233,7 @@ std::string permeability_results(const fs::path& case_dir) {
   if (info.contains("packing_bulk_porosity")) out["porosity"]["packing_bulk"] = info["packing_bulk_porosity"];
   out["mesh"] = {{"cells", first.cells}, {"regions", regions}, {"cells_per_diameter", info.at("mesh").at("cells_per_diameter")},
                  {"surface_cell", info.at("mesh").at("surface_cell")}, {"checkMesh_failed_checks", failed_checks},
-                 {"inverted_cells_cut", cells_cut},
+                 {"cells_cut", cells_cut},
                  {"snappy_illegal_faces", illegal_faces}};
   bool converged = true;
   int iterations = 0;

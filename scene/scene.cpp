@@ -263,6 +263,8 @@ bool extrapolate_by_default(const Scene& sc) {
   return sc.is_lattice() && sc.mesh.cells_per_diameter >= 32 && !sc.flow.tensor;
 }
 
+int extrapolation_order_by_default(const Scene& sc) { return sc.is_lattice() ? 2 : 1; }
+
 std::string toml_number(double v) {
   std::string s = fmt::format("{}", v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML tells floats from integers
@@ -544,7 +546,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   sc.has_flow = root.get("mesh") || root.get("flow");
   const SectionReader fl(section_table(root, "flow", loc), "flow", loc,
                          {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations",
-                          "extrapolate"});
+                          "extrapolate", "extrapolation_order"});
   auto& f = sc.flow;
   f.accuracy = fl.choice("accuracy", {"draft", "standard", "fine"}).value_or("standard");
   const auto acc = accuracy_values(f.accuracy);
@@ -586,6 +588,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   // converge monotonically there, so it is not extrapolated unless asked.
   f.extrapolate = fl.boolean("extrapolate").value_or(extrapolate_by_default(sc));
   if (f.extrapolate && f.tensor) fl.fail("extrapolate", "applies to one flow direction, not with tensor = true");
+  // Measured: a lattice's error falls as h^2, the quick start's random packing's as h from 20 to 40
+  // cells per diameter (docs/accuracy-cost.md).
+  f.extrapolation_order = static_cast<int>(fl.integer("extrapolation_order", 1, 2).value_or(extrapolation_order_by_default(sc)));
+  if (fl.has("extrapolation_order") && !f.extrapolate) fl.fail("extrapolation_order", "applies only with extrapolate = true");
   return sc;
 }
 
@@ -686,6 +692,8 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     if (f.tolerance != acc.tolerance) out += fmt::format("tolerance = {}\n", toml_number(f.tolerance));
     if (f.max_iterations != acc.max_iterations) out += fmt::format("max_iterations = {}\n", f.max_iterations);
     if (f.extrapolate != extrapolate_default) out += fmt::format("extrapolate = {}\n", f.extrapolate);
+    if (f.extrapolate && f.extrapolation_order != extrapolation_order_by_default(sc))
+      out += fmt::format("extrapolation_order = {}\n", f.extrapolation_order);
   }
   return out;
 }

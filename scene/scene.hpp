@@ -79,7 +79,8 @@ struct FlowSection {
   std::optional<double> reynolds;      ///< Re = rho U_s D / mu; absent: creeping (Stokes) flow
   double tolerance = 0;                ///< initial residual of p and U at which SIMPLE stops; default from accuracy
   int max_iterations = 0;              ///< SIMPLE iterations at most; default from accuracy
-  bool extrapolate = false;            ///< also solve on a mesh half as fine and Richardson-extrapolate k (h^2)
+  bool extrapolate = false;            ///< also solve on a mesh half as fine and Richardson-extrapolate k
+  int extrapolation_order = 2;         ///< p of the error C h^p assumed: 2 for a lattice, 1 for a random packing (default)
 };
 
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.

@@ -66,9 +66,10 @@ TEST(CaseWriter, WritesACompleteCase) {
   EXPECT_NEAR(info["reynolds"].get<double>(), 1e-3, 1e-15);
 }
 
-// checkPoreMesh (run_functions) with OpenFOAM replaced by stubs: the first checkMesh reports `bad`
-// inverted cells of 100000, the one after subsetMesh a clean mesh. Returns the exit code.
-int check_pore_mesh_with_stubs(const fs::path& case_dir, int bad) {
+// checkPoreMesh (run_functions) with OpenFOAM replaced by stubs: the first checkMesh reports the
+// line `broken` (none if empty) for a mesh of 100000 cells, of which topoSet finds `bad` to cut; the
+// check after subsetMesh a clean mesh. Returns the exit code.
+int check_pore_mesh_with_stubs(const fs::path& case_dir, const std::string& broken, int bad) {
   const fs::path bin = case_dir / "stub-bin";
   fs::create_directories(bin);
   auto stub = [&](const std::string& name, const std::string& body) {
@@ -76,10 +77,15 @@ int check_pore_mesh_with_stubs(const fs::path& case_dir, int bad) {
     fs::permissions(bin / name, fs::perms::owner_all);
   };
   stub("checkMesh", fmt::format("echo '    cells:            100000'\necho '    Number of regions: 1 (OK).'\n"
-                                "if (( {0} > 0 )) && [[ ! -f log.subsetMesh ]]; then echo ' ***Zero or negative cell volume detected.  Minimum negative "
-                                "volume: -3.5e-16, Number of negative volume cells: {0}'; fi",
-                                bad));
-  stub("topoSet", "test -f system/topoSetDict.cut");
+                                "if [[ -n '{0}' && ! -f log.subsetMesh ]]; then echo '{0}'; mkdir -p constant/polyMesh/sets; "
+                                "echo written-by-checkMesh >constant/polyMesh/sets/nonOrthoFaces; fi",
+                                broken));
+  // topoSet reads every set the dictionary names: checkPoreMesh writes the ones checkMesh did not.
+  stub("topoSet", fmt::format("test -f system/topoSetDict.cut || exit 3\n"
+                              "for s in zeroVolumeCells wrongOrientedFaces nonOrthoFaces; do test -f constant/polyMesh/sets/$s || exit 4; done\n"
+                              "grep -q written-by-checkMesh constant/polyMesh/sets/nonOrthoFaces || exit 5\n"
+                              "for n in 1 2 {0} 99999; do echo \"    cellSet keep now size $n\"; done",
+                              bad));
   stub("subsetMesh", "[[ \"$*\" == 'keep -patch spheres -overwrite' ]]");
   const std::string cmd = fmt::format("cd '{}' && PATH='{}':$PATH bash -c '. ./run_functions && checkPoreMesh' >stub.out 2>&1",
                                       case_dir.string(), bin.string());
@@ -87,21 +93,28 @@ int check_pore_mesh_with_stubs(const fs::path& case_dir, int bad) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-TEST(CaseWriter, AFewInvertedCellsAreCutOutAndManyStopAllrun) {
+TEST(CaseWriter, AFewBrokenCellsAreCutOutAndManyStopAllrun) {
   const auto plan = sc_plan();
-  for (const int bad : {0, 2, 11}) {
+  const std::string inverted = " ***Zero or negative cell volume detected.  Minimum negative volume: -3.5e-16, Number of negative volume cells: 2";
+  const std::string folded = " ***Number of non-orthogonality errors: 24.";
+  const std::string wrong = " ***Error in face pyramids: 2 faces are incorrectly oriented.";
+  const std::string skewed = " ***Max skewness = 8.1, 55 highly skew faces detected which may impair the quality of the results";
+  struct Case {
+    std::string broken;
+    int bad;
+    int rc;
+  };
+  for (const auto& c : {Case{"", 0, 0}, Case{skewed, 0, 0}, Case{inverted, 2, 0}, Case{folded, 10, 0}, Case{wrong, 1, 0}, Case{inverted, 11, 1}}) {
     TempDir dir;
     write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
     EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("\ncheckPoreMesh\n"));
-    const int rc = check_pore_mesh_with_stubs(dir.path, bad);
-    if (bad <= 10) {  // one in 10^4 of the stub's 100000 cells
-      EXPECT_EQ(rc, 0) << bad << slurp(dir.path / "stub.out");
-      EXPECT_EQ(fs::exists(dir.path / "log.subsetMesh"), bad > 0) << bad;
-      EXPECT_EQ(fs::exists(dir.path / "log.checkMesh.cut"), bad > 0) << bad;
-    } else {
-      EXPECT_EQ(rc, 1) << slurp(dir.path / "stub.out");
-      EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("11 inverted cells of 100000"));
-      EXPECT_FALSE(fs::exists(dir.path / "log.subsetMesh"));
+    const int rc = check_pore_mesh_with_stubs(dir.path, c.broken, c.bad);
+    EXPECT_EQ(rc, c.rc) << c.broken << slurp(dir.path / "stub.out");
+    const bool cut = c.rc == 0 && c.bad > 0;  // one in 10^4 of the stub's 100000 cells at most
+    EXPECT_EQ(fs::exists(dir.path / "log.subsetMesh"), cut) << c.broken;
+    EXPECT_EQ(fs::exists(dir.path / "log.checkMesh.cut"), cut) << c.broken;
+    if (c.rc != 0) {
+      EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("11 broken cells of 100000"));
     }
   }
 }
@@ -265,6 +278,19 @@ TEST(Permeability, ADivergedRunIsAnError) {
   EXPECT_THAT(slurp(dir.path / "c/run_functions"), ::testing::HasSubstr("diverging condition satisfied"));
 }
 
+TEST(Permeability, CountsTheCellsCutOut) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  EXPECT_EQ(nlohmann::json::parse(permeability_results(dir.path))["mesh"]["cells_cut"], 0);
+  std::ofstream(dir.path / "log.checkMesh") << "Mesh stats\n    points:           2000\n    cells:            1000\n"
+                                               "    Number of regions: 1 (OK).\n ***Number of non-orthogonality errors: 3.\n";
+  std::ofstream(dir.path / "log.checkMesh.cut") << "Mesh stats\n    cells:            993\n    Number of regions: 1 (OK).\n";
+  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_EQ(j["mesh"]["cells_cut"], 7);
+  EXPECT_EQ(j["mesh"]["checkMesh_failed_checks"], 0);  // of the mesh solved on
+}
+
 TEST(Permeability, SaysWhenSimpleRanAfterSimplecDiverged) {
   TempDir dir;
   fake_case(dir.path);
@@ -301,6 +327,13 @@ TEST(Permeability, RichardsonFromTheCoarseMesh) {
   EXPECT_DOUBLE_EQ(j["extrapolation"]["k_fine_m2"].get<double>(), kf);
   EXPECT_DOUBLE_EQ(j["extrapolation"]["k_coarse_m2"].get<double>(), kc);
   EXPECT_NEAR(j["permeability"]["m2"].get<double>(), (4 * kf - kc) / 3, 1e-15);
+  EXPECT_EQ(j["extrapolation"]["order"], 2);  // cases written before the order was recorded
+  // A random packing's error is linear in h: k0 = (r k_h - k_rh) / (r - 1).
+  info["extrapolation"]["order"] = 1;
+  std::ofstream(dir.path / "case.json") << info.dump();
+  const auto linear = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_NEAR(linear["permeability"]["m2"].get<double>(), 2 * kf - kc, 1e-15);
+  EXPECT_EQ(linear["extrapolation"]["order"], 1);
 }
 
 TEST(ZickHomsy, TableValues) {

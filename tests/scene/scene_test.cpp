@@ -272,6 +272,18 @@ TEST(Scene, LatticesAreExtrapolatedRandomPackingsNot) {
   EXPECT_EQ(fine.flow.tolerance, 1e-5);
 }
 
+TEST(Scene, ExtrapolationOrderFollowsTheMedium) {
+  EXPECT_EQ(parse_scene(kLattice, "s.toml").flow.extrapolation_order, 2);  // h^2, the simple cubic array
+  const auto random = parse_scene(kMinimal + "[flow]\nextrapolate = true\n", "s.toml");
+  EXPECT_EQ(random.flow.extrapolation_order, 1);  // linear in h, the quick start's packing
+  const auto asked = parse_scene(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 2\n", "s.toml");
+  EXPECT_EQ(asked.flow.extrapolation_order, 2);
+  EXPECT_EQ(parse_scene(to_toml(asked), "echo").flow.extrapolation_order, 2);
+  EXPECT_EQ(parse_scene(to_toml(random), "echo").flow.extrapolation_order, 1);
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolation_order = 1\n"), HasSubstr("only with extrapolate = true"));
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 3\n"), HasSubstr("extrapolation_order"));
+}
+
 TEST(Scene, MeshAndFlowKeysAreChecked) {
   EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontacts = \"glue\"\n"), HasSubstr("\"exact\", \"shrink\", \"enlarge\", \"bridge\""));
   EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontact_change = 0.02\n"), HasSubstr("applies to contacts"));
