@@ -42,6 +42,9 @@ lattice = "sc"
 solid_fraction = {c}
 """
 RANDOM_SCENE = (ROOT / "tutorials" / "quick_start" / "scene.toml").read_text()
+# The same scene with another seed: a second packing, to see whether the first one's convergence is its own.
+SEED2_SCENE = RANDOM_SCENE.replace("\nseed = 1\n", "\nseed = 2\n")
+assert SEED2_SCENE != RANDOM_SCENE
 
 
 def clock(log):
@@ -127,6 +130,7 @@ def adopt_case(cache, key, case, overrides, note):
 
 SC_CPD = [12, 16, 24, 32, 48, 64]
 RANDOM_CPD = [8, 12, 16, 20, 24, 32, 40, 48]
+SEED2_CPD = [16, 24, 32]
 PRESETS = ["draft", "standard", "fine"]
 
 
@@ -152,6 +156,10 @@ def experiments():
     # whether the random packing's k settles).
     for cpd in (c for c in RANDOM_CPD if c > 24):
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
+    # A second packing at three resolutions (random packings are not extrapolated unless asked).
+    for cpd in SEED2_CPD:
+        out.append((f"random seed=2 cpd={cpd}", SEED2_SCENE,
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
     # Serial against 2 ranks, each pair back to back on an otherwise idle machine.
     for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
         for np in (1, 2):
@@ -277,9 +285,11 @@ def report(cache):
                 f"the finest mesh that ran ({fine_cpd} cells per D). `cells cut`: broken cells that snappyHexMesh left "
                 "(inverted, or on wrongly oriented or folded faces) and Allrun cut out. `coupling`: SIMPLEC, or SIMPLE "
                 "where SIMPLEC diverged (docs/flow.md).", "",
-                "| cells per D | cells | k (m²) | vs finest | mesh porosity | box porosity | cells cut | coupling | mesh (s) | solve (s) |",
-                "|---|---|---|---|---|---|---|---|---|---|"]
+                "| cells per D | cells | k (m²) | vs finest | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
+                "cells cut | coupling | mesh (s) | solve (s) |",
+                "|---|---|---|---|---|---|---|---|---|---|---|"]
         xs, ys, notes = [], [], []
+        prev = None  # (cells per D, k) of the row above
         for cpd in RANDOM_CPD:
             rec = d.get(f"random cpd={cpd}")
             if not rec:
@@ -294,7 +304,13 @@ def report(cache):
             if "note" in rec:
                 notes.append(f"- {cpd} cells per D: {rec['note']}")
                 mark = " (by hand)"
-            out.append(f"| {cpd}{mark} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {r['porosity']['mesh']:.4f} | "
+            # k(h) = k0 + C h from two meshes, h = 1 / cells per D: k0 = (r k_fine - k_coarse) / (r - 1), r = h_coarse / h_fine.
+            lin = ""
+            if prev and prev[0] >= 16:
+                ratio = cpd / prev[0]
+                lin = f"{(ratio * k_of(rec) - prev[1]) / (ratio - 1):.4g}"
+            prev = (cpd, k_of(rec))
+            out.append(f"| {cpd}{mark} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {lin} | {r['porosity']['mesh']:.4f} | "
                        f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('cells_cut', r['mesh'].get('inverted_cells_cut', 0))} | "
                        f"{coupling} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
             if rec is not fine:
@@ -306,6 +322,28 @@ def report(cache):
         axes[1].set_xlabel("wall time of the Allrun (s)")
         axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
         axes[1].set_title("quick-start packing")
+        seed2 = [(c, d[f"random seed=2 cpd={c}"]) for c in SEED2_CPD if "results" in d.get(f"random seed=2 cpd={c}", {})]
+        if seed2:
+            out += ["", "### A second packing", "",
+                    "The quick start's scene with `seed = 2`: another packing of the same spheres, meshed and solved the same way. "
+                    "Linear extrapolation: k0 = (r k_fine - k_coarse) / (r - 1), r the ratio of cell sizes.", "",
+                    "| cells per D | cells | k (m²) | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
+                    "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
+            prev2 = None
+            for cpd, rec in seed2:
+                r = rec["results"]
+                lin = ""
+                if prev2:
+                    ratio = cpd / prev2[0]
+                    lin = f"{(ratio * k_of(rec) - prev2[1]) / (ratio - 1):.4g}"
+                prev2 = (cpd, k_of(rec))
+                out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {lin} | {r['porosity']['mesh']:.4f} | "
+                           f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('cells_cut', 0)} | "
+                           f"{r['runs'][0].get('algorithm', 'SIMPLEC').split(' ')[0]} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
+            if len(seed2) >= 2 and seed2[0][0] * 2 == seed2[-1][0]:
+                kc, kf = k_of(seed2[0][1]), k_of(seed2[-1][1])
+                out += ["", f"Linear extrapolation from {seed2[0][0]} and {seed2[-1][0]} cells per D (what `extrapolate` does at "
+                            f"{seed2[-1][0]}): {2 * kf - kc:.4g} m²."]
         out += ["", "### Contact treatments", "",
                 "Same packing and mesh (16 cells per D); change of k against exact contacts on that mesh, and the "
                 "solid volume the treatment adds or removes in the box (the placed box of the series above; the exact row "
@@ -344,7 +382,9 @@ def main():
     cache = Cache(CACHE)
     if a.adopt:
         key, case, note = a.adopt
-        overrides = next(o for k, _, o, _ in experiments() if k == key)
+        overrides = next((o for k, _, o, _ in experiments() if k == key), None)
+        if overrides is None:
+            sys.exit(f"--adopt: no experiment is called '{key}'; the keys are those of experiments() in {__file__}")
         adopt_case(cache, key, case, overrides, note)
     if not a.report_only:
         for key, scene, overrides, np in experiments():

@@ -111,7 +111,8 @@ std::string control_dict(const FlowSpec& flow) {
       "        regionType      all;\n        operation       volIntegrate;\n        fields          (U);\n    }}\n"
       "    // A diverging run stops here instead of at endTime: converging runs of porepack's cases reached\n"
       "    // 1e-5 within 200 iterations (docs/accuracy-cost.md), one whose p residual is still above {1:g}\n"
-      "    // at iteration {2} is not converging. runFlow (run_functions) then fails the Allrun.\n"
+      "    // at iteration {2} is not converging. runFlow (run_functions) then runs it again with\n"
+      "    // under-relaxed SIMPLE, and fails the Allrun if that diverges too.\n"
       "    divergence\n    {{\n        type            runTimeControl;\n        libs            (\"libutilityFunctionObjects.so\");\n"
       "        executeControl  timeStep;\n        executeInterval 50;\n        writeControl    timeStep;\n        writeInterval   50;\n"
       "        conditions\n        {{\n            diverging\n            {{\n                type            equationInitialResidual;\n"
@@ -188,8 +189,9 @@ std::string cut_dict() {
   return header("dictionary", "system", "topoSetDict") +
          "// Used by checkPoreMesh (run_functions) only if checkMesh finds broken cells: cellSet keep is every\n"
          "// cell but the inverted ones (checkMesh's set zeroVolumeCells) and those on a face that is wrongly\n"
-         "// oriented or more than 70 degrees non-orthogonal (wrongOrientedFaces, nonOrthoFaces), for\n"
-         "// subsetMesh. checkPoreMesh writes an empty set for each that checkMesh did not write.\n"
+         "// oriented or, on a mesh with faces beyond 90 degrees, more than 70 degrees non-orthogonal\n"
+         "// (wrongOrientedFaces, nonOrthoFaces), for subsetMesh. checkPoreMesh writes an empty set for each\n"
+         "// that does not apply.\n"
          "actions\n(\n"
          "    { name keep; type cellSet; action new; source cellToCell; set zeroVolumeCells; }\n"
          "    { name keep; type cellSet; action add; source faceToCell; set wrongOrientedFaces; option any; }\n"
@@ -278,8 +280,9 @@ refuseInLog() {
 
 # checkPoreMesh: checkMesh, which must find one region. snappyHexMesh can leave a few broken cells
 # (inverted, or with faces wrongly oriented or folded beyond 90 degrees) where a face of the periodic
-# box grazes a sphere (docs/meshing.md). If checkMesh finds any, the cells it flags (inverted, and on
-# its wrongly oriented and non-orthogonal faces), up to one in 10^4 (at least 1), are cut out
+# box grazes a sphere (docs/meshing.md). If checkMesh finds any, the cells it flags (inverted, on its
+# wrongly oriented faces, and, if some face is beyond 90 degrees, on every face beyond 70), up to one
+# in 10^4 (at least 1), are cut out
 # (topoSet, subsetMesh: their faces join the sphere wall) and the mesh is checked again
 # (log.checkMesh.cut). More than that stops Allrun.
 _brokenIn() {
@@ -299,6 +302,9 @@ checkPoreMesh() {
   _brokenIn log.checkMesh || return 0
   local bad cells
   cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
+  # checkMesh writes nonOrthoFaces for faces beyond 70 degrees even where none is beyond 90: those
+  # cells are cut only on a mesh that has faces beyond 90 (a few severe faces are normal).
+  if ! grep -qF "Number of non-orthogonality errors" log.checkMesh; then rm -f constant/polyMesh/sets/nonOrthoFaces; fi
   _emptySet cellSet zeroVolumeCells
   _emptySet faceSet wrongOrientedFaces
   _emptySet faceSet nonOrthoFaces

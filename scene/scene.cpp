@@ -691,9 +691,11 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     if (f.reynolds) out += fmt::format("reynolds = {}\n", toml_number(*f.reynolds));
     if (f.tolerance != acc.tolerance) out += fmt::format("tolerance = {}\n", toml_number(f.tolerance));
     if (f.max_iterations != acc.max_iterations) out += fmt::format("max_iterations = {}\n", f.max_iterations);
-    if (f.extrapolate != extrapolate_default) out += fmt::format("extrapolate = {}\n", f.extrapolate);
-    if (f.extrapolate && f.extrapolation_order != extrapolation_order_by_default(sc))
-      out += fmt::format("extrapolation_order = {}\n", f.extrapolation_order);
+    // extrapolation_order needs extrapolate = true, which then is written even where it is the default: the
+    // echo, given another accuracy whose default is false, must still parse.
+    const bool order_echoed = f.extrapolate && f.extrapolation_order != extrapolation_order_by_default(sc);
+    if (f.extrapolate != extrapolate_default || order_echoed) out += fmt::format("extrapolate = {}\n", f.extrapolate);
+    if (order_echoed) out += fmt::format("extrapolation_order = {}\n", f.extrapolation_order);
   }
   return out;
 }

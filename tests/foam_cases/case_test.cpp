@@ -69,23 +69,27 @@ TEST(CaseWriter, WritesACompleteCase) {
 // checkPoreMesh (run_functions) with OpenFOAM replaced by stubs: the first checkMesh reports the
 // line `broken` (none if empty) for a mesh of 100000 cells, of which topoSet finds `bad` to cut; the
 // check after subsetMesh a clean mesh. Returns the exit code.
-int check_pore_mesh_with_stubs(const fs::path& case_dir, const std::string& broken, int bad) {
+int check_pore_mesh_with_stubs(const fs::path& case_dir, const std::string& broken, int bad, bool broken_after = false) {
   const fs::path bin = case_dir / "stub-bin";
   fs::create_directories(bin);
   auto stub = [&](const std::string& name, const std::string& body) {
     std::ofstream(bin / name) << "#!/usr/bin/env bash\n" << body << "\n";
     fs::permissions(bin / name, fs::perms::owner_all);
   };
+  // checkMesh writes nonOrthoFaces for any face beyond 70 degrees; the second check (after subsetMesh)
+  // finds the mesh clean, or still broken if `broken_after`.
   stub("checkMesh", fmt::format("echo '    cells:            100000'\necho '    Number of regions: 1 (OK).'\n"
-                                "if [[ -n '{0}' && ! -f log.subsetMesh ]]; then echo '{0}'; mkdir -p constant/polyMesh/sets; "
-                                "echo written-by-checkMesh >constant/polyMesh/sets/nonOrthoFaces; fi",
-                                broken));
-  // topoSet reads every set the dictionary names: checkPoreMesh writes the ones checkMesh did not.
-  stub("topoSet", fmt::format("test -f system/topoSetDict.cut || exit 3\n"
+                                "if [[ -n '{0}' && ( ! -f log.subsetMesh || -n '{1}' ) ]]; then echo '{0}'; fi\n"
+                                "mkdir -p constant/polyMesh/sets; echo written-by-checkMesh >constant/polyMesh/sets/nonOrthoFaces",
+                                broken, broken_after ? "yes" : ""));
+  // topoSet reads every set the dictionary names: checkPoreMesh writes the ones that do not apply,
+  // empty. It cuts the cells of checkMesh's nonOrthoFaces only on a mesh with faces beyond 90 degrees.
+  const bool folded = broken.find("non-orthogonality errors") != std::string::npos;
+  stub("topoSet", fmt::format("[[ \"$*\" == '-constant -dict system/topoSetDict.cut' ]] || exit 3\n"
                               "for s in zeroVolumeCells wrongOrientedFaces nonOrthoFaces; do test -f constant/polyMesh/sets/$s || exit 4; done\n"
-                              "grep -q written-by-checkMesh constant/polyMesh/sets/nonOrthoFaces || exit 5\n"
+                              "grep -q written-by-checkMesh constant/polyMesh/sets/nonOrthoFaces; [[ $? -eq {1} ]] || exit 5\n"
                               "for n in 1 2 {0} 99999; do echo \"    cellSet keep now size $n\"; done",
-                              bad));
+                              bad, folded ? 0 : 1));
   stub("subsetMesh", "[[ \"$*\" == 'keep -patch spheres -overwrite' ]]");
   const std::string cmd = fmt::format("cd '{}' && PATH='{}':$PATH bash -c '. ./run_functions && checkPoreMesh' >stub.out 2>&1",
                                       case_dir.string(), bin.string());
@@ -117,6 +121,11 @@ TEST(CaseWriter, AFewBrokenCellsAreCutOutAndManyStopAllrun) {
       EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("11 broken cells of 100000"));
     }
   }
+  // A cut that leaves the mesh broken stops Allrun.
+  TempDir dir;
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+  EXPECT_EQ(check_pore_mesh_with_stubs(dir.path, wrong, 1, true), 1);
+  EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("broken cells are left after cutting"));
 }
 
 // runFlow (run_functions) with OpenFOAM replaced by stubs. simpleFoam converges, diverges (the guard's
@@ -130,7 +139,7 @@ int run_flow_with_stubs(const fs::path& case_dir, int np, StubFlow mode) {
     fs::permissions(bin / name, fs::perms::owner_all);
   };
   const char* diverges = mode == StubFlow::converges ? "false" : mode == StubFlow::diverges ? "true" : "[[ ! -f system/fvSolution.retry ]]";
-  stub("simpleFoam", fmt::format("mkdir -p 500; if {}; then echo '    equationInitialResidual: diverging condition satisfied'; "
+  stub("simpleFoam", fmt::format("if {}; then mkdir -p 500; echo '    equationInitialResidual: diverging condition satisfied'; "
                                  "else echo 'SIMPLE solution converged in 53 iterations'; fi",
                                  diverges));
   stub("mpirun", "[[ $1 == -np ]] && shift 2; exec \"$@\"");
@@ -154,6 +163,8 @@ TEST(CaseWriter, ADivergedSimplecRunIsRunAgainWithSimple) {
     EXPECT_THAT(slurp(dir.path / "log.simpleFoam"), ::testing::HasSubstr("converged in 53 iterations"));
     EXPECT_TRUE(fs::exists(dir.path / "system/fvSolution.retry"));
     EXPECT_EQ(fs::exists(dir.path / "log.decomposePar.simplec"), np > 1);
+    // The diverged run's fields were removed before the second run: the stub makes 500/ only when it diverges.
+    EXPECT_FALSE(fs::exists(dir.path / "500"));
     EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("running it again with SIMPLE"));
   }
   {  // A run that converges at once keeps SIMPLEC, even where an earlier run left a retry file.

@@ -280,6 +280,12 @@ TEST(Scene, ExtrapolationOrderFollowsTheMedium) {
   EXPECT_EQ(asked.flow.extrapolation_order, 2);
   EXPECT_EQ(parse_scene(to_toml(asked), "echo").flow.extrapolation_order, 2);
   EXPECT_EQ(parse_scene(to_toml(random), "echo").flow.extrapolation_order, 1);
+  // A lattice at standard extrapolates by default; its echo with another order still parses at draft,
+  // whose default is not to extrapolate.
+  const auto lattice = parse_scene(kLattice + "[flow]\nextrapolation_order = 1\n", "s.toml");
+  const auto draft = parse_scene(to_toml(lattice), "echo", {"flow.accuracy=draft"});
+  EXPECT_TRUE(draft.flow.extrapolate);
+  EXPECT_EQ(draft.flow.extrapolation_order, 1);
   EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolation_order = 1\n"), HasSubstr("only with extrapolate = true"));
   EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 3\n"), HasSubstr("extrapolation_order"));
 }
