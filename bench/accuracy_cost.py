@@ -188,6 +188,21 @@ def k_of(rec):
     return rec["results"]["permeability"]["m2"]
 
 
+def random_row_tail(cpd, rec, prev):
+    """The columns of a random packing's row from the linear extrapolation on: k(h) = k0 + C h from this
+    mesh and the row above, `prev` = (cells per D, k), h = 1 / cells per D, k0 = (r k - k_prev) / (r - 1)
+    with r = h_prev / h; only from 16 cells per D on, where k falls with h."""
+    r = rec["results"]
+    lin = ""
+    if prev and prev[0] >= 16:
+        ratio = cpd / prev[0]
+        lin = f"{(ratio * k_of(rec) - prev[1]) / (ratio - 1):.4g}"
+    cut = r["mesh"].get("cells_cut", r["mesh"].get("inverted_cells_cut", 0))
+    coupling = r["runs"][0].get("algorithm", "SIMPLEC").split(" ")[0]
+    return (f"{lin} | {r['porosity']['mesh']:.4f} | {r['porosity']['box_packed']:.4f} | {cut} | {coupling} | "
+            f"{mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
+
+
 def report(cache):
     import matplotlib
     matplotlib.use("Agg")
@@ -299,20 +314,12 @@ def report(cache):
                 continue
             r = rec["results"]
             e = k_of(rec) / k_of(fine) - 1
-            coupling = r["runs"][0].get("algorithm", "SIMPLEC").split(" ")[0]
             mark = ""
             if "note" in rec:
                 notes.append(f"- {cpd} cells per D: {rec['note']}")
                 mark = " (by hand)"
-            # k(h) = k0 + C h from two meshes, h = 1 / cells per D: k0 = (r k_fine - k_coarse) / (r - 1), r = h_coarse / h_fine.
-            lin = ""
-            if prev and prev[0] >= 16:
-                ratio = cpd / prev[0]
-                lin = f"{(ratio * k_of(rec) - prev[1]) / (ratio - 1):.4g}"
+            out.append(f"| {cpd}{mark} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {random_row_tail(cpd, rec, prev)}")
             prev = (cpd, k_of(rec))
-            out.append(f"| {cpd}{mark} | {r['mesh']['cells']} | {k_of(rec):.5g} | {100 * e:+.2f}% | {lin} | {r['porosity']['mesh']:.4f} | "
-                       f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('cells_cut', r['mesh'].get('inverted_cells_cut', 0))} | "
-                       f"{coupling} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
             if rec is not fine:
                 xs.append(rec["allrun_wall"])
                 ys.append(100 * abs(e))
@@ -331,15 +338,8 @@ def report(cache):
                     "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
             prev2 = None
             for cpd, rec in seed2:
-                r = rec["results"]
-                lin = ""
-                if prev2:
-                    ratio = cpd / prev2[0]
-                    lin = f"{(ratio * k_of(rec) - prev2[1]) / (ratio - 1):.4g}"
+                out.append(f"| {cpd} | {rec['results']['mesh']['cells']} | {k_of(rec):.5g} | {random_row_tail(cpd, rec, prev2)}")
                 prev2 = (cpd, k_of(rec))
-                out.append(f"| {cpd} | {r['mesh']['cells']} | {k_of(rec):.5g} | {lin} | {r['porosity']['mesh']:.4f} | "
-                           f"{r['porosity']['box_packed']:.4f} | {r['mesh'].get('cells_cut', 0)} | "
-                           f"{r['runs'][0].get('algorithm', 'SIMPLEC').split(' ')[0]} | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
             if len(seed2) >= 2 and seed2[0][0] * 2 == seed2[-1][0]:
                 kc, kf = k_of(seed2[0][1]), k_of(seed2[-1][1])
                 out += ["", f"Linear extrapolation from {seed2[0][0]} and {seed2[-1][0]} cells per D (what `extrapolate` does at "
