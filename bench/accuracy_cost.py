@@ -148,15 +148,17 @@ def experiments():
         out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343),
                     ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}", "flow.extrapolate=false"], 1))
     for cpd in (c for c in RANDOM_CPD if c <= 24):
-        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
+        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
         out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
                     ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], 1))
     # The finest random meshes last: the longest runs (standard's 32 cells per diameter and beyond, to see
     # whether the random packing's k settles).
     for cpd in (c for c in RANDOM_CPD if c > 24):
-        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard"], 1))
-    # A second packing at three resolutions (random packings are not extrapolated unless asked).
+        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+    # The standard preset as a user runs it: 32 cells per D, extrapolated linearly with a 16-cell mesh.
+    out.append(("random standard", RANDOM_SCENE, ["flow.accuracy=standard"], 1))
+    # A second packing at three resolutions, each mesh on its own.
     for cpd in SEED2_CPD:
         out.append((f"random seed=2 cpd={cpd}", SEED2_SCENE,
                     [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
@@ -329,6 +331,12 @@ def report(cache):
         axes[1].set_xlabel("wall time of the Allrun (s)")
         axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
         axes[1].set_title("quick-start packing")
+        std = d.get("random standard")
+        if std and "results" in std:
+            ex = std["results"]["extrapolation"]
+            out += ["", f"The standard preset as a user runs it (`--set flow.accuracy=standard` alone: 32 cells per D, and coarse/ "
+                        f"at 16 on the same triangles, extrapolated linearly in h): k = {k_of(std):.4g} m² from "
+                        f"{ex['k_fine_m2']:.4g} (32) and {ex['k_coarse_m2']:.4g} (16); Allrun {std['allrun_wall']:.0f} s."]
         seed2 = [(c, d[f"random seed=2 cpd={c}"]) for c in SEED2_CPD if "results" in d.get(f"random seed=2 cpd={c}", {})]
         if seed2:
             out += ["", "### A second packing", "",

@@ -257,11 +257,9 @@ Preset preset_values(const std::string& name) {
   return {0.50, 20, 20};
 }
 
-// A lattice at 32 or more cells per diameter, one direction: the coarse mesh (half as fine) is then in
-// the h^2 regime the simple cubic array shows.
-bool extrapolate_by_default(const Scene& sc) {
-  return sc.is_lattice() && sc.mesh.cells_per_diameter >= 32 && !sc.flow.tensor;
-}
+// 32 or more cells per diameter, one direction: the coarse mesh (half as fine) is then where k falls
+// regularly, as h^2 for the simple cubic array and about as h for random packings.
+bool extrapolate_by_default(const Scene& sc) { return sc.mesh.cells_per_diameter >= 32 && !sc.flow.tensor; }
 
 int extrapolation_order_by_default(const Scene& sc) { return sc.is_lattice() ? 2 : 1; }
 
@@ -584,12 +582,12 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   m.stl = me.choice("stl", {"binary", "ascii"}).value_or("binary");
 
   // Measured (docs/accuracy-cost.md): a lattice's k converges as h^2 from 16 cells per diameter, so the
-  // extrapolation from 16 and 32 lands within 0.7% of Zick & Homsy; a random packing's k does not
-  // converge monotonically there, so it is not extrapolated unless asked.
+  // extrapolation from 16 and 32 lands within 0.7% of Zick & Homsy; two random packings' k falls about
+  // linearly in h from 16 to 48, and the linear extrapolation from 16 and 32 removes most of the 32
+  // mesh's 6-11% error.
   f.extrapolate = fl.boolean("extrapolate").value_or(extrapolate_by_default(sc));
   if (f.extrapolate && f.tensor) fl.fail("extrapolate", "applies to one flow direction, not with tensor = true");
-  // Measured: a lattice's error falls as h^2, the quick start's random packing's as h from 20 to 40
-  // cells per diameter (docs/accuracy-cost.md).
+  // Measured: a lattice's error falls as h^2, two random packings' about as h (docs/accuracy-cost.md).
   f.extrapolation_order = static_cast<int>(fl.integer("extrapolation_order", 1, 2).value_or(extrapolation_order_by_default(sc)));
   if (fl.has("extrapolation_order") && !f.extrapolate) fl.fail("extrapolation_order", "applies only with extrapolate = true");
   return sc;

@@ -258,12 +258,14 @@ TEST(Scene, FlowAccuracyPresetsSetMeshAndSolver) {
   EXPECT_EQ(again.flow.accuracy, "draft");
 }
 
-TEST(Scene, LatticesAreExtrapolatedRandomPackingsNot) {
+TEST(Scene, ExtrapolatedFrom32CellsPerDiameter) {
   EXPECT_TRUE(parse_scene(kLattice, "s.toml").flow.extrapolate);
   EXPECT_FALSE(parse_scene(kLattice + "[flow]\naccuracy = \"draft\"\n", "s.toml").flow.extrapolate);
   EXPECT_FALSE(parse_scene(kLattice + "[flow]\ntensor = true\n", "s.toml").flow.extrapolate);
-  EXPECT_FALSE(parse_scene(kMinimal, "s.toml").flow.extrapolate);
-  EXPECT_TRUE(parse_scene(kMinimal + "[flow]\nextrapolate = true\n", "s.toml").flow.extrapolate);
+  EXPECT_TRUE(parse_scene(kMinimal, "s.toml").flow.extrapolate);  // a random packing at standard
+  EXPECT_FALSE(parse_scene(kMinimal + "[flow]\naccuracy = \"draft\"\n", "s.toml").flow.extrapolate);
+  EXPECT_FALSE(parse_scene(kMinimal + "[flow]\nextrapolate = false\n", "s.toml").flow.extrapolate);
+  EXPECT_TRUE(parse_scene(kMinimal + "[flow]\naccuracy = \"draft\"\nextrapolate = true\n", "s.toml").flow.extrapolate);
   EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\ntensor = true\n"), HasSubstr("one flow direction"));
   // The echo leaves the preset's keys to the preset, so that another accuracy changes them.
   const auto s = parse_scene(kMinimal + "[flow]\naccuracy = \"draft\"\n", "s.toml");
@@ -274,9 +276,9 @@ TEST(Scene, LatticesAreExtrapolatedRandomPackingsNot) {
 
 TEST(Scene, ExtrapolationOrderFollowsTheMedium) {
   EXPECT_EQ(parse_scene(kLattice, "s.toml").flow.extrapolation_order, 2);  // h^2, the simple cubic array
-  const auto random = parse_scene(kMinimal + "[flow]\nextrapolate = true\n", "s.toml");
+  const auto random = parse_scene(kMinimal, "s.toml");
   EXPECT_EQ(random.flow.extrapolation_order, 1);  // linear in h, the quick start's packing
-  const auto asked = parse_scene(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 2\n", "s.toml");
+  const auto asked = parse_scene(kMinimal + "[flow]\nextrapolation_order = 2\n", "s.toml");
   EXPECT_EQ(asked.flow.extrapolation_order, 2);
   EXPECT_EQ(parse_scene(to_toml(asked), "echo").flow.extrapolation_order, 2);
   EXPECT_EQ(parse_scene(to_toml(random), "echo").flow.extrapolation_order, 1);
@@ -286,7 +288,7 @@ TEST(Scene, ExtrapolationOrderFollowsTheMedium) {
   const auto draft = parse_scene(to_toml(lattice), "echo", {"flow.accuracy=draft"});
   EXPECT_TRUE(draft.flow.extrapolate);
   EXPECT_EQ(draft.flow.extrapolation_order, 1);
-  EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolation_order = 1\n"), HasSubstr("only with extrapolate = true"));
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = false\nextrapolation_order = 1\n"), HasSubstr("only with extrapolate = true"));
   EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 3\n"), HasSubstr("extrapolation_order"));
 }
 
