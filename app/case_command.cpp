@@ -226,9 +226,9 @@ int run_case(const MeshOptions& opt) {
              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
   if (planned.coarse)
-    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 as h^{}\n",
+    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 {}\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
-               flow.extrapolation_order);
+               flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          planned.coarse ? &*planned.coarse : nullptr);
   out.commit();
