@@ -215,6 +215,10 @@ class Descent {
  private:
   enum class Step { moved, resting, stuck };
 
+  // How far beyond a box, per axis, gather() keeps a sphere of radii sum R, and contacts() looks for one
+  // about p: a contact within the tolerance lies up to (1 + kContactTol) R away, so both must agree.
+  static double kept_within(double reach) { return reach * (1 + 2 * kContactTol); }
+
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
   // Registered sphere images whose centres lie within their reach (and the contact tolerance) of the
@@ -230,8 +234,7 @@ class Descent {
     auto take = [&](std::uint32_t j, const Vec3& shift, std::uint64_t rank) {
       const Vec3 c = spheres_[j].centre + shift;
       const double reach = r_ + spheres_[j].radius;
-      // As far as contacts() looks: a contact within the tolerance lies up to (1 + kContactTol) R away.
-      const double far = reach * (1 + 2 * kContactTol);
+      const double far = kept_within(reach);
       const bool keep = (c.x() >= lo.x() - far) & (c.x() <= hi.x() + far) & (c.y() >= lo.y() - far) &
                         (c.y() <= hi.y() + far) & (c.z() >= lo.z() - far) & (c.z() <= hi.z() + far);
       buf_[k] = {c, reach, spheres_[j].radius, rank};
@@ -263,7 +266,7 @@ class Descent {
     auto& touching = sc_.touching;
     touching.clear();
     for (const auto& o : near()) {
-      const double far = o.reach * (1 + 2 * kContactTol);  // as gather() keeps them
+      const double far = kept_within(o.reach);
       if (inside && ((o.centre.array() < p.array() - far).any() || (o.centre.array() > p.array() + far).any())) continue;
       if ((p - o.centre).squaredNorm() <= o.reach * o.reach * (1 + kContactTol) * (1 + kContactTol)) touching.push_back(o);
     }
