@@ -282,8 +282,9 @@ refuseInLog() {
 # (inverted, or with faces wrongly oriented or folded beyond 90 degrees) where a face of the periodic
 # box grazes a sphere (docs/meshing.md). If checkMesh finds any, the cells it flags (inverted, on its
 # wrongly oriented faces, and, if some face is beyond 90 degrees, on every face beyond 70), up to one
-# in 10^4 (at least 1), are cut out (topoSet, subsetMesh: their faces join the sphere wall) and the
-# mesh is checked again (log.checkMesh.cut). More than that stops Allrun.
+# in 10^4 (at least 1), are cut out (topoSet, subsetMesh: their faces join the sphere wall, and so do
+# their partners across the box where they lay on a cyclic face) and the mesh is checked again
+# (log.checkMesh.cut). More than that stops Allrun.
 _brokenIn() {
   grep -qE "Zero or negative cell volume|faces are incorrectly oriented|Number of non-orthogonality errors" "$1"
 }

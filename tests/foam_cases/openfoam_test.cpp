@@ -1,5 +1,5 @@
 // The whole pipeline through the real OpenFOAM v1912: a simple cubic array against Zick & Homsy
-// (1982). Label "openfoam"; about a minute on this machine.
+// (1982). Label "openfoam"; about a minute on this machine. POREPACK_KEEP_OPENFOAM_TESTS=1 keeps the cases.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -31,14 +31,17 @@ class OpenFoam : public ::testing::Test {
   void pack(const std::string& name, const std::string& sets) {
     ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "sc.toml").string() + " -o " + (dir_ / name).string() + " " + sets), 0);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { if (!std::getenv("POREPACK_KEEP_OPENFOAM_TESTS")) fs::remove_all(dir_); }
 
   // porepack case + Allrun + porepack permeability; returns results.json.
-  nlohmann::json solve(const std::string& name, const std::string& sets, int np, const std::string& packing = "pk") {
+  // `path` is put before PATH for the Allrun.
+  nlohmann::json solve(const std::string& name, const std::string& sets, int np, const std::string& packing = "pk",
+                       const std::string& path = "") {
     const fs::path c = dir_ / name;
     const std::string b = POREPACK_BINARY;
     EXPECT_EQ(sh(b + " -q case " + (dir_ / packing).string() + " -o " + c.string() + " " + sets), 0);
-    EXPECT_EQ(sh("cd " + c.string() + " && ./Allrun -np " + std::to_string(np)), 0) << "see the logs in " << c;
+    const std::string env = path.empty() ? "" : "PATH=" + path + ":$PATH ";
+    EXPECT_EQ(sh("cd " + c.string() + " && " + env + "./Allrun -np " + std::to_string(np)), 0) << "see the logs in " << c;
     EXPECT_EQ(sh(b + " -q permeability " + c.string()), 0);
     std::ifstream in(c / "results.json");
     std::stringstream s;
@@ -123,6 +126,42 @@ TEST_F(OpenFoam, TouchingSpheresMeshAndConverge) {
   EXPECT_EQ(r["mesh"]["regions"], 1);
   const double err = r["references"]["zick_homsy_1982"]["relative_error"];
   EXPECT_LT(std::abs(err), 0.25);
+}
+
+TEST_F(OpenFoam, BrokenCellOnThreeCyclicFacesIsCutAndTheFlowConverges) {
+  // snappyHexMesh's broken cells can sit on the periodic faces (docs/meshing.md). This checkMesh runs
+  // the real one and then, the first time, reports the cell in the corner at the origin (on x_min,
+  // y_min and z_min, far from the sphere) as inverted, so that checkPoreMesh cuts it for real:
+  // subsetMesh uncouples its three cyclic partner faces, which join the sphere wall.
+  std::string real(256, '\0');
+  FILE* p = popen("bash -c \"command -v checkMesh\"", "r");
+  ASSERT_NE(p, nullptr);
+  real.resize(fread(real.data(), 1, real.size(), p));
+  pclose(p);
+  while (!real.empty() && real.back() == '\n') real.pop_back();
+  const fs::path fake = dir_ / "fake";
+  fs::create_directories(fake);
+  std::ofstream(fake / "checkMesh")
+      << "#!/usr/bin/env bash\n" << real << " \"$@\" || exit $?\n"
+      << "[[ -f fake.done ]] && exit 0\ntouch fake.done\n"
+      << "cat >system/topoSetDict.fake <<EOF\nFoamFile { version 2.0; format ascii; class dictionary; object topoSetDict; }\n"
+         "actions ( { name zeroVolumeCells; type cellSet; action new; source boxToCell; box (0 0 0) (2e-5 2e-5 2e-5); } );\nEOF\n"
+      << "topoSet -constant -dict system/topoSetDict.fake >log.topoSet.fake 2>&1 || exit 4\n"
+      << "echo \" ***Zero or negative cell volume detected.  Minimum negative volume: -1e-20, Number of negative volume cells: 1\"\n";
+  fs::permissions(fake / "checkMesh", fs::perms::owner_all);
+  const auto r = solve("cut", "--set mesh.cells_per_diameter=16 --set flow.extrapolate=false", 1, "pk", fake.string());
+  const fs::path c = dir_ / "cut";
+  EXPECT_EQ(r["mesh"]["cells_cut"], 1);
+  EXPECT_TRUE(r["converged"].get<bool>());
+  EXPECT_EQ(r["mesh"]["regions"], 1);
+  std::ifstream in(c / "log.subsetMesh");
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find("Uncoupled 3 faces on coupled patches"), std::string::npos) << s.str();
+  // One cell of 3075 in the open corner: k as without it, within the coarse mesh's error.
+  const double err = r["references"]["zick_homsy_1982"]["relative_error"];
+  EXPECT_GT(err, 0.0);
+  EXPECT_LT(err, 0.15);
 }
 
 }  // namespace
