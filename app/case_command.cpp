@@ -174,9 +174,34 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
              100 * (plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1));
   fmt::print("  background {} x {} x {} cells, refinement level {}: {:.4g} surface cells per D; {} triangles\n", plan.cells[0],
              plan.cells[1], plan.cells[2], plan.spec.refinement, plan.diameter / plan.surface_cell, surface.triangles.size());
+  fmt::print("  smallest sphere d = {:.6g} m: {:.3g} surface cells across\n", plan.small.smallest_diameter,
+             plan.small.smallest_diameter / plan.surface_cell);
   fmt::print("  box porosity {:.5f} as packed, {:.5f} as meshed; locationInMesh ({:.6g} {:.6g} {:.6g}), {:.2f} surface cells from a sphere\n",
              plan.porosity_packed(), plan.porosity_treated(), plan.location.x(), plan.location.y(), plan.location.z(),
              plan.clearance / plan.surface_cell);
+}
+
+// Spheres the mesh barely resolves: k from such a mesh is not the packing's, so say how many, how much
+// of the solid they are, and what resolution would resolve them.
+void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
+  const auto& s = plan.small;
+  if (s.few_cells == 0 && !(coarse && coarse->small.few_cells > 0)) return;
+  const double needed = meshing::kFewCellsAcross * plan.diameter / s.smallest_diameter;
+  std::fflush(stdout);  // after the summary, also when both go to one log
+  if (s.few_cells > 0)
+    fmt::print(stderr,
+               "warning: {} of the box's {} spheres are under {:g} surface cells across (the smallest {:.3g}), {:.3g}% of its sphere "
+               "volume: snappyHexMesh meshes such a sphere as a lump, or loses it (docs/meshing.md, \"Small spheres\"). "
+               "[mesh] cells_per_diameter = {:g}; {:.3g} or more resolves them\n",
+               s.few_cells, plan.tile.spheres.size(), meshing::kFewCellsAcross, s.smallest_diameter / plan.surface_cell,
+               100 * s.solid_share, plan.spec.cells_per_diameter, needed);
+  else
+    fmt::print(stderr,
+               "warning: the coarse/ mesh of the extrapolation ({:g} cells per D) has {} spheres under {:g} surface cells across (the "
+               "smallest {:.3g}), {:.3g}% of the sphere volume: the extrapolated k leans on a mesh that barely resolves them "
+               "(docs/meshing.md, \"Small spheres\")\n",
+               coarse->spec.cells_per_diameter, coarse->small.few_cells, meshing::kFewCellsAcross,
+               coarse->small.smallest_diameter / coarse->surface_cell, 100 * coarse->small.solid_share);
 }
 
 foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
@@ -203,6 +228,7 @@ int run_mesh(const MeshOptions& opt) {
   io::OutputDir out(opt.output, opt.force);
   const auto surface = meshing::build_surface(planned.plan);
   print_plan(planned.plan, surface);
+  warn_small_spheres(planned.plan, nullptr);
   io::write_stl(out.path() / "spheres.stl", surface, "spheres", planned.loaded.scene.mesh.stl == "ascii");
   io::write_surface_vtp(out.path() / "spheres.vtp", surface);
   std::ofstream(out.path() / "scene.toml") << planned.scene_toml;
@@ -229,6 +255,7 @@ int run_case(const MeshOptions& opt) {
     fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 {}\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
+  warn_small_spheres(planned.plan, planned.coarse ? &*planned.coarse : nullptr);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          planned.coarse ? &*planned.coarse : nullptr);
   out.commit();
@@ -295,6 +322,7 @@ int run_permeability(const PermeabilityOptions& opt) {
                        "log.simpleFoam.simplec); on a mesh where both converge their k differ by about 0.5% (docs/flow.md)\n");
   if (!j["converged"].get<bool>())
     fmt::print(stderr, "warning: simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
+  for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   return 0;
 }
 

@@ -448,7 +448,14 @@ nlohmann::json mesh_json(const meshing::MeshPlan& plan) {
           {"cells_per_diameter", plan.spec.cells_per_diameter},
           {"refinement", plan.spec.refinement},
           {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
-          {"clearance", plan.clearance}};
+          {"clearance", plan.clearance},
+          // The tile's spheres under kFewCellsAcross surface cells across (mesh_plan.hpp).
+          {"small_spheres",
+           {{"smallest_diameter", plan.small.smallest_diameter},
+            {"smallest_cells_across", plan.small.smallest_diameter / plan.surface_cell},
+            {"under_cells_across", meshing::kFewCellsAcross},
+            {"count", plan.small.few_cells},
+            {"sphere_volume_share", plan.small.solid_share}}}};
 }
 
 }  // namespace

@@ -19,6 +19,10 @@ namespace {
 using common::InputError;
 using nlohmann::json;
 constexpr double kDarcy = 9.869233e-13;  // m^2
+// A mesh whose solid volume is this far (relative) from the spheres' it was made from does not resolve
+// them: the quick start's packing at 8 cells per diameter was +17% (k -33% against the finest mesh), at
+// 12 +6% (docs/accuracy-cost.md); a lost sphere is -100%.
+constexpr double kSolidVolumeWarning = 0.10;
 
 std::string read_file(const fs::path& file, const std::string& what) {
   std::ifstream in(file, std::ios::binary);
@@ -182,6 +186,7 @@ std::string permeability_results(const fs::path& case_dir) {
   const auto& first = runs.front();
   const double k_fine = tensor[first.axis][first.axis];
   double k = k_fine;
+  double coarse_fluid_volume = 0;  // m^3; 0 without extrapolation
   if (info.contains("extrapolation")) {
     // Richardson: k(h) = k0 + C h^p on the fine mesh (h) and the coarse one (r h); cases written before
     // the order was recorded used p = 2.
@@ -189,6 +194,7 @@ std::string permeability_results(const fs::path& case_dir) {
     const int p = ex.value("order", 2);
     const Run c = read_run(case_dir / ex.at("folder").get<std::string>(), ex.at("folder"), first.direction);
     const double kc = nu * (c.integral[c.axis] / v_box) / c.gradient;
+    coarse_fluid_volume = c.fluid_volume;
     const double r = ex.at("mesh").at("surface_cell").get<double>() / info.at("mesh").at("surface_cell").get<double>();
     const double rp = std::pow(r, p);
     k = (rp * k_fine - kc) / (rp - 1);
@@ -235,6 +241,26 @@ std::string permeability_results(const fs::path& case_dir) {
                  {"surface_cell", info.at("mesh").at("surface_cell")}, {"checkMesh_failed_checks", failed_checks},
                  {"cells_cut", cells_cut},
                  {"snappy_illegal_faces", illegal_faces}};
+  // Meshes that do not resolve the spheres (docs/meshing.md, "Small spheres"): said in results.json
+  // and by porepack permeability, with the k kept, since it is what the mesh gives.
+  json warnings = json::array();
+  const double solid_treated = 1 - info.at("porosity").at("box_treated").get<double>();
+  auto solid_change = [&](double fluid) { return solid_treated > 0 ? (1 - fluid / v_box) / solid_treated - 1 : 0.0; };
+  out["mesh"]["solid_volume_vs_spheres"] = solid_change(first.fluid_volume);
+  auto check_solid = [&](double fluid, const std::string& which) {
+    if (const double c = solid_change(fluid); std::abs(c) > kSolidVolumeWarning)
+      warnings.push_back(fmt::format("the solid volume of {} is {:+.1f}% off that of the spheres it was made from: it does not resolve them, "
+                                     "and its k is that of another medium (docs/meshing.md, \"Small spheres\"); raise [mesh] "
+                                     "cells_per_diameter",
+                                     which, 100 * c));
+  };
+  check_solid(first.fluid_volume, "the mesh");
+  if (coarse_fluid_volume > 0) check_solid(coarse_fluid_volume, "the coarse/ mesh of the extrapolation");
+  if (const auto& small = info.at("mesh").value("small_spheres", json::object()); small.value("count", 0) > 0)
+    warnings.push_back(fmt::format("{} of the box's spheres are under {:g} surface cells across (the smallest {:.3g}), {:.3g}% of the sphere "
+                                   "volume: meshed as lumps or lost (docs/meshing.md, \"Small spheres\")",
+                                   small["count"].get<long>(), small["under_cells_across"].get<double>(),
+                                   small["smallest_cells_across"].get<double>(), 100 * small["sphere_volume_share"].get<double>()));
   bool converged = true;
   int iterations = 0;
   for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;
@@ -243,6 +269,7 @@ std::string permeability_results(const fs::path& case_dir) {
   out["iterations"] = iterations;
   out["regime"] = info.at("regime");
   out["contacts"] = info.at("contacts");
+  out["warnings"] = warnings;
 
   json refs = json::object();
   const bool creeping = info.at("regime") == "creeping";

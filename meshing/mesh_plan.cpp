@@ -17,6 +17,23 @@ double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (p - (a + t * ab)).norm();
 }
 
+SmallSpheres small_spheres(const std::vector<PlacedSphere>& tile, double surface_cell) {
+  SmallSpheres out;
+  out.smallest_diameter = std::numeric_limits<double>::infinity();
+  double volume = 0, small_volume = 0;
+  for (const auto& s : tile) {
+    const double d = 2 * s.radius, v = s.radius * s.radius * s.radius;
+    out.smallest_diameter = std::min(out.smallest_diameter, d);
+    volume += v;
+    if (d < kFewCellsAcross * surface_cell) {
+      ++out.few_cells;
+      small_volume += v;
+    }
+  }
+  out.solid_share = volume > 0 ? small_volume / volume : 0;
+  return out;
+}
+
 }  // namespace
 
 std::pair<Vec3, double> pore_point(const std::vector<PlacedSphere>& spheres, const std::vector<Bridge>& bridges, const Box& box,
@@ -69,6 +86,7 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
     plan.background_cell[k] = box.size()[k] / plan.cells[k];
   }
   plan.tile = treat_contacts(tile, box, spec.contacts, spec.contact_change, spec.contact_tolerance);
+  plan.small = small_spheres(plan.tile.spheres, plan.surface_cell);
   plan.spheres = images_meeting_box(plan.tile.spheres, box);
   plan.bridges = bridge_images_meeting_box(plan.tile.bridges, box);
   std::tie(plan.location, plan.clearance) = pore_point(plan.spheres, plan.bridges, box, plan.cells);

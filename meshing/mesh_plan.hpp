@@ -21,6 +21,16 @@ struct MeshSpec {
   double facet_size = 1.0;         ///< triangle edge length in surface cells
 };
 
+/// Spheres of the tile that the mesh barely resolves. snappyHexMesh meshes a sphere under
+/// kFewCellsAcross surface cells across as a lump, or loses it (docs/meshing.md, "Small spheres": a
+/// simple cubic array at c = 0.125 gave k +70% at 4 cells per diameter and lost its sphere at 3).
+inline constexpr double kFewCellsAcross = 4;
+struct SmallSpheres {
+  double smallest_diameter = 0;  ///< (m) of the tile's spheres, after the contact treatment
+  std::size_t few_cells = 0;     ///< spheres under kFewCellsAcross surface cells across
+  double solid_share = 0;        ///< the few_cells spheres' share of the tile's sphere volume
+};
+
 /// The geometry of one case.
 struct MeshPlan {
   Box box;
@@ -36,6 +46,7 @@ struct MeshPlan {
   Vec3 location = Vec3::Zero();       ///< locationInMesh: a point in the pore space
   double clearance = 0;               ///< its distance to the nearest sphere surface (m)
   std::optional<FaceClearance> face_clearance;  ///< how clear the box's faces are (packings; a lattice's box is its period)
+  SmallSpheres small;                 ///< the tile's spheres that the mesh barely resolves
   double porosity_packed() const { return 1 - tile.solid_volume_packed / box.volume(); }
   double porosity_treated() const { return 1 - tile.solid_volume_treated / box.volume(); }
 };

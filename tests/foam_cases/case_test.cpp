@@ -347,6 +347,35 @@ TEST(Permeability, RichardsonFromTheCoarseMesh) {
   EXPECT_EQ(linear["extrapolation"]["order"], 1);
 }
 
+TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
+  TempDir dir;
+  fake_case(dir.path);
+  // The box of 8 m^3 at porosity 0.4 has 4.8 m^3 of solid; fluid of 3.0 leaves 5.0 (+4%): no warning.
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  auto j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_NEAR(j["mesh"]["solid_volume_vs_spheres"].get<double>(), 5.0 / 4.8 - 1, 1e-12);
+  EXPECT_TRUE(j["warnings"].empty());
+  // The sphere lost (fluid fills the box), and the case says it was 3 cells across.
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 8.0);
+  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  info["mesh"]["small_spheres"] = {{"count", 1}, {"under_cells_across", 4.0}, {"smallest_cells_across", 3.0}, {"sphere_volume_share", 1.0}};
+  std::ofstream(dir.path / "case.json") << info.dump();
+  j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_DOUBLE_EQ(j["mesh"]["solid_volume_vs_spheres"].get<double>(), -1.0);
+  ASSERT_EQ(j["warnings"].size(), 2u);
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("-100.0% off"));
+  EXPECT_THAT(j["warnings"][1].get<std::string>(), ::testing::HasSubstr("1 of the box's spheres are under 4 surface cells across"));
+  // The coarse mesh of an extrapolation is checked too: 12 % more solid there.
+  info["mesh"].erase("small_spheres");
+  info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}};
+  std::ofstream(dir.path / "case.json") << info.dump();
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 8.0 - 4.8 * 1.12);
+  j = nlohmann::json::parse(permeability_results(dir.path));
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("the coarse/ mesh of the extrapolation is +12.0% off"));
+}
+
 TEST(ZickHomsy, TableValues) {
   EXPECT_DOUBLE_EQ(zick_homsy_k_over_a2(0.125), 0.4142);
   EXPECT_LT(zick_homsy_k_over_a2(0.2), 0);

@@ -285,5 +285,23 @@ TEST(MeshPlan, SimpleCubicCellsAndPorosity) {
   EXPECT_THROW(plan_mesh(lat.spheres, Box{Vec3(0, 0, 5), Vec3(box.hi.x(), box.hi.y(), 6)}, spec), std::invalid_argument);  // empty box
 }
 
+TEST(MeshPlan, CountsTheSpheresUnderFourCellsAcross) {
+  // Two large spheres and two small ones in a 1 x 1 x 1 box: D = (0.4 + 0.4 + 0.1 + 0.06) / 4 = 0.24,
+  // 12 cells per D: surface cells of 0.02, so the small ones are 5 and 3 cells across.
+  const std::vector<packer::Sphere> spheres = {{{0.25, 0.25, 0.25}, 0.2}, {{0.75, 0.75, 0.75}, 0.2},
+                                               {{0.75, 0.25, 0.5}, 0.05}, {{0.25, 0.75, 0.5}, 0.03}};
+  MeshSpec spec;
+  spec.cells_per_diameter = 12;
+  const auto plan = plan_mesh(spheres, Box{Vec3::Zero(), Vec3(1, 1, 1)}, spec);
+  EXPECT_NEAR(plan.surface_cell, 0.02, 1e-15);
+  EXPECT_DOUBLE_EQ(plan.small.smallest_diameter, 0.06);
+  EXPECT_EQ(plan.small.few_cells, 1u);  // 3 cells across; 5 is enough
+  EXPECT_NEAR(plan.small.solid_share, 0.03 * 0.03 * 0.03 / (2 * 0.008 + 0.05 * 0.05 * 0.05 + 0.03 * 0.03 * 0.03), 1e-15);
+  spec.cells_per_diameter = 24;  // 6 and 10 cells across
+  EXPECT_EQ(plan_mesh(spheres, Box{Vec3::Zero(), Vec3(1, 1, 1)}, spec).small.few_cells, 0u);
+  spec.cells_per_diameter = 6;  // 1.5 and 2.5 cells across
+  EXPECT_EQ(plan_mesh(spheres, Box{Vec3::Zero(), Vec3(1, 1, 1)}, spec).small.few_cells, 2u);
+}
+
 }  // namespace
 }  // namespace porepack::meshing
