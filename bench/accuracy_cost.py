@@ -45,6 +45,8 @@ RANDOM_SCENE = (ROOT / "tutorials" / "quick_start" / "scene.toml").read_text()
 # The same scene with another seed: a second packing, to see whether the first one's convergence is its own.
 SEED2_SCENE = RANDOM_SCENE.replace("\nseed = 1\n", "\nseed = 2\n")
 assert SEED2_SCENE != RANDOM_SCENE
+# Another kind of packing: the log-normal tutorial's (500 spheres, sigma = 0.5, rcp), cells per mean diameter.
+LOGNORMAL_SCENE = (ROOT / "tutorials" / "lognormal" / "scene.toml").read_text()
 
 
 def clock(log):
@@ -68,6 +70,7 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
     if key in cache.data and not rerun:
         return cache.data[key]
     work = pathlib.Path(tempfile.mkdtemp(prefix="porepack-acc-"))
+    keep = False  # a failed case is kept, to see why
     try:
         (work / "scene.toml").write_text(scene)
         def porepack(*args):
@@ -84,11 +87,12 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
         wall = time.perf_counter() - start
         if proc.returncode != 0:
             # A failure is a result too (e.g. snappyHexMesh leaving inverted cells): keep why.
+            keep = True
             rec = {"overrides": overrides, "np": np, "failed": proc.stderr.strip().splitlines()[-1:], "allrun_wall": wall,
                    "command": f"porepack case PACK -o CASE {' '.join('--set ' + o for o in overrides)}; ./Allrun -np {np}"}
             cache.data[key] = rec
             cache.save()
-            print(f"{key}: Allrun failed after {wall:.0f} s: {rec['failed']}", flush=True)
+            print(f"{key}: Allrun failed after {wall:.0f} s: {rec['failed']}; the case is kept in {case}", flush=True)
             return rec
         porepack("permeability", str(case))
         res = json.loads((case / "results.json").read_text())
@@ -105,7 +109,8 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
               f"Allrun {wall:.0f} s, solve {solve_wall(rec):.0f} s", flush=True)
         return rec
     finally:
-        shutil.rmtree(work, ignore_errors=True)
+        if not keep:
+            shutil.rmtree(work, ignore_errors=True)
 
 
 def adopt_case(cache, key, case, overrides, note):
@@ -131,6 +136,7 @@ def adopt_case(cache, key, case, overrides, note):
 SC_CPD = [12, 16, 24, 32, 48, 64]
 RANDOM_CPD = [8, 12, 16, 20, 24, 32, 40, 48]
 SEED2_CPD = [16, 24, 32]
+LOGNORMAL_CPD = [16, 24, 32]
 PRESETS = ["draft", "standard", "fine"]
 
 
@@ -161,6 +167,10 @@ def experiments():
     # A second packing at three resolutions, each mesh on its own.
     for cpd in SEED2_CPD:
         out.append((f"random seed=2 cpd={cpd}", SEED2_SCENE,
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+    # A log-normal packing, to see whether the uniform packings' linear convergence holds for a wide size distribution.
+    for cpd in LOGNORMAL_CPD:
+        out.append((f"lognormal cpd={cpd}", LOGNORMAL_SCENE,
                     [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
     # Serial against 2 ranks, each pair back to back on an otherwise idle machine.
     for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
@@ -203,6 +213,31 @@ def random_row_tail(cpd, rec, prev):
     coupling = r["runs"][0].get("algorithm", "SIMPLEC").split(" ")[0]
     return (f"{lin} | {r['porosity']['mesh']:.4f} | {r['porosity']['box_packed']:.4f} | {cut} | {coupling} | "
             f"{mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
+
+
+def series_section(d, prefix, cpds, title, intro):
+    """A table of one packing meshed at several resolutions (keys `prefix cpd=N`), each mesh on its own, with the
+    linear extrapolation of each neighbouring pair and of the coarsest and finest if they are a factor 2 apart."""
+    rows = [(c, d[f"{prefix} cpd={c}"]) for c in cpds if "results" in d.get(f"{prefix} cpd={c}", {})]
+    if not rows:
+        return []
+    out = ["", f"### {title}", "", intro + " Linear extrapolation: k0 = (r k_fine - k_coarse) / (r - 1), r the ratio of "
+           "cell sizes.", "",
+           "| cells per D | cells | k (m²) | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
+           "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    prev = None
+    for cpd, rec in rows:
+        out.append(f"| {cpd} | {rec['results']['mesh']['cells']} | {k_of(rec):.5g} | {random_row_tail(cpd, rec, prev)}")
+        prev = (cpd, k_of(rec))
+    for cpd in cpds:
+        rec = d.get(f"{prefix} cpd={cpd}")
+        if rec and "failed" in rec:
+            out.append(f"| {cpd} | failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | | | | | | |")
+    if len(rows) >= 2 and rows[0][0] * 2 == rows[-1][0]:
+        kc, kf = k_of(rows[0][1]), k_of(rows[-1][1])
+        out += ["", f"Linear extrapolation from {rows[0][0]} and {rows[-1][0]} cells per D (what `extrapolate` does at "
+                    f"{rows[-1][0]}): {2 * kf - kc:.4g} m²."]
+    return out
 
 
 def report(cache):
@@ -337,21 +372,14 @@ def report(cache):
             out += ["", f"The standard preset as a user runs it (`--set flow.accuracy=standard` alone: 32 cells per D, and coarse/ "
                         f"at 16 on the same triangles, extrapolated linearly in h): k = {k_of(std):.4g} m² from "
                         f"{ex['k_fine_m2']:.4g} (32) and {ex['k_coarse_m2']:.4g} (16); Allrun {std['allrun_wall']:.0f} s."]
-        seed2 = [(c, d[f"random seed=2 cpd={c}"]) for c in SEED2_CPD if "results" in d.get(f"random seed=2 cpd={c}", {})]
-        if seed2:
-            out += ["", "### A second packing", "",
-                    "The quick start's scene with `seed = 2`: another packing of the same spheres, meshed and solved the same way. "
-                    "Linear extrapolation: k0 = (r k_fine - k_coarse) / (r - 1), r the ratio of cell sizes.", "",
-                    "| cells per D | cells | k (m²) | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
-                    "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
-            prev2 = None
-            for cpd, rec in seed2:
-                out.append(f"| {cpd} | {rec['results']['mesh']['cells']} | {k_of(rec):.5g} | {random_row_tail(cpd, rec, prev2)}")
-                prev2 = (cpd, k_of(rec))
-            if len(seed2) >= 2 and seed2[0][0] * 2 == seed2[-1][0]:
-                kc, kf = k_of(seed2[0][1]), k_of(seed2[-1][1])
-                out += ["", f"Linear extrapolation from {seed2[0][0]} and {seed2[-1][0]} cells per D (what `extrapolate` does at "
-                            f"{seed2[-1][0]}): {2 * kf - kc:.4g} m²."]
+        out += series_section(
+            d, "random seed=2", SEED2_CPD, "A second packing",
+            "The quick start's scene with `seed = 2`: another packing of the same spheres, meshed and solved the same way.")
+        out += series_section(
+            d, "lognormal", LOGNORMAL_CPD, "A log-normal packing",
+            "The log-normal tutorial's scene (`tutorials/lognormal`: 500 spheres, σ = 0.5, rcp, a box five median diameters "
+            "wide), meshed and solved the same way; cells per D count along the mean diameter, so the smallest spheres "
+            "(r ≈ 0.28 r_o) get about a seventh as many.")
         out += ["", "### Contact treatments", "",
                 "Same packing and mesh (16 cells per D); change of k against exact contacts on that mesh, and the "
                 "solid volume the treatment adds or removes in the box (the placed box of the series above; the exact row "
