@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,9 +46,13 @@ inline double wrap_periodic(double x, double period) {
 /// (Fig. 1), and an order in which neighbours in space are near in memory, which keeps pair searches
 /// over 10^6 spheres in cache.
 inline std::vector<std::uint32_t> height_order(const std::vector<Sphere>& spheres) {
+  // (z, index) pairs sorted give the order of a stable sort by z (equal heights by index) without
+  // reading a sphere per comparison: 10^6 spheres do not fit in the cache.
+  std::vector<std::pair<double, std::uint32_t>> keyed(spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i) keyed[i] = {spheres[i].centre.z(), static_cast<std::uint32_t>(i)};
+  std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(spheres.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return spheres[a].centre.z() < spheres[b].centre.z(); });
+  for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
   return order;
 }
 
