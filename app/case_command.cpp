@@ -182,26 +182,30 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
 }
 
 // Spheres the mesh barely resolves: k from such a mesh is not the packing's, so say how many, how much
-// of the solid they are, and what resolution would resolve them.
+// of the solid they are, and what resolution would put them at 4 cells across. coarse/ of an
+// extrapolation, with cells twice as large, is the mesh that gives them fewest.
 void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
-  const auto& s = plan.small;
-  if (s.few_cells == 0 && !(coarse && coarse->small.few_cells > 0)) return;
-  const double needed = meshing::kFewCellsAcross * plan.diameter / s.smallest_diameter;
+  const meshing::MeshPlan& m = coarse ? *coarse : plan;
+  const auto& s = m.small;
+  if (s.few_cells == 0) return;
+  const double ratio = plan.spec.cells_per_diameter / m.spec.cells_per_diameter;
+  const double needed = std::ceil(meshing::kFewCellsAcross * m.diameter / s.smallest_diameter * ratio);
+  const std::string fix =
+      needed <= scene::kMaxCellsPerDiameter
+          ? fmt::format("[mesh] cells_per_diameter = {:g} or more (now {:g}) puts every sphere at {:g} cells or more{}", needed,
+                        plan.spec.cells_per_diameter, meshing::kFewCellsAcross, coarse ? " in coarse/ too" : "")
+          : fmt::format("no [mesh] cells_per_diameter up to {:g} puts the smallest at {:g} cells (it would take {:g}); a narrower "
+                        "size distribution would",
+                        scene::kMaxCellsPerDiameter, meshing::kFewCellsAcross, needed);
   std::fflush(stdout);  // after the summary, also when both go to one log
-  if (s.few_cells > 0)
-    fmt::print(stderr,
-               "warning: {} of the box's {} spheres are under {:g} surface cells across (the smallest {:.3g}), {:.3g}% of its sphere "
-               "volume: snappyHexMesh meshes such a sphere as a lump, or loses it (docs/meshing.md, \"Small spheres\"). "
-               "[mesh] cells_per_diameter = {:g}; {:.3g} or more resolves them\n",
-               s.few_cells, plan.tile.spheres.size(), meshing::kFewCellsAcross, s.smallest_diameter / plan.surface_cell,
-               100 * s.solid_share, plan.spec.cells_per_diameter, needed);
-  else
-    fmt::print(stderr,
-               "warning: the coarse/ mesh of the extrapolation ({:g} cells per D) has {} spheres under {:g} surface cells across (the "
-               "smallest {:.3g}), {:.3g}% of the sphere volume: the extrapolated k leans on a mesh that barely resolves them "
-               "(docs/meshing.md, \"Small spheres\")\n",
-               coarse->spec.cells_per_diameter, coarse->small.few_cells, meshing::kFewCellsAcross,
-               coarse->small.smallest_diameter / coarse->surface_cell, 100 * coarse->small.solid_share);
+  fmt::print(stderr,
+             "warning: {} of the box's {} spheres are under {:g} surface cells across on {}, the smallest {:.3g}; they hold {:.3g}% "
+             "of the sphere volume. snappyHexMesh meshes such a sphere as a lump, or loses it (docs/meshing.md, \"Small spheres\"). "
+             "{}; a sphere alone was still +70% off at 4 cells, +19% at 8\n",
+             s.few_cells, m.tile.spheres.size(), meshing::kFewCellsAcross,
+             coarse ? fmt::format("coarse/, the extrapolation's mesh at {:g} cells per D", m.spec.cells_per_diameter)
+                    : std::string("this mesh"),
+             s.smallest_diameter / m.surface_cell, 100 * s.solid_share, fix);
 }
 
 foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
@@ -224,7 +228,10 @@ int run_mesh(const MeshOptions& opt) {
   common::Stopwatch clock;
   fmt::print("porepack mesh {} -> {}\n", opt.input.string(), opt.output.string());
   auto planned = plan_for(opt);
-  if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) return 0;
+  if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) {
+    warn_small_spheres(planned.plan, nullptr);  // still true of the surfaces kept
+    return 0;
+  }
   io::OutputDir out(opt.output, opt.force);
   const auto surface = meshing::build_surface(planned.plan);
   print_plan(planned.plan, surface);
@@ -242,7 +249,11 @@ int run_case(const MeshOptions& opt) {
   fmt::print("porepack case {} -> {}\n", opt.input.string(), opt.output.string());
   if (!opt.overrides.empty()) fmt::print("  overrides: --set {}\n", fmt::join(opt.overrides, " --set "));
   auto planned = plan_for(opt);
-  if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) return 0;
+  const meshing::MeshPlan* coarse = planned.coarse ? &*planned.coarse : nullptr;
+  if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) {
+    warn_small_spheres(planned.plan, coarse);  // still true of the case kept
+    return 0;
+  }
   io::OutputDir out(opt.output, opt.force);
   const auto& sc = planned.loaded.scene;
   const auto flow = flow_spec(sc);
@@ -255,7 +266,7 @@ int run_case(const MeshOptions& opt) {
     fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 {}\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
-  warn_small_spheres(planned.plan, planned.coarse ? &*planned.coarse : nullptr);
+  warn_small_spheres(planned.plan, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          planned.coarse ? &*planned.coarse : nullptr);
   out.commit();

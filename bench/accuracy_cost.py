@@ -7,10 +7,12 @@
 Runs porepack's own OpenFOAM cases (porepack pack, porepack case, the case's Allrun, porepack
 permeability) and records k, the mesh and the wall time of meshing and of solving from the logs:
 - the simple cubic array of Zick & Homsy (1982) at c = 0.125, 0.343, 0.45 and touching, for surface
-  cells per diameter 12 to 48, serial, and 2 MPI ranks at two resolutions;
+  cells per diameter 12 to 64, serial, and 2 MPI ranks at two resolutions;
 - the solver tolerance at one resolution;
 - a random packing (the quick start's: 300 uniform spheres, a 4-diameter box of ~75) for cells per
-  diameter 8 to 48, against the finest, and the contact treatments against exact contacts.
+  diameter 8 to 48, against the finest, and the contact treatments against exact contacts;
+- a second packing of that scene (seed 2) and a log-normal one (the lognormal tutorial's), each at a few
+  resolutions, to see whether the first one's convergence is its own.
 Results are cached in bench/results/accuracy_cost.json (delete an entry or pass --rerun to measure
 again). POREPACK names the binary (default build/release/bin/porepack).
 """
@@ -136,7 +138,7 @@ def adopt_case(cache, key, case, overrides, note):
 SC_CPD = [12, 16, 24, 32, 48, 64]
 RANDOM_CPD = [8, 12, 16, 20, 24, 32, 40, 48]
 SEED2_CPD = [16, 24, 32]
-LOGNORMAL_CPD = [16, 24, 32]
+LOGNORMAL_CPD = [16, 24, 32, 40]
 PRESETS = ["draft", "standard", "fine"]
 
 
@@ -233,10 +235,11 @@ def series_section(d, prefix, cpds, title, intro):
         rec = d.get(f"{prefix} cpd={cpd}")
         if rec and "failed" in rec:
             out.append(f"| {cpd} | failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | | | | | | |")
-    if len(rows) >= 2 and rows[0][0] * 2 == rows[-1][0]:
-        kc, kf = k_of(rows[0][1]), k_of(rows[-1][1])
-        out += ["", f"Linear extrapolation from {rows[0][0]} and {rows[-1][0]} cells per D (what `extrapolate` does at "
-                    f"{rows[-1][0]}): {2 * kf - kc:.4g} m²."]
+    ks = {c: k_of(rec) for c, rec in rows}
+    for c in ks:
+        if 2 * c in ks:
+            out += ["", f"Linear extrapolation from {c} and {2 * c} cells per D (what `extrapolate` does at {2 * c}): "
+                        f"{2 * ks[2 * c] - ks[c]:.4g} m²."]
     return out
 
 

@@ -246,21 +246,30 @@ std::string permeability_results(const fs::path& case_dir) {
   json warnings = json::array();
   const double solid_treated = 1 - info.at("porosity").at("box_treated").get<double>();
   auto solid_change = [&](double fluid) { return solid_treated > 0 ? (1 - fluid / v_box) / solid_treated - 1 : 0.0; };
-  out["mesh"]["solid_volume_vs_spheres"] = solid_change(first.fluid_volume);
   auto check_solid = [&](double fluid, const std::string& which) {
     if (const double c = solid_change(fluid); std::abs(c) > kSolidVolumeWarning)
-      warnings.push_back(fmt::format("the solid volume of {} is {:+.1f}% off that of the spheres it was made from: it does not resolve them, "
-                                     "and its k is that of another medium (docs/meshing.md, \"Small spheres\"); raise [mesh] "
-                                     "cells_per_diameter",
-                                     which, 100 * c));
+      warnings.push_back(fmt::format("the solid volume of {} is {:+.1f}% off that of the spheres it was made from, more than {:g}%: it "
+                                     "does not resolve them, and its k is that of another medium (docs/meshing.md, \"Small spheres\"); "
+                                     "raise [mesh] cells_per_diameter",
+                                     which, 100 * c, 100 * kSolidVolumeWarning));
   };
+  auto check_small = [&](const json& mesh, const std::string& which) {
+    if (const auto& small = mesh.value("small_spheres", json::object()); small.value("count", 0) > 0)
+      warnings.push_back(fmt::format("{} of the box's spheres are under {:g} surface cells across on {}, the smallest {:.3g}; they hold "
+                                     "{:.3g}% of the sphere volume: meshed as lumps or lost (docs/meshing.md, \"Small spheres\"; "
+                                     "porepack case said what cells_per_diameter puts them at {:g})",
+                                     small["count"].get<long>(), small["under_cells_across"].get<double>(), which,
+                                     small["smallest_cells_across"].get<double>(), 100 * small["sphere_volume_share"].get<double>(),
+                                     small["under_cells_across"].get<double>()));
+  };
+  out["mesh"]["solid_volume_vs_spheres"] = solid_change(first.fluid_volume);
   check_solid(first.fluid_volume, "the mesh");
-  if (coarse_fluid_volume > 0) check_solid(coarse_fluid_volume, "the coarse/ mesh of the extrapolation");
-  if (const auto& small = info.at("mesh").value("small_spheres", json::object()); small.value("count", 0) > 0)
-    warnings.push_back(fmt::format("{} of the box's spheres are under {:g} surface cells across (the smallest {:.3g}), {:.3g}% of the sphere "
-                                   "volume: meshed as lumps or lost (docs/meshing.md, \"Small spheres\")",
-                                   small["count"].get<long>(), small["under_cells_across"].get<double>(),
-                                   small["smallest_cells_across"].get<double>(), 100 * small["sphere_volume_share"].get<double>()));
+  check_small(info.at("mesh"), "the mesh");
+  if (coarse_fluid_volume > 0) {
+    out["extrapolation"]["coarse_solid_volume_vs_spheres"] = solid_change(coarse_fluid_volume);
+    check_solid(coarse_fluid_volume, "the coarse/ mesh of the extrapolation");
+    check_small(info.at("extrapolation").at("mesh"), "the coarse/ mesh of the extrapolation");
+  }
   bool converged = true;
   int iterations = 0;
   for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;

@@ -46,11 +46,11 @@ inline double wrap_periodic(double x, double period) {
 /// (Fig. 1), and an order in which neighbours in space are near in memory, which keeps pair searches
 /// over 10^6 spheres in cache.
 inline std::vector<std::uint32_t> height_order(const std::vector<Sphere>& spheres) {
-  // (z, index) pairs sorted give the order of a stable sort by z (equal heights by index) without
-  // reading a sphere per comparison: 10^6 spheres do not fit in the cache.
+  // The heights beside the indices, so that a comparison does not read a sphere: 10^6 spheres do not
+  // fit in the cache.
   std::vector<std::pair<double, std::uint32_t>> keyed(spheres.size());
   for (std::size_t i = 0; i < spheres.size(); ++i) keyed[i] = {spheres[i].centre.z(), static_cast<std::uint32_t>(i)};
-  std::sort(keyed.begin(), keyed.end());
+  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::uint32_t> order(spheres.size());
   for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
   return order;

@@ -18,6 +18,9 @@
 
 namespace porepack::scene {
 
+/// The largest [mesh] cells_per_diameter a scene may ask for.
+inline constexpr double kMaxCellsPerDiameter = 512;
+
 /// [domain]: the periodic box of Sec. III.A.
 struct DomainSection {
   double size_x = 0, size_y = 0;  ///< size = [X, Y] (m), lateral period, periodic in x and y

@@ -364,7 +364,7 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   EXPECT_DOUBLE_EQ(j["mesh"]["solid_volume_vs_spheres"].get<double>(), -1.0);
   ASSERT_EQ(j["warnings"].size(), 2u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("-100.0% off"));
-  EXPECT_THAT(j["warnings"][1].get<std::string>(), ::testing::HasSubstr("1 of the box's spheres are under 4 surface cells across"));
+  EXPECT_THAT(j["warnings"][1].get<std::string>(), ::testing::HasSubstr("1 of the box's spheres are under 4 surface cells across on the mesh"));
   // The coarse mesh of an extrapolation is checked too: 12 % more solid there.
   info["mesh"].erase("small_spheres");
   info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}};
@@ -374,6 +374,16 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   j = nlohmann::json::parse(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("the coarse/ mesh of the extrapolation is +12.0% off"));
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("more than 10%"));
+  EXPECT_NEAR(j["extrapolation"]["coarse_solid_volume_vs_spheres"].get<double>(), 0.12, 1e-12);
+  // Small spheres on coarse/ only: named as coarse/'s.
+  fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0);
+  info["extrapolation"]["mesh"]["small_spheres"] = {
+      {"count", 2}, {"under_cells_across", 4.0}, {"smallest_cells_across", 2.5}, {"sphere_volume_share", 0.001}};
+  std::ofstream(dir.path / "case.json") << info.dump();
+  j = nlohmann::json::parse(permeability_results(dir.path));
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("2 of the box's spheres are under 4 surface cells across on the coarse/"));
 }
 
 TEST(ZickHomsy, TableValues) {
