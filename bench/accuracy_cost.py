@@ -136,6 +136,7 @@ def adopt_case(cache, key, case, overrides, note):
 
 
 SC_CPD = [12, 16, 24, 32, 48, 64]
+FEW_CPD = [3, 4, 6, 8]  # the c = 0.125 sphere a few cells across (docs/meshing.md, "Small spheres")
 RANDOM_CPD = [8, 12, 16, 20, 24, 32, 40, 48]
 SEED2_CPD = [16, 24, 32]
 LOGNORMAL_CPD = [16, 24, 32, 40]
@@ -149,6 +150,9 @@ def experiments():
         for cpd in SC_CPD:
             out.append((f"sc c={c} cpd={cpd}", SC_SCENE.format(c=min(c, TOUCHING)),
                         [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+    for cpd in FEW_CPD:
+        out.append((f"sc c=0.125 cpd={cpd}", SC_SCENE.format(c=0.125),
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
     for c in ZH:
         for preset in PRESETS:  # the product's defaults: a lattice at standard and fine is extrapolated
             out.append((f"sc c={c} {preset}", SC_SCENE.format(c=min(c, TOUCHING)), [f"flow.accuracy={preset}"], 1))
@@ -221,20 +225,21 @@ def series_section(d, prefix, cpds, title, intro):
     """A table of one packing meshed at several resolutions (keys `prefix cpd=N`), each mesh on its own, with the
     linear extrapolation of each neighbouring pair and of the coarsest and finest if they are a factor 2 apart."""
     rows = [(c, d[f"{prefix} cpd={c}"]) for c in cpds if "results" in d.get(f"{prefix} cpd={c}", {})]
-    if not rows:
+    failed = [(c, d[f"{prefix} cpd={c}"]) for c in cpds if "failed" in d.get(f"{prefix} cpd={c}", {})]
+    if not rows and not failed:
         return []
     out = ["", f"### {title}", "", intro + " Linear extrapolation: k0 = (r k_fine - k_coarse) / (r - 1), r the ratio of "
            "cell sizes.", "",
            "| cells per D | cells | k (m²) | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
            "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
     prev = None
-    for cpd, rec in rows:
+    for cpd, rec in sorted(rows + failed, key=lambda row: row[0]):
+        if "failed" in rec:
+            why = " ".join(rec["failed"]).replace("|", "/")
+            out.append(f"| {cpd} | failed after {rec['allrun_wall']:.0f} s: {why} | | | | | | | | |")
+            continue
         out.append(f"| {cpd} | {rec['results']['mesh']['cells']} | {k_of(rec):.5g} | {random_row_tail(cpd, rec, prev)}")
         prev = (cpd, k_of(rec))
-    for cpd in cpds:
-        rec = d.get(f"{prefix} cpd={cpd}")
-        if rec and "failed" in rec:
-            out.append(f"| {cpd} | failed after {rec['allrun_wall']:.0f} s: {' '.join(rec['failed'])} | | | | | | | | |")
     ks = {c: k_of(rec) for c, rec in rows}
     for c in ks:
         if 2 * c in ks:
@@ -290,6 +295,19 @@ def report(cache):
     axes[0].axhline(2, color="grey", lw=0.8, ls="--")
     axes[0].legend(fontsize=8)
     axes[0].set_title("simple cubic vs Zick & Homsy (stars: standard, fine, extrapolated)")
+    few = [(cpd, d[f"sc c=0.125 cpd={cpd}"]) for cpd in FEW_CPD + [12] if "results" in d.get(f"sc c=0.125 cpd={cpd}", {})]
+    if few:
+        out += ["", "### A sphere a few cells across", "",
+                "c = 0.125 on meshes coarser than the table's, to see where a sphere stops being meshed (docs/meshing.md, "
+                "\"Small spheres\"). At 3 cells the mesh has no sphere wall left: its k is that of an empty box, not an error of "
+                "the method.", "",
+                "| cells per D | cells | mesh porosity (exact 0.875) | solid volume against the sphere's | k/a² | error |",
+                "|---|---|---|---|---|---|"]
+        for cpd, rec in few:
+            r = rec["results"]
+            solid = (1 - r["porosity"]["mesh"]) / (1 - r["porosity"]["box_treated"]) - 1
+            out.append(f"| {cpd} | {r['mesh']['cells']} | {r['porosity']['mesh']:.5f} | {100 * solid:+.1f}% | "
+                       f"{r['permeability']['m2'] / (1e-4) ** 2:.5f} | {100 * r['references']['zick_homsy_1982']['relative_error']:+.2f}% |")
     # presets
     out += ["", "### The presets on the simple cubic array", "",
             "`porepack case` with only `[flow] accuracy` set, as a user runs it. For a lattice, `standard` and `fine` also "
@@ -381,8 +399,9 @@ def report(cache):
         out += series_section(
             d, "lognormal", LOGNORMAL_CPD, "A log-normal packing",
             "The log-normal tutorial's scene (`tutorials/lognormal`: 500 spheres, σ = 0.5, rcp, a box five median diameters "
-            "wide), meshed and solved the same way; cells per D count along the mean diameter, so the smallest spheres "
-            "(r ≈ 0.28 r_o) get about a seventh as many.")
+            "wide), meshed and solved the same way; cells per D count along the mean diameter (0.53 mm in the box), so the "
+            "smallest spheres the size distribution allows (r = 0.28 r_o, 0.14 mm across) get about a quarter as many, 4 at 16 "
+            "cells per D; the box's smallest is 0.18 mm.")
         out += ["", "### Contact treatments", "",
                 "Same packing and mesh (16 cells per D); change of k against exact contacts on that mesh, and the "
                 "solid volume the treatment adds or removes in the box (the placed box of the series above; the exact row "

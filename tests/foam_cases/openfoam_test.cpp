@@ -2,6 +2,7 @@
 // (1982). Label "openfoam"; about a minute on this machine. POREPACK_KEEP_OPENFOAM_TESTS=1 keeps the cases.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,7 +32,10 @@ class OpenFoam : public ::testing::Test {
   void pack(const std::string& name, const std::string& sets) {
     ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "sc.toml").string() + " -o " + (dir_ / name).string() + " " + sets), 0);
   }
-  void TearDown() override { if (!std::getenv("POREPACK_KEEP_OPENFOAM_TESTS")) fs::remove_all(dir_); }
+  void TearDown() override {
+    const char* keep = std::getenv("POREPACK_KEEP_OPENFOAM_TESTS");
+    if (!keep || std::string(keep) != "1") fs::remove_all(dir_);
+  }
 
   // porepack case + Allrun + porepack permeability; returns results.json.
   // `path` is put before PATH for the Allrun.
@@ -133,12 +137,13 @@ TEST_F(OpenFoam, BrokenCellOnThreeCyclicFacesIsCutAndTheFlowConverges) {
   // the real one and then, the first time, reports the cell in the corner at the origin (on x_min,
   // y_min and z_min, far from the sphere) as inverted, so that checkPoreMesh cuts it for real:
   // subsetMesh uncouples its three cyclic partner faces, which join the sphere wall.
-  std::string real(256, '\0');
+  std::string real(4096, '\0');
   FILE* p = popen("bash -c \"command -v checkMesh\"", "r");
   ASSERT_NE(p, nullptr);
-  real.resize(fread(real.data(), 1, real.size(), p));
+  real.resize(std::fread(real.data(), 1, real.size(), p));
   pclose(p);
   while (!real.empty() && real.back() == '\n') real.pop_back();
+  ASSERT_FALSE(real.empty()) << "checkMesh not found on PATH";
   const fs::path fake = dir_ / "fake";
   fs::create_directories(fake);
   std::ofstream(fake / "checkMesh")
