@@ -299,8 +299,8 @@ def report(cache):
     if few:
         out += ["", "### A sphere a few cells across", "",
                 "c = 0.125 on meshes coarser than the table's, to see where a sphere stops being meshed (docs/meshing.md, "
-                "\"Small spheres\"). At 3 cells the mesh has no sphere wall left: its k is that of an empty box, not an error of "
-                "the method.", "",
+                "\"Small spheres\"). At 3 cells the mesh has lost the sphere: no wall is left, and the k it gives (after one "
+                "iteration) means nothing.", "",
                 "| cells per D | cells | mesh porosity (exact 0.875) | solid volume against the sphere's | k/a² | error |",
                 "|---|---|---|---|---|---|"]
         for cpd, rec in few:
