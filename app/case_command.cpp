@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
@@ -160,6 +161,13 @@ Planned plan_for(const MeshOptions& opt) {
   return p;
 }
 
+// A count rounded to three significant digits, as an integer: an estimate's precision.
+std::string three_digits(double n) {
+  if (!(n >= 1000)) return fmt::format("{:.0f}", n);
+  const double unit = std::pow(10.0, std::floor(std::log10(n)) - 2);
+  return fmt::format("{:.0f}", std::round(n / unit) * unit);
+}
+
 void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface) {
   const auto size = plan.box.size();
   fmt::print("  box {:.6g} x {:.6g} x {:.6g} m from ({:.6g}, {:.6g}, {:.6g}) m, periodic along x, y and z\n", size.x(), size.y(), size.z(),
@@ -174,6 +182,9 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
              100 * (plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1));
   fmt::print("  background {} x {} x {} cells, refinement level {}: {:.4g} surface cells per D; {} triangles\n", plan.cells[0],
              plan.cells[1], plan.cells[2], plan.spec.refinement, plan.diameter / plan.surface_cell, surface.triangles.size());
+  if (plan.estimated_cells)
+    fmt::print("  snappyHexMesh will make about {} cells (an estimate, within 5% from 16 cells per D on: docs/meshing.md, "
+               "\"How many cells\")\n", three_digits(*plan.estimated_cells));
   fmt::print("  smallest sphere d = {:.6g} m: {:.3g} surface cells across\n", plan.small.smallest_diameter,
              plan.small.smallest_diameter / plan.surface_cell);
   fmt::print("  box porosity {:.5f} as packed, {:.5f} as meshed; locationInMesh ({:.6g} {:.6g} {:.6g}), {:.2f} surface cells from a sphere\n",
@@ -263,8 +274,10 @@ int run_case(const MeshOptions& opt) {
              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
   if (planned.coarse)
-    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D) in coarse/; k is taken to h -> 0 {}\n",
+    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D{}) in coarse/; k is taken to h -> 0 {}\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
+               planned.coarse->estimated_cells ? fmt::format(", about {} cells", three_digits(*planned.coarse->estimated_cells))
+                                               : std::string(),
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
   warn_small_spheres(planned.plan, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,

@@ -91,7 +91,47 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
   plan.bridges = bridge_images_meeting_box(plan.tile.bridges, box);
   std::tie(plan.location, plan.clearance) = pore_point(plan.spheres, plan.bridges, box, plan.cells);
   if (!(plan.clearance > 0)) throw std::invalid_argument("the sample box has no pore space a background cell can reach");
+  plan.estimated_cells = estimate_cells(plan);
   return plan;
+}
+
+std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
+  if (plan.spec.refinement != 1) return std::nullopt;
+  const auto& n = plan.cells;
+  const Vec3 h = plan.background_cell;
+  const double band = kRefinedBand * h.maxCoeff();
+  const double total = static_cast<double>(n[0]) * n[1] * n[2];
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::cbrt(total / max_samples))));
+  std::vector<const PlacedSphere*> near;
+  double counted = 0, sampled = 0;
+  auto in_fluid = [&](const Vec3& p) {
+    for (const auto* s : near)
+      if ((p - s->centre).squaredNorm() < s->radius * s->radius) return false;
+    return true;
+  };
+  for (int i = stride / 2; i < n[0]; i += stride)
+    for (int j = stride / 2; j < n[1]; j += stride)
+      for (int k = stride / 2; k < n[2]; k += stride) {
+        const Vec3 c = plan.box.lo + (Vec3(i, j, k) + Vec3::Constant(0.5)).cwiseProduct(h);
+        near.clear();
+        bool refined = false;
+        for (const auto& s : plan.spheres) {
+          const double reach = s.radius + band + h.maxCoeff();
+          if (((c - s.centre).cwiseAbs().array() > reach).any()) continue;
+          near.push_back(&s);
+          if (std::abs((c - s.centre).norm() - s.radius) < band) refined = true;
+        }
+        sampled += 1;
+        if (!refined) {
+          counted += in_fluid(c) ? 1 : 0;
+          continue;
+        }
+        for (int e = 0; e < 8; ++e) {
+          const Vec3 q = c + 0.25 * Vec3(e & 1 ? 1 : -1, e & 2 ? 1 : -1, e & 4 ? 1 : -1).cwiseProduct(h);
+          counted += in_fluid(q) ? 1 : 0;
+        }
+      }
+  return sampled > 0 ? counted * total / sampled : 0.0;
 }
 
 TriangleSurface build_surface(const MeshPlan& plan) {

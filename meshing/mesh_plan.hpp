@@ -47,6 +47,7 @@ struct MeshPlan {
   double clearance = 0;               ///< its distance to the nearest sphere surface (m)
   std::optional<FaceClearance> face_clearance;  ///< how clear the box's faces are (packings; a lattice's box is its period)
   SmallSpheres small;                 ///< the tile's spheres that the mesh barely resolves
+  std::optional<double> estimated_cells;  ///< estimate_cells of this plan
   double porosity_packed() const { return 1 - tile.solid_volume_packed / box.volume(); }
   double porosity_treated() const { return 1 - tile.solid_volume_treated / box.volume(); }
 };
@@ -54,6 +55,16 @@ struct MeshPlan {
 /// Plans the case for `spheres` (a packing; centres in x and y anywhere, they are wrapped) in `box`.
 /// Throws std::invalid_argument when the box holds no sphere or a sphere is too large for it.
 MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, const MeshSpec& spec);
+
+/// About how many cells snappyHexMesh makes of the plan: every background cell whose centre is in the
+/// pore space, and the fluid eighths of every one within kRefinedBand background cells of a sphere
+/// surface (refinement level 1 and its buffer). kRefinedBand was fitted to 16 meshes snappyHexMesh
+/// made (simple cubic arrays and two random packings, 16 to 64 cells per diameter), which the
+/// estimate then meets within 5% (docs/meshing.md, "How many cells"). Evaluated on about
+/// `max_samples` background cells, a regular subset, if there are more. Bridges are left out. Only for
+/// refinement level 1, the one measured: nothing for others.
+inline constexpr double kRefinedBand = 1.75;
+std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples = 2e5);
 
 /// The closed surface of the plan's spheres and bridges; triangles about spec.facet_size surface cells.
 /// Regions: sphere k of plan.spheres is region k; bridge k is region spheres.size() + k.

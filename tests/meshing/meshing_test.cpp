@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <set>
 
 #include "meshing/contact_treatment.hpp"
@@ -301,6 +302,36 @@ TEST(MeshPlan, CountsTheSpheresUnderFourCellsAcross) {
   EXPECT_EQ(plan_mesh(spheres, Box{Vec3::Zero(), Vec3(1, 1, 1)}, spec).small.few_cells, 0u);
   spec.cells_per_diameter = 6;  // 1.5 and 2.5 cells across
   EXPECT_EQ(plan_mesh(spheres, Box{Vec3::Zero(), Vec3(1, 1, 1)}, spec).small.few_cells, 2u);
+}
+
+TEST(MeshPlan, CellEstimateMeetsAMeshSnappyMade) {
+  // The simple cubic array at c = 0.343 and 16 cells per D: snappyHexMesh made 3075 cells
+  // (docs/accuracy-cost.md); below refinement level 1's measurements there is no estimate.
+  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 1e-4, 0.343, {1, 1, 1});
+  const Box box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)};
+  MeshSpec spec;
+  spec.cells_per_diameter = 16;
+  const auto plan = plan_mesh(lat.spheres, box, spec);
+  ASSERT_TRUE(plan.estimated_cells);
+  EXPECT_NEAR(*plan.estimated_cells / 3075, 1.0, 0.05);
+  spec.refinement = 2;
+  EXPECT_FALSE(plan_mesh(lat.spheres, box, spec).estimated_cells);
+}
+
+TEST(MeshPlan, SampledCellEstimateMatchesEveryCell) {
+  // 60 spheres at random in a unit box, 90^3 background cells: the default samples every third cell
+  // per axis; max_samples = 1e7 takes them all.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<packer::Sphere> spheres;
+  for (int i = 0; i < 60; ++i) spheres.push_back({{u(rng), u(rng), u(rng)}, 0.06 + 0.08 * u(rng)});
+  MeshSpec spec;
+  spec.cells_per_diameter = 36;
+  const auto plan = plan_mesh(spheres, Box{Vec3::Zero(), Vec3(1, 1, 1)}, spec);
+  ASSERT_GT(static_cast<double>(plan.cells[0]) * plan.cells[1] * plan.cells[2], 4e5);
+  const double every = *estimate_cells(plan, 1e7);
+  EXPECT_NEAR(*plan.estimated_cells / every, 1.0, 0.02);
+  EXPECT_GT(every, 0.5 * plan.cells[0] * plan.cells[1] * plan.cells[2] * plan.porosity_packed());
 }
 
 }  // namespace
