@@ -65,10 +65,11 @@ struct Planned {
   std::optional<meshing::MeshPlan> coarse;  // [flow] extrapolate: the same box, cells twice as large
   std::string extra_json;  // lattice or packing facts for case.json
   std::string scene_toml;
+  double bulk_porosity = -1;  // of the packing's bulk window; -1 for a lattice
 };
 
 Planned plan_for(const MeshOptions& opt) {
-  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}, {}};
+  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}, {}, -1};
   // The packing is made: a scene given with --scene, and --set, may change how it is meshed and
   // solved ([mesh], [flow]), not the packing itself.
   const fs::path made_with = p.loaded.csv.parent_path() / "scene.toml";
@@ -86,7 +87,7 @@ Planned plan_for(const MeshOptions& opt) {
   const auto& spheres = p.loaded.packing.spheres;
   meshing::Box box;
   std::optional<meshing::FaceClearance> clearance;  // packings only: a lattice's box is its period
-  double bulk_porosity = -1;
+  double& bulk_porosity = p.bulk_porosity;
   if (sc.is_lattice()) {
     box.hi = {sc.domain.size_x, sc.domain.size_y, *sc.domain.height};  // the lattice's period
   } else {
@@ -195,6 +196,22 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
 // Spheres the mesh barely resolves: k from such a mesh is not the packing's, so say how many, how much
 // of the solid they are, and what resolution would put them at 4 cells across. coarse/ of an
 // extrapolation, with cells twice as large, is the mesh that gives them fewest.
+// A box whose porosity is far from the packing's bulk porosity samples too few spheres, or too large
+// ones, to stand for the packing: its k is that box's.
+void warn_unrepresentative(const meshing::MeshPlan& plan, double bulk_porosity) {
+  if (bulk_porosity < 0 || std::abs(plan.porosity_packed() - bulk_porosity) <= meshing::kBoxPorosityWarning) return;
+  double largest = 0;
+  for (const auto& s : plan.tile.spheres) largest = std::max(largest, 2 * s.radius);
+  std::fflush(stdout);
+  fmt::print(stderr,
+             "warning: the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more than "
+             "{:g}): the box, its {} spheres (up to {:.3g} m across, in a box {:.3g} m wide) and the seam where its z tiling joins them, "
+             "does not stand for the packing, and its k is that box's (docs/meshing.md, \"A box too small for its spheres\"). A wider "
+             "[domain] size, packed again, gives a larger box\n",
+             plan.porosity_packed(), plan.porosity_packed() - bulk_porosity, bulk_porosity, meshing::kBoxPorosityWarning,
+             plan.tile.spheres.size(), largest, plan.box.size().head<2>().minCoeff());
+}
+
 void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
   const meshing::MeshPlan& m = coarse ? *coarse : plan;
   const auto& s = m.small;
@@ -219,6 +236,12 @@ void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* 
              s.smallest_diameter / m.surface_cell, 100 * s.solid_share, fix);
 }
 
+// What porepack can tell before meshing about how far the case's k will be from the packing's.
+void warn_plan(const Planned& planned, const meshing::MeshPlan* coarse) {
+  warn_unrepresentative(planned.plan, planned.bulk_porosity);
+  warn_small_spheres(planned.plan, coarse);
+}
+
 foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
   foam_cases::FlowSpec f;
   const auto& fl = sc.flow;
@@ -240,13 +263,13 @@ int run_mesh(const MeshOptions& opt) {
   fmt::print("porepack mesh {} -> {}\n", opt.input.string(), opt.output.string());
   auto planned = plan_for(opt);
   if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) {
-    warn_small_spheres(planned.plan, nullptr);  // still true of the surfaces kept
+    warn_plan(planned, nullptr);  // still true of the surfaces kept
     return 0;
   }
   io::OutputDir out(opt.output, opt.force);
   const auto surface = meshing::build_surface(planned.plan);
   print_plan(planned.plan, surface);
-  warn_small_spheres(planned.plan, nullptr);
+  warn_plan(planned, nullptr);
   io::write_stl(out.path() / "spheres.stl", surface, "spheres", planned.loaded.scene.mesh.stl == "ascii");
   io::write_surface_vtp(out.path() / "spheres.vtp", surface);
   std::ofstream(out.path() / "scene.toml") << planned.scene_toml;
@@ -262,7 +285,7 @@ int run_case(const MeshOptions& opt) {
   auto planned = plan_for(opt);
   const meshing::MeshPlan* coarse = planned.coarse ? &*planned.coarse : nullptr;
   if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) {
-    warn_small_spheres(planned.plan, coarse);  // still true of the case kept
+    warn_plan(planned, coarse);  // still true of the case kept
     return 0;
   }
   io::OutputDir out(opt.output, opt.force);
@@ -279,7 +302,7 @@ int run_case(const MeshOptions& opt) {
                planned.coarse->estimated_cells ? fmt::format(", about {} cells", three_digits(*planned.coarse->estimated_cells))
                                                : std::string(),
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
-  warn_small_spheres(planned.plan, coarse);
+  warn_plan(planned, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          planned.coarse ? &*planned.coarse : nullptr);
   out.commit();

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "meshing/sample_box.hpp"
 
 namespace porepack::foam_cases {
 namespace fs = std::filesystem;
@@ -262,6 +263,14 @@ std::string permeability_results(const fs::path& case_dir) {
                                      small["smallest_cells_across"].get<double>(), 100 * small["sphere_volume_share"].get<double>(),
                                      small["under_cells_across"].get<double>()));
   };
+  if (info.contains("packing_bulk_porosity")) {
+    const double box = info.at("porosity").at("box_packed").get<double>(), bulk = info["packing_bulk_porosity"].get<double>();
+    if (bulk >= 0 && std::abs(box - bulk) > meshing::kBoxPorosityWarning)
+      warnings.push_back(fmt::format("the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more "
+                                     "than {:g}): the box does not stand for the packing, and k is that box's (docs/meshing.md, \"A box "
+                                     "too small for its spheres\")",
+                                     box, box - bulk, bulk, meshing::kBoxPorosityWarning));
+  }
   out["mesh"]["solid_volume_vs_spheres"] = solid_change(first.fluid_volume);
   check_solid(first.fluid_volume, "the mesh");
   check_small(info.at("mesh"), "the mesh");

@@ -35,6 +35,12 @@ std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spher
 /// Every image (shifts -1..1 along each axis) of the tile's spheres that meets the closed box.
 std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& tile, const Box& box);
 
+/// How far (absolute) the box's porosity as packed may lie from the packing's bulk porosity before the
+/// box is called unrepresentative: the boxes measured lay +0.009 to +0.012 above the bulk (the quick
+/// start's packing with two seeds, the log-normal tutorial's), and a box of 52 spheres up to 2 mm
+/// across from a sigma = 1.0 packing +0.154 (docs/meshing.md, "A box too small for its spheres").
+inline constexpr double kBoxPorosityWarning = 0.05;
+
 /// The vector from a to b, each component wrapped to the nearest periodic image (periods = box size).
 Vec3 minimum_image(const Vec3& a, const Vec3& b, const Box& box);
 

@@ -259,6 +259,21 @@ TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
   EXPECT_EQ(run("pack " + scene() + " -o " + out("p") + " --reuse --set packing.seed=9").code, 3);
 }
 
+TEST_F(Cli, CaseSaysWhatItsBoxAndMeshWillMiss) {
+  // sigma = 0.8, 600 spheres in a 2.5 mm period: the box holds 181 spheres up to 1.5 mm across, and its
+  // porosity is 0.380 against the bulk's 0.312. At 8 cells per D the smallest are under 4 cells.
+  const std::string data = POREPACK_TEST_DATA;
+  ASSERT_EQ(run("pack " + data + "/wide_sizes.toml -o " + out("w")).code, 0);
+  const auto r = run("case " + out("w") + " -o " + out("c") + " --set flow.accuracy=draft --set mesh.cells_per_diameter=8");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("off the packing's bulk porosity 0.3117 (more than 0.05)"));
+  EXPECT_THAT(r.output, HasSubstr("surface cells across on this mesh"));
+  EXPECT_THAT(r.output, HasSubstr("snappyHexMesh will make about"));
+  const auto j = nlohmann::json::parse(slurp(dir_ / "c/case.json"));
+  EXPECT_GT(j["mesh"]["small_spheres"]["count"].get<int>(), 0);
+  EXPECT_GT(j["mesh"]["estimated_cells"].get<double>(), 0);
+}
+
 TEST_F(Cli, PermeabilityOfAnUnsolvedCaseNamesWhatIsMissing) {
   std::ofstream(dir_ / "sc.toml") << "[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"sc\"\nsolid_fraction = 0.2\n";
   ASSERT_EQ(run("pack " + out("sc.toml") + " -o " + out("p")).code, 0);

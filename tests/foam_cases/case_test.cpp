@@ -386,6 +386,21 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("2 of the box's spheres are under 4 surface cells across on the coarse/"));
 }
 
+TEST(Permeability, WarnsOfABoxWhosePorosityIsFarFromThePackings) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  info["packing_bulk_porosity"] = 0.39;  // the box is 0.4: as the boxes measured, no warning
+  std::ofstream(dir.path / "case.json") << info.dump();
+  EXPECT_TRUE(nlohmann::json::parse(permeability_results(dir.path))["warnings"].empty());
+  info["packing_bulk_porosity"] = 0.31;
+  std::ofstream(dir.path / "case.json") << info.dump();
+  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("0.4000, is +0.0900 off the packing's bulk porosity 0.3100"));
+}
+
 TEST(ZickHomsy, TableValues) {
   EXPECT_DOUBLE_EQ(zick_homsy_k_over_a2(0.125), 0.4142);
   EXPECT_LT(zick_homsy_k_over_a2(0.2), 0);
