@@ -162,6 +162,13 @@ Planned plan_for(const MeshOptions& opt) {
   return p;
 }
 
+// How far the cell estimate was from the meshes measured at this resolution (docs/cell-estimate.md).
+std::string estimate_note(const meshing::MeshPlan& plan) {
+  return plan.spec.cells_per_diameter >= 16
+             ? "estimated: within 8% of every mesh measured from 16 cells per D on, docs/cell-estimate.md"
+             : "estimated: below 16 cells per D it can be far above, +38% for a random packing at 8, docs/cell-estimate.md";
+}
+
 // A count rounded to three significant digits, as an integer: an estimate's precision.
 std::string three_digits(double n) {
   if (!(n >= 1000)) return fmt::format("{:.0f}", n);
@@ -184,8 +191,9 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
   fmt::print("  background {} x {} x {} cells, refinement level {}: {:.4g} surface cells per D; {} triangles\n", plan.cells[0],
              plan.cells[1], plan.cells[2], plan.spec.refinement, plan.diameter / plan.surface_cell, surface.triangles.size());
   if (plan.estimated_cells)
-    fmt::print("  snappyHexMesh will make about {} cells (an estimate, within 5% from 16 cells per D on: docs/meshing.md, "
-               "\"How many cells\")\n", three_digits(*plan.estimated_cells));
+    fmt::print("  snappyHexMesh will make about {} cells ({})\n", three_digits(*plan.estimated_cells), estimate_note(plan));
+  else
+    fmt::print("  no estimate of the cells snappyHexMesh will make at refinement level {} (measured at 1 only)\n", plan.spec.refinement);
   fmt::print("  smallest sphere d = {:.6g} m: {:.3g} surface cells across\n", plan.small.smallest_diameter,
              plan.small.smallest_diameter / plan.surface_cell);
   fmt::print("  box porosity {:.5f} as packed, {:.5f} as meshed; locationInMesh ({:.6g} {:.6g} {:.6g}), {:.2f} surface cells from a sphere\n",
@@ -193,25 +201,26 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
              plan.clearance / plan.surface_cell);
 }
 
-// Spheres the mesh barely resolves: k from such a mesh is not the packing's, so say how many, how much
-// of the solid they are, and what resolution would put them at 4 cells across. coarse/ of an
-// extrapolation, with cells twice as large, is the mesh that gives them fewest.
 // A box whose porosity is far from the packing's bulk porosity samples too few spheres, or too large
 // ones, to stand for the packing: its k is that box's.
-void warn_unrepresentative(const meshing::MeshPlan& plan, double bulk_porosity) {
+void warn_unrepresentative(const meshing::MeshPlan& plan, double bulk_porosity, bool box_z_given) {
   if (bulk_porosity < 0 || std::abs(plan.porosity_packed() - bulk_porosity) <= meshing::kBoxPorosityWarning) return;
   double largest = 0;
   for (const auto& s : plan.tile.spheres) largest = std::max(largest, 2 * s.radius);
   std::fflush(stdout);
   fmt::print(stderr,
              "warning: the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more than "
-             "{:g}): the box, its {} spheres (up to {:.3g} m across, in a box {:.3g} m wide) and the seam where its z tiling joins them, "
-             "does not stand for the packing, and its k is that box's (docs/meshing.md, \"A box too small for its spheres\"). A wider "
-             "[domain] size, packed again, gives a larger box\n",
+             "{:g}): its {} spheres (up to {:.3g} m across, in a box {:.3g} m wide) do not stand for the packing, and its k is that "
+             "box's (docs/meshing.md, \"A box too small for its spheres\"). {}\n",
              plan.porosity_packed(), plan.porosity_packed() - bulk_porosity, bulk_porosity, meshing::kBoxPorosityWarning,
-             plan.tile.spheres.size(), largest, plan.box.size().head<2>().minCoeff());
+             plan.tile.spheres.size(), largest, plan.box.size().head<2>().minCoeff(),
+             box_z_given ? "[mesh] box_z is given: a height inside the bulk window, or a larger box, may stand for it better"
+                         : "A larger box needs a wider [domain] size and proportionally more spheres ([packing] count), packed again");
 }
 
+// Spheres the mesh barely resolves: k from such a mesh is not the packing's, so say how many, how much
+// of the solid they are, and what resolution would put them at 4 cells across. coarse/ of an
+// extrapolation, with cells twice as large, is the mesh that gives them fewest.
 void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
   const meshing::MeshPlan& m = coarse ? *coarse : plan;
   const auto& s = m.small;
@@ -238,7 +247,7 @@ void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* 
 
 // What porepack can tell before meshing about how far the case's k will be from the packing's.
 void warn_plan(const Planned& planned, const meshing::MeshPlan* coarse) {
-  warn_unrepresentative(planned.plan, planned.bulk_porosity);
+  warn_unrepresentative(planned.plan, planned.bulk_porosity, planned.loaded.scene.mesh.box_z.has_value());
   warn_small_spheres(planned.plan, coarse);
 }
 
@@ -299,8 +308,10 @@ int run_case(const MeshOptions& opt) {
   if (planned.coarse)
     fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D{}) in coarse/; k is taken to h -> 0 {}\n",
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
-               planned.coarse->estimated_cells ? fmt::format(", about {} cells", three_digits(*planned.coarse->estimated_cells))
-                                               : std::string(),
+               planned.coarse->estimated_cells
+                   ? fmt::format(", about {} cells{}", three_digits(*planned.coarse->estimated_cells),
+                                 planned.coarse->spec.cells_per_diameter < 16 ? ", an estimate that can be far above below 16 per D" : "")
+                   : std::string(),
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
   warn_plan(planned, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,

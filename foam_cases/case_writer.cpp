@@ -449,7 +449,7 @@ nlohmann::json mesh_json(const meshing::MeshPlan& plan) {
           {"refinement", plan.spec.refinement},
           {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
           {"clearance", plan.clearance},
-          {"estimated_cells", plan.estimated_cells ? nlohmann::json(std::round(*plan.estimated_cells)) : nlohmann::json(nullptr)},
+          {"estimated_cells", plan.estimated_cells ? nlohmann::json(std::llround(*plan.estimated_cells)) : nlohmann::json(nullptr)},
           // The tile's spheres under kFewCellsAcross surface cells across (mesh_plan.hpp).
           {"small_spheres",
            {{"smallest_diameter", plan.small.smallest_diameter},

@@ -268,7 +268,8 @@ std::string permeability_results(const fs::path& case_dir) {
     if (bulk >= 0 && std::abs(box - bulk) > meshing::kBoxPorosityWarning)
       warnings.push_back(fmt::format("the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more "
                                      "than {:g}): the box does not stand for the packing, and k is that box's (docs/meshing.md, \"A box "
-                                     "too small for its spheres\")",
+                                     "too small for its spheres\"); a larger box needs a wider [domain] size and proportionally more "
+                                     "spheres, packed again",
                                      box, box - bulk, bulk, meshing::kBoxPorosityWarning));
   }
   out["mesh"]["solid_volume_vs_spheres"] = solid_change(first.fluid_volume);

@@ -96,12 +96,25 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
 }
 
 std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
+  if (!(max_samples >= 1)) throw std::invalid_argument(fmt::format("estimate_cells: max_samples must be >= 1, got {}", max_samples));
   if (plan.spec.refinement != 1) return std::nullopt;
   const auto& n = plan.cells;
   const Vec3 h = plan.background_cell;
   const double band = kRefinedBand * h.maxCoeff();
-  const double total = static_cast<double>(n[0]) * n[1] * n[2];
-  const int stride = std::max(1, static_cast<int>(std::ceil(std::cbrt(total / max_samples))));
+  // The images within reach of a cell in the box, those just outside it included (a cell near a face
+  // is refined for a sphere across it).
+  const auto images = images_meeting_box(plan.tile.spheres, plan.box, std::min(band + h.maxCoeff(), plan.box.size().minCoeff() / 2));
+  // A regular subset: a stride per axis whose product is about total / max_samples, shortest axis
+  // first, so that a flat grid is still sampled through.
+  std::array<int, 3> stride{1, 1, 1}, order{0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return n[a] < n[b]; });
+  double factor = static_cast<double>(n[0]) * n[1] * n[2] / max_samples;
+  for (int m = 0; m < 3; ++m) {
+    const int a = order[m];
+    const double want = std::ceil(std::pow(std::max(1.0, factor), 1.0 / (3 - m)) - 1e-9);
+    stride[a] = static_cast<int>(std::min<double>(n[a], std::max(1.0, want)));
+    factor /= stride[a];
+  }
   std::vector<const PlacedSphere*> near;
   double counted = 0, sampled = 0;
   auto in_fluid = [&](const Vec3& p) {
@@ -109,13 +122,13 @@ std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
       if ((p - s->centre).squaredNorm() < s->radius * s->radius) return false;
     return true;
   };
-  for (int i = stride / 2; i < n[0]; i += stride)
-    for (int j = stride / 2; j < n[1]; j += stride)
-      for (int k = stride / 2; k < n[2]; k += stride) {
+  for (int i = (stride[0] - 1) / 2; i < n[0]; i += stride[0])
+    for (int j = (stride[1] - 1) / 2; j < n[1]; j += stride[1])
+      for (int k = (stride[2] - 1) / 2; k < n[2]; k += stride[2]) {
         const Vec3 c = plan.box.lo + (Vec3(i, j, k) + Vec3::Constant(0.5)).cwiseProduct(h);
         near.clear();
         bool refined = false;
-        for (const auto& s : plan.spheres) {
+        for (const auto& s : images) {
           const double reach = s.radius + band + h.maxCoeff();
           if (((c - s.centre).cwiseAbs().array() > reach).any()) continue;
           near.push_back(&s);
@@ -131,7 +144,8 @@ std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
           counted += in_fluid(q) ? 1 : 0;
         }
       }
-  return sampled > 0 ? counted * total / sampled : 0.0;
+  if (!(sampled > 0)) return std::nullopt;
+  return counted * (static_cast<double>(n[0]) * n[1] * n[2]) / sampled;
 }
 
 TriangleSurface build_surface(const MeshPlan& plan) {

@@ -58,11 +58,12 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
 
 /// About how many cells snappyHexMesh makes of the plan: every background cell whose centre is in the
 /// pore space, and the fluid eighths of every one within kRefinedBand background cells of a sphere
-/// surface (refinement level 1 and its buffer). kRefinedBand was fitted to 16 meshes snappyHexMesh
-/// made (simple cubic arrays and two random packings, 16 to 64 cells per diameter), which the
-/// estimate then meets within 5% (docs/meshing.md, "How many cells"). Evaluated on about
-/// `max_samples` background cells, a regular subset, if there are more. Bridges are left out. Only for
-/// refinement level 1, the one measured: nothing for others.
+/// surface, images outside the box included (refinement level 1 and its buffer). kRefinedBand was
+/// fitted to 16 meshes snappyHexMesh made (simple cubic arrays and two random packings, 8 to 64 cells
+/// per diameter); of every mesh measured, the estimate met the random packings' within -1.1% to +5.4%
+/// and the lattices' within -4.0% to +8.3% from 16 cells per diameter on, and lay far above below
+/// (docs/cell-estimate.md). Evaluated on about `max_samples` (>= 1) background cells, a regular
+/// subset, if there are more. Bridges are left out. Only for refinement level 1, the one measured.
 inline constexpr double kRefinedBand = 1.75;
 std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples = 2e5);
 

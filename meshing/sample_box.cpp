@@ -33,8 +33,9 @@ std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spher
   return tile;
 }
 
-std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& tile, const Box& box) {
+std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& tile, const Box& box, double margin) {
   const Vec3 size = box.size();
+  const Vec3 lo = box.lo - Vec3::Constant(margin), hi = box.hi + Vec3::Constant(margin);
   std::vector<PlacedSphere> out;
   out.reserve(tile.size() * 2);
   for (const auto& s : tile) {
@@ -43,7 +44,7 @@ std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& ti
         for (int k = -1; k <= 1; ++k) {
           const Vec3 c = s.centre + Vec3(i * size.x(), j * size.y(), k * size.z());
           // Distance from the centre to the closed box; the image meets it if that is <= r.
-          const Vec3 outside = (box.lo - c).cwiseMax(c - box.hi).cwiseMax(0.0);
+          const Vec3 outside = (lo - c).cwiseMax(c - hi).cwiseMax(0.0);
           if (outside.squaredNorm() > s.radius * s.radius) continue;
           PlacedSphere p = s;
           p.centre = c;

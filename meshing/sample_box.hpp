@@ -32,8 +32,9 @@ struct PlacedSphere {
 /// costs). Throws std::invalid_argument if a sphere is wider than the box.
 std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spheres, const Box& box);
 
-/// Every image (shifts -1..1 along each axis) of the tile's spheres that meets the closed box.
-std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& tile, const Box& box);
+/// Every image (shifts -1..1 along each axis, periods the box's size) of the tile's spheres that meets
+/// the closed box, or the box grown by `margin` (m, below the box's size) on every side.
+std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& tile, const Box& box, double margin = 0);
 
 /// How far (absolute) the box's porosity as packed may lie from the packing's bulk porosity before the
 /// box is called unrepresentative: the boxes measured lay +0.009 to +0.012 above the bulk (the quick

@@ -319,8 +319,8 @@ TEST(MeshPlan, CellEstimateMeetsAMeshSnappyMade) {
 }
 
 TEST(MeshPlan, SampledCellEstimateMatchesEveryCell) {
-  // 60 spheres at random in a unit box, 90^3 background cells: the default samples every third cell
-  // per axis; max_samples = 1e7 takes them all.
+  // 60 spheres at random in a unit box, 90^3 background cells: the default samples every second cell
+  // per axis; max_samples = 1e7 takes them all. A flat grid is sampled through.
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<packer::Sphere> spheres;
@@ -332,6 +332,16 @@ TEST(MeshPlan, SampledCellEstimateMatchesEveryCell) {
   const double every = *estimate_cells(plan, 1e7);
   EXPECT_NEAR(*plan.estimated_cells / every, 1.0, 0.02);
   EXPECT_GT(every, 0.5 * plan.cells[0] * plan.cells[1] * plan.cells[2] * plan.porosity_packed());
+  // A grid one background cell tall (125 x 125 x 1): the stride along z is 1, the others 4.
+  std::vector<packer::Sphere> small;
+  for (int i = 0; i < 60; ++i) small.push_back({{u(rng), u(rng), 0.008 * u(rng)}, 0.003});
+  spec.cells_per_diameter = 1.5;
+  const auto flat = plan_mesh(small, Box{Vec3::Zero(), Vec3(1, 1, 0.008)}, spec);
+  ASSERT_EQ(flat.cells[2], 1);
+  const auto sampled = estimate_cells(flat, 1000);
+  ASSERT_TRUE(sampled);
+  EXPECT_NEAR(*sampled / *estimate_cells(flat, 1e7), 1.0, 0.1);
+  EXPECT_THROW(estimate_cells(flat, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""The cell estimate of `porepack case` against the meshes snappyHexMesh made: docs/cell-estimate.md.
+
+    /usr/bin/python3 bench/cell_estimate.py
+
+For every mesh that bench/accuracy_cost.py recorded (bench/results/accuracy_cost.json), packs its scene
+again, writes its case with the same overrides (no meshing) and compares case.json's
+mesh.estimated_cells with the cells snappyHexMesh made (results.json mesh.cells plus the cells Allrun
+cut out). A few seconds a mesh. POREPACK names the binary (default build/release/bin/porepack).
+"""
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import accuracy_cost as ac  # noqa: E402
+from porepack_runs import BINARY, ROOT  # noqa: E402
+
+DOC = ROOT / "docs" / "cell-estimate.md"
+# The meshes kRefinedBand (meshing/mesh_plan.hpp) was fitted to; every other row was not in the fit.
+FITTED = {"sc c=0.125 cpd=32", "sc c=0.125 cpd=64", "sc c=0.343 cpd=16", "sc c=0.343 cpd=32", "sc c=0.343 cpd=64",
+          "sc c=0.5236 cpd=32", "sc c=0.5236 cpd=64"} | {f"random cpd={c}" for c in (8, 16, 20, 24, 32, 40, 48)} | \
+         {"lognormal cpd=16", "lognormal cpd=24"}
+
+
+def main():
+    records = json.loads(ac.CACHE.read_text())
+    rows, packs = [], {}
+    with tempfile.TemporaryDirectory(prefix="porepack-est-") as tmp:
+        work = pathlib.Path(tmp)
+        seen = set()
+        for key, scene, overrides, np in ac.experiments():
+            rec = records.get(key)
+            if not rec or "results" not in rec or np != 1:
+                continue
+            mesh = rec["results"]["mesh"]
+            # The same mesh under another key (tolerances, presets, the serial half of a pair) is shown once.
+            preset = next((o.split("=")[1] for o in overrides if o.startswith("flow.accuracy=")), "draft")
+            cpd = next((o.split("=")[1] for o in overrides if o.startswith("mesh.cells_per_diameter=")),
+                       {"draft": "16", "standard": "32", "fine": "64"}[preset])
+            sig = (scene, float(cpd), tuple(o for o in overrides if o.startswith("mesh.") and "cells_per_diameter" not in o))
+            if sig in seen:
+                continue
+            seen.add(sig)
+            if scene not in packs:
+                (work / f"s{len(packs)}.toml").write_text(scene)
+                pk = work / f"pk{len(packs)}"
+                subprocess.run([str(BINARY), "--quiet", "pack", str(work / f"s{len(packs)}.toml"), "-o", str(pk)], check=True,
+                               capture_output=True)
+                packs[scene] = pk
+            case = work / "case"
+            subprocess.run(["rm", "-rf", str(case)], check=True)
+            args = [str(BINARY), "--quiet", "case", str(packs[scene]), "-o", str(case)]
+            for o in overrides:
+                args += ["--set", o]
+            subprocess.run(args, check=True, capture_output=True)
+            info = json.loads((case / "case.json").read_text())
+            est = info["mesh"]["estimated_cells"]
+            made = mesh["cells"] + mesh.get("cells_cut", 0)
+            rows.append((key, info["mesh"]["cells_per_diameter"], made, est, key in FITTED))
+            print(f"{key}: {made} cells, estimate {est:.0f} ({100 * (est / made - 1):+.1f}%)", flush=True)
+    out = ["# The cell estimate against snappyHexMesh", "",
+           "Made by `/usr/bin/python3 bench/cell_estimate.py`: for each mesh of [accuracy-cost.md](accuracy-cost.md), "
+           "`porepack case` with the same scene and overrides, its estimate (case.json `mesh.estimated_cells`, "
+           "docs/meshing.md \"How many cells\") against the cells snappyHexMesh made (before any were cut). "
+           "`fitted`: the meshes the estimate's band of 1.75 background cells was chosen on.", "",
+           "| mesh | cells per D | cells made | estimate | difference | fitted |", "|---|---|---|---|---|---|"]
+    for key, cpd, made, est, fitted in rows:
+        out.append(f"| {key} | {cpd:g} | {made} | {est:.0f} | {100 * (est / made - 1):+.1f}% | {'yes' if fitted else ''} |")
+    for label, pick in (("random packings", lambda k: not k.startswith("sc")), ("simple cubic arrays", lambda k: k.startswith("sc"))):
+        for lo in (16, 24):
+            errs = [100 * (e / m - 1) for k, c, m, e, _ in rows if pick(k) and c >= lo]
+            if errs:
+                out.append(f"\n{label}, {lo} cells per D and more: {min(errs):+.1f}% to {max(errs):+.1f}% ({len(errs)} meshes).")
+    DOC.write_text("\n".join(out) + "\n")
+    print(f"wrote {DOC}")
+
+
+if __name__ == "__main__":
+    main()
