@@ -241,7 +241,10 @@ class Descent {
       k += keep;
       if (k == buf_.size()) buf_.resize(2 * k);
     };
-    grid_.for_each_near(lo, hi, r_, take);
+    // for_each_near finds every centre within r + r_j of its box; the keep test reaches the contact
+    // tolerance beyond that, so the box it is given is grown by as much.
+    const Vec3 grow = Vec3::Constant(kept_within(r_ + r_max_) - (r_ + r_max_));
+    grid_.for_each_near(lo - grow, hi + grow, r_, take);
     if (grid_.ranked()) {
       const auto by_rank = [](const Obstacle& a, const Obstacle& b) { return a.rank < b.rank; };
       if (k <= 16) {
