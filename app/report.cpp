@@ -7,6 +7,11 @@
 #include "common/error.hpp"
 
 namespace porepack::app {
+namespace {
+// Solid volume lost to lock-up shrinks above which pack warns: a uniform packing at the rcp preset
+// lost 0.01%, one at initial_porosity 0.35 5%, the correlated_flow tutorial 10% (docs/algorithm.md).
+constexpr double kVolumeLostWarning = 0.01;
+}  // namespace
 
 analysis::AnalysisSpec analysis_spec_for(const scene::Scene& sc) {
   auto spec = sc.analysis;
@@ -72,6 +77,16 @@ void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
   for (const auto& [k, v] : info.timings) total += v;
   for (const auto& [k, v] : m.timings) total += v;
   fmt::print("time                    {:.3f} s\n", total);
+  // Spheres shrunk on lock-up change the size distribution: the paper's runs lost under 0.9% of r_o
+  // (Sec. III.B); here a tenth of the solid volume was seen to go (docs/algorithm.md, "Kicks and lock-up").
+  if (const auto& r = info.rearrangement; r && r->volume_lost_fraction > kVolumeLostWarning) {
+    std::fflush(stdout);
+    fmt::print(stderr,
+               "warning: {} of the {} spheres were shrunk on lock-up, {:.3g}% of the solid volume: the packing's sizes are no longer "
+               "the scene's. A higher [packing] initial_porosity locks fewer (with stable_sites and porosity_index in place of a "
+               "preset; docs/algorithm.md, \"Kicks and lock-up\")\n",
+               r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction);
+  }
 }
 
 }  // namespace porepack::app

@@ -259,6 +259,16 @@ TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
   EXPECT_EQ(run("pack " + scene() + " -o " + out("p") + " --reuse --set packing.seed=9").code, 3);
 }
 
+TEST_F(Cli, PackWarnsWhenLockUpShrinksLoseMuchOfTheSolid) {
+  // phi_0 = 0.30 crowds the placement: 51 of 600 spheres shrink, 3.1% of the volume. The default (0.45) loses none.
+  const auto crowded = run("pack " + scene() + " -o " + out("c") + " --set packing.initial_porosity=0.3");
+  ASSERT_EQ(crowded.code, 0) << crowded.output;
+  EXPECT_THAT(crowded.output, HasSubstr("spheres were shrunk on lock-up, 3.11% of the solid volume"));
+  const auto normal = run("pack " + scene() + " -o " + out("n"));
+  ASSERT_EQ(normal.code, 0) << normal.output;
+  EXPECT_THAT(normal.output, ::testing::Not(HasSubstr("shrunk on lock-up")));
+}
+
 TEST_F(Cli, CaseSaysWhatItsBoxAndMeshWillMiss) {
   // sigma = 0.8, 600 spheres in a 2.5 mm period: the box holds 181 spheres up to 1.5 mm across, and its
   // porosity is 0.380 against the bulk's 0.312. At 8 cells per D the smallest are under 4 cells.
