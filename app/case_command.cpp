@@ -165,7 +165,7 @@ Planned plan_for(const MeshOptions& opt) {
 // How far the cell estimate was from the meshes measured at this resolution (docs/cell-estimate.md).
 std::string estimate_note(const meshing::MeshPlan& plan) {
   return plan.spec.cells_per_diameter >= 16
-             ? "estimated: within 8% of every mesh measured from 16 cells per D on, docs/cell-estimate.md"
+             ? "estimated: -4% to +8.3% of every mesh measured from 16 cells per D on, docs/cell-estimate.md"
              : "estimated: below 16 cells per D it can be far above, +38% for a random packing at 8, docs/cell-estimate.md";
 }
 

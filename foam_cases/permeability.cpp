@@ -210,8 +210,9 @@ std::string permeability_results(const fs::path& case_dir) {
                             {"coarse_converged", c.converged},
                             {"note", p == 2 ? "k0 = (r^2 k_fine - k_coarse) / (r^2 - 1), the h^2 error the simple cubic array shows from 16 "
                                               "cells per diameter on (docs/accuracy-cost.md); the reported permeability is k0"
-                                            : "k0 = (r k_fine - k_coarse) / (r - 1), the error about linear in h that two random packings show "
-                                              "from 16 to 48 cells per diameter (docs/accuracy-cost.md); the reported permeability is k0"}};
+                                            : "k0 = (r k_fine - k_coarse) / (r - 1): linear in h, as two uniform random packings fall from 16 to 48 "
+                                              "cells per diameter; a log-normal one falls more steeply from 24 on, and this k0 still lay within "
+                                              "2% of where its finest meshes point (docs/accuracy-cost.md); the reported permeability is k0"}};
     run_json.push_back({{"folder", c.folder}, {"direction", c.direction}, {"k_m2", kc}, {"iterations", c.iterations},
                         {"converged", c.converged}, {"algorithm", algorithm(c)}, {"cpu_seconds", c.execution_time}});
     retried = retried || c.retried;
