@@ -83,8 +83,8 @@ void print_summary(const analysis::Measurements& m, const io::RunInfo& info) {
     std::fflush(stdout);
     fmt::print(stderr,
                "warning: {} of the {} spheres were shrunk on lock-up, {:.3g}% of the solid volume: the packing's sizes are no longer "
-               "the scene's. A higher [packing] initial_porosity locks fewer (with stable_sites and porosity_index in place of a "
-               "preset; docs/algorithm.md, \"Kicks and lock-up\")\n",
+               "the scene's. A higher [packing] initial_porosity locks fewer (a preset fixes it at 0.5: give stable_sites and "
+               "porosity_index instead; docs/algorithm.md, \"Kicks and lock-up\")\n",
                r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction);
   }
 }
