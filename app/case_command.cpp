@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
@@ -162,9 +161,12 @@ Planned plan_for(const MeshOptions& opt) {
   return p;
 }
 
-// How far the cell estimate was from the meshes measured at this resolution (docs/cell-estimate.md).
+// The resolution from which the cell estimate stayed close to every mesh measured (docs/cell-estimate.md).
+constexpr double kEstimateCloseFrom = 16;
+
+// How far the cell estimate was from the meshes measured at this resolution.
 std::string estimate_note(const meshing::MeshPlan& plan) {
-  return plan.spec.cells_per_diameter >= 16
+  return plan.spec.cells_per_diameter >= kEstimateCloseFrom
              ? "estimated: -4% to +8.3% of every mesh measured from 16 cells per D on, docs/cell-estimate.md"
              : "estimated: below 16 cells per D it can be far above, +38% for a random packing at 8, docs/cell-estimate.md";
 }
@@ -204,7 +206,7 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
 // A box whose porosity is far from the packing's bulk porosity samples too few spheres, or too large
 // ones, to stand for the packing: its k is that box's.
 void warn_unrepresentative(const meshing::MeshPlan& plan, double bulk_porosity, bool box_z_given) {
-  if (bulk_porosity < 0 || std::abs(plan.porosity_packed() - bulk_porosity) <= meshing::kBoxPorosityWarning) return;
+  if (meshing::stands_for_packing(plan.porosity_packed(), bulk_porosity)) return;
   double largest = 0;
   for (const auto& s : plan.tile.spheres) largest = std::max(largest, 2 * s.radius);
   std::fflush(stdout);
@@ -310,12 +312,12 @@ int run_case(const MeshOptions& opt) {
                planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
                planned.coarse->estimated_cells
                    ? fmt::format(", about {} cells{}", three_digits(*planned.coarse->estimated_cells),
-                                 planned.coarse->spec.cells_per_diameter < 16 ? ", an estimate that can be far above below 16 per D" : "")
+                                 planned.coarse->spec.cells_per_diameter < kEstimateCloseFrom ? ", an estimate that can be far above below 16 per D" : "")
                    : std::string(),
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
   warn_plan(planned, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
-                         planned.coarse ? &*planned.coarse : nullptr);
+                         coarse);
   out.commit();
   fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
              out.target().string(), clock.seconds(), out.target().string(), out.target().string());

@@ -266,7 +266,7 @@ std::string permeability_results(const fs::path& case_dir) {
   };
   if (info.contains("packing_bulk_porosity")) {
     const double box = info.at("porosity").at("box_packed").get<double>(), bulk = info["packing_bulk_porosity"].get<double>();
-    if (bulk >= 0 && std::abs(box - bulk) > meshing::kBoxPorosityWarning)
+    if (!meshing::stands_for_packing(box, bulk))
       warnings.push_back(fmt::format("the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more "
                                      "than {:g}): the box does not stand for the packing, and k is that box's (docs/meshing.md, \"A box "
                                      "too small for its spheres\"); a larger box needs a wider [domain] size and proportionally more "

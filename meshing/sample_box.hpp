@@ -1,6 +1,7 @@
 #pragma once
 // The sample box cut from a packing, and the spheres that meet it with their periodic images.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -41,6 +42,10 @@ std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& ti
 /// start's packing with two seeds, the log-normal tutorial's), and a box of 52 spheres up to 2 mm
 /// across from a sigma = 1.0 packing +0.154 (docs/meshing.md, "A box too small for its spheres").
 inline constexpr double kBoxPorosityWarning = 0.05;
+
+/// Whether a box of porosity `box` (as packed) stands for a packing of bulk porosity `bulk` (negative:
+/// none measured, as for a lattice, whose box is its period).
+inline bool stands_for_packing(double box, double bulk) { return bulk < 0 || std::abs(box - bulk) <= kBoxPorosityWarning; }
 
 /// The vector from a to b, each component wrapped to the nearest periodic image (periods = box size).
 Vec3 minimum_image(const Vec3& a, const Vec3& b, const Box& box);

@@ -133,7 +133,8 @@ class Descent {
   // r_max: the largest radius the grid holds (class 0's); it sets the height of a fall's search layers.
   Descent(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, const RollingSpec& spec, double r, RandomStream* rng,
           DescentScratch& scratch)
-      : spheres_(spheres), grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r), rng_(rng), sc_(scratch), buf_(scratch.near) {
+      : spheres_(spheres), grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r),
+        grow_(kept_within(r + r_max_) - (r + r_max_)), rng_(rng), sc_(scratch), buf_(scratch.near) {
     if (sc_.near_r != r || sc_.near_version != grid.version()) {  // the kept gather is stale: none
       sc_.near_count = 0;
       sc_.near_lo = Vec3::Constant(kInf), sc_.near_hi = Vec3::Constant(-kInf);
@@ -242,9 +243,8 @@ class Descent {
       if (k == buf_.size()) buf_.resize(2 * k);
     };
     // for_each_near finds every centre within r + r_j of its box; the keep test reaches the contact
-    // tolerance beyond that, so the box it is given is grown by as much.
-    const Vec3 grow = Vec3::Constant(kept_within(r_ + r_max_) - (r_ + r_max_));
-    grid_.for_each_near(lo - grow, hi + grow, r_, take);
+    // tolerance beyond that, so the box it is given is grown by as much (grow_).
+    grid_.for_each_near(lo - Vec3::Constant(grow_), hi + Vec3::Constant(grow_), r_, take);
     if (grid_.ranked()) {
       const auto by_rank = [](const Obstacle& a, const Obstacle& b) { return a.rank < b.rank; };
       if (k <= 16) {
@@ -436,6 +436,7 @@ class Descent {
   double r_max_;
   const RollingSpec& spec_;
   double r_;
+  double grow_;        // (m) how far beyond r + r_max a gather's keep test reaches: the contact tolerance
   RandomStream* rng_;  // null for Roller::overlaps, which draws nothing
   DescentScratch& sc_;
   std::vector<Obstacle>& buf_;        // gathered spheres (near()), and room beyond them

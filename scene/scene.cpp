@@ -573,7 +573,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                     sc.domain.size_x, sc.domain.size_y, (*xy)[0], (*xy)[1]));
     m.box_xy = std::array<double, 2>{(*xy)[0], (*xy)[1]};
   }
-  m.cells_per_diameter = me.number("cells_per_diameter", [](double v) { return v >= 2 && v <= kMaxCellsPerDiameter; }, "in [2, 512]").value_or(acc.cells_per_diameter);
+  m.cells_per_diameter = me.number("cells_per_diameter", [](double v) { return v >= 2 && v <= kMaxCellsPerDiameter; }, fmt::format("in [2, {:g}]", kMaxCellsPerDiameter)).value_or(acc.cells_per_diameter);
   m.refinement = static_cast<int>(me.integer("refinement", 0, 4).value_or(1));
   m.contacts = me.choice("contacts", {"exact", "shrink", "enlarge", "bridge"}).value_or("exact");
   m.contact_change = me.number("contact_change", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(m.contacts == "bridge" ? 0.1 : 0.01);

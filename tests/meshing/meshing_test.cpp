@@ -272,18 +272,23 @@ TEST(PorePoint, IsInThePoreSpaceAndNotOnAFace) {
   }
 }
 
-TEST(MeshPlan, SimpleCubicCellsAndPorosity) {
+// One unit cell of the simple cubic array at c = 0.343 (radius 0.1 mm) and its box, the period.
+std::pair<std::vector<packer::Sphere>, Box> simple_cubic_cell() {
   const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 1e-4, 0.343, {1, 1, 1});
-  const Box box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)};
+  return {lat.spheres, Box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)}};
+}
+
+TEST(MeshPlan, SimpleCubicCellsAndPorosity) {
+  const auto [spheres, box] = simple_cubic_cell();
   MeshSpec spec;
   spec.cells_per_diameter = 24;
-  const auto plan = plan_mesh(lat.spheres, box, spec);
+  const auto plan = plan_mesh(spheres, box, spec);
   EXPECT_NEAR(plan.porosity_packed(), 1 - 0.343, 1e-12);
   EXPECT_EQ(plan.cells[0], 14);  // L / (2 D / 24) = 12 / 0.8685 = 13.8
   EXPECT_EQ(plan.spheres.size(), 1u);  // below touching nothing crosses the box
   const auto surface = build_surface(plan);
   EXPECT_TRUE(check_surface(surface).closed());
-  EXPECT_THROW(plan_mesh(lat.spheres, Box{Vec3(0, 0, 5), Vec3(box.hi.x(), box.hi.y(), 6)}, spec), std::invalid_argument);  // empty box
+  EXPECT_THROW(plan_mesh(spheres, Box{Vec3(0, 0, 5), Vec3(box.hi.x(), box.hi.y(), 6)}, spec), std::invalid_argument);  // empty box
 }
 
 TEST(MeshPlan, CountsTheSpheresUnderFourCellsAcross) {
@@ -307,15 +312,14 @@ TEST(MeshPlan, CountsTheSpheresUnderFourCellsAcross) {
 TEST(MeshPlan, CellEstimateMeetsAMeshSnappyMade) {
   // The simple cubic array at c = 0.343 and 16 cells per D: snappyHexMesh made 3075 cells
   // (docs/accuracy-cost.md); below refinement level 1's measurements there is no estimate.
-  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 1e-4, 0.343, {1, 1, 1});
-  const Box box{Vec3::Zero(), Vec3(lat.domain.size_x, lat.domain.size_y, lat.domain.height)};
+  const auto [spheres, box] = simple_cubic_cell();
   MeshSpec spec;
   spec.cells_per_diameter = 16;
-  const auto plan = plan_mesh(lat.spheres, box, spec);
+  const auto plan = plan_mesh(spheres, box, spec);
   ASSERT_TRUE(plan.estimated_cells);
   EXPECT_NEAR(*plan.estimated_cells / 3075, 1.0, 0.05);
   spec.refinement = 2;
-  EXPECT_FALSE(plan_mesh(lat.spheres, box, spec).estimated_cells);
+  EXPECT_FALSE(plan_mesh(spheres, box, spec).estimated_cells);
 }
 
 TEST(MeshPlan, SampledCellEstimateMatchesEveryCell) {
