@@ -22,21 +22,15 @@ namespace porepack::packer {
 /// next to the query point. That stays right for periods of only
 /// one or two cells, where the same cell is visited with different shifts. Centres outside
 /// [z_lo, z_hi] go to the end cells; clamping never separates two points closer than an edge.
-/// Ids are dense indices 0..capacity-1; storage is 12 bytes a sphere (20 with ranks), 4 bytes a cell and
-/// 8 a column of cells.
-///
-/// A query can also rank its candidates by the cells of a reference grid of another edge
-/// (order_edge): for_each_in_box_ranked. Grids of different edges over the same domain then agree
-/// on an order, so results merged from several of them can be sorted into the order one grid gives.
+/// Ids are dense indices 0..capacity-1; storage is 12 bytes a sphere and 4 bytes a cell.
 /// d_c = D_m + delta with delta = 1e-6 D_m (m): the cell edge of Sec. III.A for spheres of radius at
 /// most r_max (m), strictly larger than any contact distance.
 inline double contact_cell_edge(double r_max) { return 2 * r_max * (1 + 1e-6); }
 
 class CellGrid {
  public:
-  /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m); ranks refer to the grid
-  /// of edge order_edge (m) over the same domain (0: no ranked queries; 8 bytes a sphere less).
-  CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity, double order_edge = 0);
+  /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m).
+  CellGrid(double size_x, double size_y, double z_lo, double z_hi, double min_edge, std::size_t capacity);
 
   /// Builds a grid holding every sphere of `packing` (id = index), with min_edge = largest diameter
   /// + delta, or `min_edge` if larger (for queries wider than a contact, such as the RDF).
@@ -66,24 +60,6 @@ class CellGrid {
   template <class F>
   void for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const;
 
-  /// Where ranks of one query start: the reference cells about the box [lo, hi] (m).
-  struct RankFrame {
-    long x0, y0, nx, ny;
-  };
-  RankFrame rank_frame(const Vec3& lo, const Vec3& hi) const;
-
-  /// As for_each_in_box, calling f(id, shift, rank): ordered by ascending rank, the images come cell
-  /// by cell in the order in which for_each_in_box of the reference grid visits its cells (by z,
-  /// then y, then x); images in one reference cell share a rank. `frame` must come from rank_frame
-  /// of this grid, or of a grid with the same reference, for a box that holds [lo, hi].
-  template <class F>
-  void for_each_in_box_ranked(const Vec3& lo, const Vec3& hi, const RankFrame& frame, F&& f) const;
-
-  /// An upper bound (m) on the centre height of every held sphere whose cell column meets the
-  /// rectangle [x0, x1] x [y0, y1] (periodic, any width): the highest centre ever inserted into those
-  /// columns (removals do not lower it); -infinity if none was. A falling sphere meets nothing above it.
-  double highest_centre(double x0, double x1, double y0, double y1) const;
-
   /// Counts insertions, removals and moves: a cache of the grid's contents is stale when it changed.
   std::uint64_t version() const { return version_; }
   double period_x() const { return size_x_; }  ///< X (m)
@@ -112,32 +88,21 @@ class CellGrid {
     const auto i = static_cast<long>(t);
     return i - static_cast<long>(t < static_cast<double>(i));
   }
-  // Keeps column_top_ an upper bound for the column of cell c, now holding a centre at height z.
-  void raise_column(std::uint32_t c, double z) {
-    double& top = column_top_[c % (static_cast<std::uint32_t>(nx_) * static_cast<std::uint32_t>(ny_))];
-    top = std::max(top, z);
-  }
   std::uint32_t cell_index(int ix, int iy, int iz) const {
     return static_cast<std::uint32_t>((static_cast<long>(iz) * ny_ + iy) * nx_ + ix);
   }
 
-  void set_reference_cell(std::uint32_t id, const Vec3& centre);
-  // Walks the cells meeting [lo, hi]; g(first id of the cell, shift, period counts along x and y).
+  // Walks the cells meeting [lo, hi]; g(first id of the cell, shift).
   template <class G>
   void walk(const Vec3& lo, const Vec3& hi, G&& g) const;
 
   double size_x_, size_y_, z_lo_;
-  int nx_, ny_, nz_;  // cells walked (subdivided)
+  int nx_, ny_, nz_;
   double ex_, ey_, ez_;
-  int ncx_, ncy_, ncz_;        // cells of the reference grid
-  double ecx_, ecy_, ecz_;     // and their edges
   std::vector<std::uint32_t> head_;     // first id in each cell
   std::vector<std::uint32_t> next_;     // next id in the same cell
   std::vector<std::uint32_t> prev_;     // previous id in the same cell (kNone for the head)
   std::vector<std::uint32_t> cell_of_;  // cell of each id (kNone if not held)
-  std::vector<double> column_top_;      // highest centre z ever inserted into each (x, y) column
-  bool ranked_ = false;                  // made with an order_edge: ranked queries allowed
-  std::vector<std::uint64_t> ref_cell_;  // reference cell of each id: x | y << 21 | z << 42 (if ranked_)
   std::uint64_t version_ = 0;
 };
 
@@ -166,7 +131,7 @@ void CellGrid::walk(const Vec3& lo, const Vec3& hi, G&& g) const {
       long wx = x0 - px0 * nx_, px = px0;
       for (long rx = x0; rx <= x1; ++rx) {
         const std::uint32_t first = head_[row + static_cast<std::uint32_t>(wx)];
-        if (first != kNone) g(first, Vec3(size_x_ * static_cast<double>(px), shift_y, 0.0), px, py);
+        if (first != kNone) g(first, Vec3(size_x_ * static_cast<double>(px), shift_y, 0.0));
         if (++wx == nx_) wx = 0, ++px;
       }
       if (++wy == ny_) wy = 0, ++py;
@@ -176,23 +141,8 @@ void CellGrid::walk(const Vec3& lo, const Vec3& hi, G&& g) const {
 
 template <class F>
 void CellGrid::for_each_in_box(const Vec3& lo, const Vec3& hi, F&& f) const {
-  walk(lo, hi, [&](std::uint32_t first, const Vec3& shift, long, long) {
+  walk(lo, hi, [&](std::uint32_t first, const Vec3& shift) {
     for (std::uint32_t id = first; id != kNone; id = next_[id]) f(id, shift);
-  });
-}
-
-template <class F>
-void CellGrid::for_each_in_box_ranked(const Vec3& lo, const Vec3& hi, const RankFrame& frame, F&& f) const {
-  constexpr std::uint64_t kField = (1u << 21) - 1;
-  walk(lo, hi, [&](std::uint32_t first, const Vec3& shift, long px, long py) {
-    // The reference cell's raw indices: its stored ones plus the periods of the image.
-    const long off_x = px * ncx_ - frame.x0, off_y = py * ncy_ - frame.y0;
-    for (std::uint32_t id = first; id != kNone; id = next_[id]) {
-      const std::uint64_t c = ref_cell_[id];
-      const long rank = (static_cast<long>(c >> 42) * frame.ny + static_cast<long>((c >> 21) & kField) + off_y) * frame.nx +
-                        static_cast<long>(c & kField) + off_x;
-      f(id, shift, static_cast<std::uint64_t>(rank));
-    }
   });
 }
 

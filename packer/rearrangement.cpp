@@ -34,9 +34,9 @@ class Rearranger {
         r_max_(max_radius(packing)),
         d_c_(contact_cell_edge(r_max_)),
         grid_(make_grid(packing, work_, r_max_, spec.size_classes)),
-        roller_(work_, grid_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
+        roller_(grid_, RollingSpec{StabilityRules{spec.small_radius, spec.bridging}}) {}
 
-  RearrangementStats run(std::vector<SupportKind>* kinds) {
+  RearrangementStats run(std::vector<SupportKind>& kinds) {
     auto& sp = packing_.spheres;
     const std::size_t n = sp.size();
     std::vector<SupportKind> kind(n, SupportKind::none);
@@ -67,8 +67,7 @@ class Rearranger {
       kind.resize(w);
     }
     stats_.size_classes = grid_.classes();
-    stats_.stability_violations = unstable_spheres(packing_, kind, StabilityRules{spec_.small_radius, spec_.bridging}).size();
-    if (kinds) *kinds = std::move(kind);
+    kinds = std::move(kind);
     return stats_;
   }
 
@@ -132,8 +131,8 @@ class Rearranger {
     double r = s.radius;
     int kicks = 0;
     bool shrunk = false;
-    std::vector<RollResult> sites;
-    std::vector<double> heights;
+    auto& sites = sites_;  // kept across spheres: allocating them for each sphere cost about 1% of the time
+    auto& heights = heights_;
     for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
       if (remove_overlaps(p, r)) {
         sites.clear();
@@ -176,7 +175,7 @@ class Rearranger {
           s.centre = chosen.centre;
           s.radius = r;
           kind_out = chosen.kind;
-          grid_.insert(i, s.centre);
+          grid_.insert(i, s.centre, s.radius);
           return true;
         }
       }
@@ -201,6 +200,8 @@ class Rearranger {
   SizeClassGrid grid_;
   Roller roller_;
   RearrangementStats stats_;
+  std::vector<RollResult> sites_;  // settle()'s sites and their heights
+  std::vector<double> heights_;
 };
 
 }  // namespace
@@ -213,7 +214,16 @@ RearrangementStats rearrange(Packing& packing, const RearrangementSpec& spec, st
   if (spec.max_moves < 1 || !(spec.max_step > 0) || spec.kicks_before_shrink < 1 || !(spec.shrink > 0 && spec.shrink < 1))
     throw std::invalid_argument("need N_m >= 1, O_t,m > 0, kicks_before_shrink >= 1 and 0 < shrink < 1");
   if (packing.spheres.empty()) return {};
-  return Rearranger(packing, spec).run(kinds);
+  std::vector<SupportKind> kind;
+  RearrangementStats stats;
+  {
+    Rearranger rearranger(packing, spec);
+    stats = rearranger.run(kind);
+  }
+  // Checked after the rearranger's grid and copy of the spheres are freed: the check makes a grid of its own.
+  stats.stability_violations = unstable_spheres(packing, kind, StabilityRules{spec.small_radius, spec.bridging}).size();
+  if (kinds) *kinds = std::move(kind);
+  return stats;
 }
 
 }  // namespace porepack::packer

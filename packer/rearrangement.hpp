@@ -31,7 +31,7 @@ struct RearrangementSpec {
   double site_spread = 1.0;      ///< starting points of sites 2..N_s: horizontal offsets up to this many d_c
   std::uint64_t seed = 1;        ///< scene seed (rearrangement stream)
   bool stop_early = true;        ///< stop descents that cannot give the I-th site (exact; off only to test that)
-  int size_classes = 0;          ///< cell grids by radius class (SizeClassGrid), 0 to 8; 0: by the radii. Speed only: any value gives the same packing (fewer are built if their cells would outnumber the spheres 16 to 1)
+  int size_classes = 0;          ///< classes of radii held apart (SizeClassGrid), 0 to 8; 0: by the radii. Speed only: any value gives the same packing (fewer are built if cells of their edges would outnumber the spheres 16 to 1)
 };
 
 /// What the rearrangement did.
@@ -46,7 +46,7 @@ struct RearrangementStats {
   std::uint64_t sites_found = 0;      ///< stable sites found (N_s per sphere when none fails or stops)
   std::uint64_t stopped_descents = 0; ///< descents stopped below the I-th highest site already found (they could not be chosen)
   std::uint64_t removed = 0;          ///< spheres given up on after 1000 attempts (should stay 0)
-  std::uint64_t size_classes = 1;     ///< cell grids the registered spheres were held in (SizeClassGrid; speed only)
+  std::uint64_t size_classes = 1;     ///< classes of radii the registered spheres were held in (SizeClassGrid; speed only)
   std::uint64_t stability_violations = 0;  ///< spheres whose rule fails in the finished packing (must be 0)
 };
 

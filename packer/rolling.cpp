@@ -131,9 +131,8 @@ namespace {
 class Descent {
  public:
   // r_max: the largest radius the grid holds (class 0's); it sets the height of a fall's search layers.
-  Descent(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, const RollingSpec& spec, double r, RandomStream* rng,
-          DescentScratch& scratch)
-      : spheres_(spheres), grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r),
+  Descent(const SizeClassGrid& grid, const RollingSpec& spec, double r, RandomStream* rng, DescentScratch& scratch)
+      : grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r),
         grow_(kept_within(r + r_max_) - (r + r_max_)), rng_(rng), sc_(scratch), buf_(scratch.near) {
     if (sc_.near_r != r || sc_.near_version != grid.version()) {  // the kept gather is stale: none
       sc_.near_count = 0;
@@ -223,36 +222,32 @@ class Descent {
   static bool same(const Obstacle& a, const Obstacle& b) { return (a.centre - b.centre).squaredNorm() <= 1e-24 * a.reach * a.reach; }
 
   // Registered sphere images whose centres lie within their reach (and the contact tolerance) of the
-  // box [lo, hi], into near(), straight from the grid. The filter is branchless (each candidate is written, and kept by moving
-  // the end past it): which candidates pass is unpredictable, and mispredicted branches made it the
-  // largest cost of a descent.
-  // With several size classes the spheres come class by class, and are sorted back into the order
-  // of the single grid: the order decides which of two simultaneous events is taken, so without the
-  // sort the packing would depend on the classes.
+  // box [lo, hi], into near(), straight from the grid. The filter is branchless (each candidate is
+  // written, and kept by moving the end past it): which candidates pass is unpredictable, and
+  // mispredicted branches made it the largest cost of a descent. The grid reports them in no
+  // particular order; they are sorted into the order of a single grid of cells, which decides which
+  // of two simultaneous events is taken, so that the packing does not depend on how the grid stores them.
   void gather(const Vec3& lo, const Vec3& hi) {
     if (buf_.size() < 64) buf_.resize(64);  // room for the write past the end; never shrunk
-    std::size_t k = 0;
-    auto take = [&](std::uint32_t j, const Vec3& shift, std::uint64_t rank) {
-      const Vec3 c = spheres_[j].centre + shift;
-      const double reach = r_ + spheres_[j].radius;
+    std::size_t k = 0, room = buf_.size();
+    auto take = [&](std::uint32_t, const Vec3& c, double radius, std::uint64_t rank) {
+      const double reach = r_ + radius;
       const double far = kept_within(reach);
       const bool keep = (c.x() >= lo.x() - far) & (c.x() <= hi.x() + far) & (c.y() >= lo.y() - far) &
                         (c.y() <= hi.y() + far) & (c.z() >= lo.z() - far) & (c.z() <= hi.z() + far);
-      buf_[k] = {c, reach, spheres_[j].radius, rank};
+      buf_[k] = {c, reach, radius, rank};
       k += keep;
-      if (k == buf_.size()) buf_.resize(2 * k);
+      if (k == room) buf_.resize(room = 2 * k);
     };
     // for_each_near finds every centre within r + r_j of its box; the keep test reaches the contact
     // tolerance beyond that, so the box it is given is grown by as much (grow_).
     grid_.for_each_near(lo - Vec3::Constant(grow_), hi + Vec3::Constant(grow_), r_, take);
-    if (grid_.ranked()) {
-      const auto by_rank = [](const Obstacle& a, const Obstacle& b) { return a.rank < b.rank; };
-      if (k <= 16) {
-        for (std::size_t i = 1; i < k; ++i)  // insertion sort: a handful
-          for (std::size_t m = i; m > 0 && by_rank(buf_[m], buf_[m - 1]); --m) std::swap(buf_[m], buf_[m - 1]);
-      } else {
-        std::sort(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(k), by_rank);
-      }
+    const auto by_rank = [](const Obstacle& a, const Obstacle& b) { return a.rank < b.rank; };
+    if (k <= 16) {
+      for (std::size_t i = 1; i < k; ++i)  // insertion sort: a handful
+        for (std::size_t m = i; m > 0 && by_rank(buf_[m], buf_[m - 1]); --m) std::swap(buf_[m], buf_[m - 1]);
+    } else {
+      std::sort(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(k), by_rank);
     }
     sc_.near_count = k, sc_.near_lo = lo, sc_.near_hi = hi, sc_.near_r = r_, sc_.near_version = grid_.version();
   }
@@ -431,7 +426,6 @@ class Descent {
     return Step::moved;
   }
 
-  const std::vector<Sphere>& spheres_;
   const SizeClassGrid& grid_;
   double r_max_;
   const RollingSpec& spec_;
@@ -444,17 +438,17 @@ class Descent {
 
 }  // namespace
 
-Roller::Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, RollingSpec spec)
-    : spheres_(spheres), grid_(grid), spec_(spec), scratch_(std::make_unique<DescentScratch>()) {}
+Roller::Roller(const SizeClassGrid& grid, RollingSpec spec)
+    : grid_(grid), spec_(spec), scratch_(std::make_unique<DescentScratch>()) {}
 
 Roller::~Roller() = default;
 
 RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng, double stop_below) {
-  return Descent(spheres_, grid_, spec_, r, &rng, *scratch_).run(start, stop_below);
+  return Descent(grid_, spec_, r, &rng, *scratch_).run(start, stop_below);
 }
 
 bool Roller::overlaps(const Vec3& p, double r, double tolerance, Vec3& push) {
-  return Descent(spheres_, grid_, spec_, r, nullptr, *scratch_).overlaps(p, tolerance, push);
+  return Descent(grid_, spec_, r, nullptr, *scratch_).overlaps(p, tolerance, push);
 }
 
 }  // namespace porepack::packer

@@ -40,10 +40,10 @@ struct RollResult {
   bool stopped = false;                 ///< went below `stop_below` (then kind = none)
 };
 
-/// Rolls spheres over the registered spheres held in `grid` (ids index `spheres`).
+/// Rolls spheres over the registered spheres held in `grid` (their centres and radii as inserted).
 class Roller {
  public:
-  Roller(const std::vector<Sphere>& spheres, const SizeClassGrid& grid, RollingSpec spec);
+  Roller(const SizeClassGrid& grid, RollingSpec spec);
   ~Roller();
 
   /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
@@ -59,7 +59,6 @@ class Roller {
   bool overlaps(const Vec3& p, double r, double tolerance, Vec3& push);
 
  private:
-  const std::vector<Sphere>& spheres_;
   const SizeClassGrid& grid_;
   RollingSpec spec_;
   std::unique_ptr<DescentScratch> scratch_;

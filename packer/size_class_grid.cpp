@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
+
 namespace porepack::packer {
 namespace {
 
@@ -23,6 +25,7 @@ int class_of_radius(double x, double r_max, int classes) {
   return k;
 }
 
+constexpr double kColumnsPerCell = 1;
 
 }  // namespace
 
@@ -37,7 +40,7 @@ int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double
   // (13); three took 0.91x at 0.5 and 0.43x at 0.8 (61), where two took 0.46x. So two classes from a
   // ratio of 8, three from 32.
   int k = wanted > 0 ? wanted : std::clamp(static_cast<int>(std::floor((std::log2(r_max / r_min) + 1) / 2)), 1, 3);
-  // The grids are built with these edges (the constructor), so this is their cell count.
+  // Counted as cells of the classes' edges (the measure the rule was made with), not columns.
   for (; k > 1; --k) {
     double cells = 0;
     for (int c = 0; c < k; ++c) {
@@ -51,11 +54,27 @@ int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double
 
 SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii,
                              int classes)
-    : size_x_(size_x), size_y_(size_y), count_(radii.size()) {
+    : size_x_(size_x), size_y_(size_y), z_lo_(z_lo), count_(radii.size()) {
   if (classes < 1 || classes > 8) throw std::invalid_argument(fmt::format("size classes must be 1 to 8, got {}", classes));
   if (radii.size() >= std::numeric_limits<std::uint32_t>::max()) throw std::invalid_argument("too many spheres for a cell grid");
   if (!(r_max > 0) || largest(radii) > r_max)
     throw std::invalid_argument(fmt::format("size class grid needs 0 < radius <= r_max = {}, got a radius of {}", r_max, largest(radii)));
+  if (!(size_x > 0 && size_y > 0 && z_hi >= z_lo))
+    throw std::invalid_argument(fmt::format("size class grid needs X, Y > 0 and z_hi >= z_lo; got {}, {}, [{}, {}]", size_x, size_y, z_lo, z_hi));
+  // The reference grid: the single grid of edge d_c whose order the ranks give.
+  const double order_edge = contact_cell_edge(r_max);
+  const auto reference = CellGrid::cells_along(size_x, size_y, z_hi - z_lo, order_edge);
+  if (std::max({reference[0], reference[1], reference[2]}) >= (1 << 21))
+    throw std::invalid_argument("size class grid: the reference grid needs fewer than 2^21 cells along each axis");
+  ncx_ = static_cast<int>(reference[0]);
+  ncy_ = static_cast<int>(reference[1]);
+  ncz_ = static_cast<int>(reference[2]);
+  ecx_ = size_x / ncx_;
+  ecy_ = size_y / ncy_;
+  ecz_ = order_edge;
+  inv_ecx_ = 1 / ecx_;
+  inv_ecy_ = 1 / ecy_;
+
   std::vector<int> nominal(radii.size());
   std::vector<double> largest_in(static_cast<std::size_t>(classes), 0.0);
   std::vector<std::size_t> count(static_cast<std::size_t>(classes), 0);
@@ -65,53 +84,86 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
     m = std::max(m, radii[i]);
     ++count[static_cast<std::size_t>(nominal[i])];
   }
-  // Class 0 is the single grid itself (same edge, searched as far as r_max), and always there; the
-  // others only if they have spheres, each searched as far as its own largest radius. Cells are as
-  // wide as a class's upper bound r_max / 2^k, not its largest radius: a last class of a few tiny
-  // spheres would otherwise ask for cells without end (classes_for counts these).
+  // Class 0 is searched as far as r_max and always there; the others only if they have spheres, each
+  // searched as far as its own largest radius. Columns are as wide as a class's upper bound r_max / 2^k,
+  // not its largest radius: a last class of a few tiny spheres would otherwise ask for columns without end.
   largest_in[0] = r_max;
-  const double order_edge = contact_cell_edge(r_max);
-  if (std::count_if(count.begin() + 1, count.end(), [](std::size_t n) { return n > 0; }) == 0) {
-    // The single grid: ids are its own, and it needs no ranks.
-    grids_.emplace_back(size_x, size_y, z_lo, z_hi, order_edge, radii.size());
-    r_max_.push_back(r_max);
-    return;
-  }
   std::vector<int> compact(static_cast<std::size_t>(classes), -1);
   for (int k = 0; k < classes; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     if (k > 0 && count[ku] == 0) continue;
-    compact[ku] = static_cast<int>(grids_.size());
-    r_max_.push_back(largest_in[ku]);
-    grids_.emplace_back(size_x, size_y, z_lo, z_hi, contact_cell_edge(r_max / std::ldexp(1.0, k)), count[ku], order_edge);
-    global_.emplace_back();
-    global_.back().reserve(count[ku]);
+    compact[ku] = static_cast<int>(classes_.size());
+    const auto n = CellGrid::cells_along(size_x, size_y, 0, contact_cell_edge(r_max / std::ldexp(1.0, k)) / kColumnsPerCell);
+    if (n[0] * n[1] > 1e9) throw std::invalid_argument(fmt::format("size class grid: {:.3g} columns are too many", n[0] * n[1]));
+    Class c;
+    c.r_max = largest_in[ku];
+    c.nx = static_cast<int>(n[0]);
+    c.ny = static_cast<int>(n[1]);
+    c.ex = size_x / c.nx;
+    c.ey = size_y / c.ny;
+    c.inv_ex = 1 / c.ex;
+    c.inv_ey = 1 / c.ey;
+    c.columns.resize(static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny));
+    classes_.push_back(std::move(c));
   }
   class_of_.resize(radii.size());
-  local_.resize(radii.size());
-  for (std::size_t i = 0; i < radii.size(); ++i) {
-    const auto k = static_cast<std::size_t>(compact[static_cast<std::size_t>(nominal[i])]);
-    class_of_[i] = static_cast<std::uint8_t>(k);
-    local_[i] = static_cast<std::uint32_t>(global_[k].size());
-    global_[k].push_back(static_cast<std::uint32_t>(i));
-  }
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    class_of_[i] = static_cast<std::uint8_t>(compact[static_cast<std::size_t>(nominal[i])]);
 }
 
-void SizeClassGrid::insert(std::uint32_t id, const Vec3& centre) {
+std::uint64_t SizeClassGrid::reference_cell(const Vec3& centre) const {
+  // As CellGrid computes a cell (and clamps centres outside [z_lo, z_hi] into the end cells).
+  const auto cx = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.x(), size_x_) / ecx_), ncx_));
+  const auto cy = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.y(), size_y_) / ecy_), ncy_));
+  const double tz = (centre.z() - z_lo_) / ecz_;
+  const auto cz = static_cast<std::uint64_t>(!(tz > 0) ? 0 : (tz >= ncz_ ? ncz_ - 1 : static_cast<int>(tz)));
+  return cx | cy << 21 | cz << 42;
+}
+
+void SizeClassGrid::too_wide(const Frame& f) {
+  throw std::length_error(fmt::format("size class grid: a query {} by {} cells wide is not supported", f.nx, f.ny));
+}
+
+void SizeClassGrid::insert(std::uint32_t id, const Vec3& centre, double radius) {
   if (id >= count_) throw std::out_of_range(fmt::format("sphere id {} beyond the {} spheres of the grid", id, count_));
-  // Order within a reference cell is by id: an id inserted twice, or out of order, would break it.
+  // Ranks order the spheres of a reference cell by id, newest first, as the single grid's cells hold
+  // them when ids come in increasing order: an id inserted twice, or out of order, would break that.
   if (static_cast<std::int64_t>(id) <= last_) throw std::logic_error(fmt::format("size class grid: id {} inserted after id {}", id, last_));
+  // Shifts are computed from columns, so held centres must already be wrapped into the period.
+  POREPACK_ASSERT(centre.x() >= 0 && centre.x() < size_x_ && centre.y() >= 0 && centre.y() < size_y_);
   last_ = id;
-  if (grids_.size() == 1) grids_[0].insert(id, centre);
-  else grids_[class_of_[id]].insert(local_[id], centre);
+  auto& c = classes_[class_of_[id]];
+  POREPACK_ASSERT(radius <= c.r_max);
+  const long ix = clamp_index(floor_index(centre.x() / c.ex), c.nx), iy = clamp_index(floor_index(centre.y() / c.ey), c.ny);
+  auto& col = c.columns[static_cast<std::size_t>(iy) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(ix)];
+  // Spheres settle about in the order they are inserted: the place is near the end.
+  auto at = col.end();
+  while (at != col.begin() && (at - 1)->z > centre.z()) --at;
+  col.insert(at, Entry{centre.x(), centre.y(), centre.z(), radius, reference_cell(centre), id});
   ++version_;
 }
 
 double SizeClassGrid::highest_contact(double x, double y, double r) const {
   double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < grids_.size(); ++k) {
-    const double reach = r + r_max_[k];
-    top = std::max(top, grids_[k].highest_centre(x - reach, x + reach, y - reach, y + reach) + reach * (1 + 1e-9));
+  for (const auto& c : classes_) {
+    const double reach = r + c.r_max;
+    // Raw column indices as in for_each_near; a range as wide as the period covers every column.
+    const long i0 = floor_index((x - reach) / c.ex - 1e-9), i1 = floor_index((x + reach) / c.ex + 1e-9);
+    const long j0 = floor_index((y - reach) / c.ey - 1e-9), j1 = floor_index((y + reach) / c.ey + 1e-9);
+    const long ni = std::min<long>(i1 - i0 + 1, c.nx), nj = std::min<long>(j1 - j0 + 1, c.ny);
+    double h = -std::numeric_limits<double>::infinity();
+    const long wx0 = i0 - floor_div(i0, c.nx) * c.nx;
+    long wy = j0 - floor_div(j0, c.ny) * c.ny;
+    for (long j = 0; j < nj; ++j) {
+      const auto* row = c.columns.data() + wy * c.nx;
+      long wx = wx0;
+      for (long i = 0; i < ni; ++i) {
+        if (!row[wx].empty()) h = std::max(h, row[wx].back().z);
+        if (++wx == c.nx) wx = 0;
+      }
+      if (++wy == c.ny) wy = 0;
+    }
+    top = std::max(top, h + reach * (1 + 1e-9));
   }
   return top;
 }

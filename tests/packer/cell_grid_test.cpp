@@ -129,42 +129,6 @@ TEST(CellGrid, MoveAndRemoveKeepQueriesRight) {
   }
 }
 
-// highest_centre bounds every centre with an image in the rectangle and comes from the columns that
-// meet it: no higher than the highest centre within one cell edge of it. Rectangles cross the
-// periodic faces and are up to twice the period wide.
-TEST(CellGrid, HighestCentreBoundsTheColumnsOfARectangle) {
-  const double X = 7, Y = 5;
-  RandomStream rng(9, Stream::positions);
-  auto pts = random_points(rng, 60, X, Y, 10);
-  EXPECT_EQ(CellGrid(X, Y, 0, 10, 1, pts.size()).highest_centre(0, X, 0, Y), -std::numeric_limits<double>::infinity());
-  auto g = grid_holding(pts, X, Y, 10, 1);
-  auto highest_within = [&](double x0, double x1, double y0, double y1, double pad) {
-    double top = -std::numeric_limits<double>::infinity();
-    for (const auto& p : pts)
-      for (long kx = -3; kx <= 3; ++kx)
-        for (long ky = -3; ky <= 3; ++ky) {
-          const double x = p.x() + kx * X, y = p.y() + ky * Y;
-          if (x >= x0 - pad && x <= x1 + pad && y >= y0 - pad && y <= y1 + pad) top = std::max(top, p.z());
-        }
-    return top;
-  };
-  for (int q = 0; q < 200; ++q) {
-    const double x0 = (2 * rng.uniform() - 0.5) * X, y0 = (2 * rng.uniform() - 0.5) * Y;
-    const double x1 = x0 + 2 * X * rng.uniform() * rng.uniform(), y1 = y0 + 2 * Y * rng.uniform() * rng.uniform();
-    const double got = g.highest_centre(x0, x1, y0, y1);
-    EXPECT_GE(got, highest_within(x0, x1, y0, y1, 0)) << q;
-    EXPECT_LE(got, highest_within(x0, x1, y0, y1, 1.0 + 1e-9)) << q;
-  }
-  // A sphere moved up within its own cell raises its column's bound too.
-  pts[0].z() = std::floor(pts[0].z()) + 0.999;
-  g.move(0, pts[0]);
-  EXPECT_GE(g.highest_centre(pts[0].x(), pts[0].x(), pts[0].y(), pts[0].y()), pts[0].z());
-  // Removing a sphere does not lower the bound (it is an upper bound, kept cheap).
-  const double all = g.highest_centre(0, X, 0, Y);
-  for (std::uint32_t i = 0; i < pts.size(); ++i) g.remove(i);
-  EXPECT_EQ(g.highest_centre(0, X, 0, Y), all);
-}
-
 TEST(CellGrid, RejectsBadGeometry) {
   EXPECT_THROW(CellGrid(0.0, 1.0, 0, 1, 1, 1), std::invalid_argument);
   EXPECT_THROW(CellGrid(1.0, 1.0, 1, 0, 1, 1), std::invalid_argument);

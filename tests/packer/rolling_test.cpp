@@ -16,11 +16,11 @@ class Bed {
  public:
   explicit Bed(std::vector<Sphere> spheres, double small_radius = 0.2, double period = 10)
       : spheres_(std::move(spheres)), grid_(period, period, 0, 20, 1.0, radii(spheres_), 1),
-        roller_(spheres_, grid_, RollingSpec{StabilityRules{small_radius, true}}), rng_(1, Stream::rearrangement) {
+        roller_(grid_, RollingSpec{StabilityRules{small_radius, true}}), rng_(1, Stream::rearrangement) {
     for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
       spheres_[i].centre.x() = wrap_periodic(spheres_[i].centre.x(), period);
       spheres_[i].centre.y() = wrap_periodic(spheres_[i].centre.y(), period);
-      grid_.insert(i, spheres_[i].centre);
+      grid_.insert(i, spheres_[i].centre, spheres_[i].radius);
     }
   }
   RollResult drop(const Vec3& from, double r, double stop_below = -std::numeric_limits<double>::infinity()) {
@@ -174,6 +174,27 @@ TEST(Rolling, BridgeOnALateralContact) {
   const auto r = bed.drop(Vec3(5.0, 5.0, 9), 1.0);
   EXPECT_NE(r.kind, SupportKind::none);
   EXPECT_GT(bed.min_gap(r.centre, 1.0), -1e-12);
+}
+
+TEST(Rolling, AContactWithinTheToleranceInACellBeyondTheReachIsSeen) {
+  // A contact lies up to (1 + 1e-9) R away, R = r + r_j, while the grid promises only the centres within
+  // R of a query, plus a slack of 1e-9 of a cell. For a sphere much larger than the grid's (r = 8, r_j =
+  // 1) the tolerance, 9e-9, is larger than that slack, 2.1e-9 of the 40 / 19 cell: a contact at
+  // (1 + 6e-10) R just past a cell face was missed until the descent's queries were grown by the
+  // tolerance. Here that contact is the lateral one of a bridge, so the sphere is stable where it
+  // starts, with no motion; when it was missed the sphere rolled into it and found it one event later.
+  const double period = 40, r = 8, R = r + 1;
+  const double face = 10 * period / 19;  // a face of the grid's cells along x (19 cells of 40 / 19)
+  const double px = face - R - 3.8e-9;   // the query reaches face - 1.7e-9 with the slack, and stops there
+  const Vec3 p(px, 20, 10);
+  const double h = std::sqrt(R * R - 18);
+  const Vec3 lateral(px + R * (1 + 6e-10), 20, 10);  // 1.6e-9 past the face
+  ASSERT_GT(lateral.x(), face);
+  Bed bed({{Vec3(px - 3, 23, 10 - h), 1}, {Vec3(px - 3, 17, 10 - h), 1}, {lateral, 1}}, 0.2, period);
+  const auto rest = bed.drop(p, r);
+  EXPECT_EQ(rest.kind, SupportKind::bridge);
+  EXPECT_EQ(rest.events, 0);
+  EXPECT_EQ(rest.centre, p);
 }
 
 TEST(Xy, TriangleContainmentAndDegenerateTriangles) {

@@ -54,9 +54,11 @@ std::set<Image> brute_force(const Bed& b, const Vec3& lo, const Vec3& hi, double
 // The images near the box, in the order the classes report them once sorted by rank.
 std::vector<Image> from_classes(const SizeClassGrid& g, const Bed& b, const Vec3& lo, const Vec3& hi, double r) {
   std::vector<std::pair<std::uint64_t, Image>> hits;
-  g.for_each_near(lo, hi, r, [&](std::uint32_t j, const Vec3& shift, std::uint64_t rank) {
-    if (near_box(b.centres[j] + shift, r + b.radii[j], lo, hi))
-      hits.emplace_back(rank, Image{j, std::lround(shift.x() / b.X), std::lround(shift.y() / b.Y)});
+  g.for_each_near(lo, hi, r, [&](std::uint32_t j, const Vec3& c, double radius, std::uint64_t rank) {
+    EXPECT_EQ(radius, b.radii[j]);
+    const Vec3 shift = c - b.centres[j];
+    EXPECT_EQ(c.z(), b.centres[j].z());
+    if (near_box(c, r + b.radii[j], lo, hi)) hits.emplace_back(rank, Image{j, std::lround(shift.x() / b.X), std::lround(shift.y() / b.Y)});
   });
   std::stable_sort(hits.begin(), hits.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
   std::vector<Image> out;
@@ -89,10 +91,9 @@ TEST_P(SizeClasses, FindEveryImageInTheSingleGridsOrder) {
   SizeClassGrid g(X, Y, 0, Z, r_max, b.radii, classes);
   CellGrid single(X, Y, 0, Z, contact_cell_edge(r_max), b.radii.size());
   for (std::uint32_t i = 0; i < b.centres.size(); ++i) {
-    g.insert(i, b.centres[i]);
+    g.insert(i, b.centres[i], b.radii[i]);
     single.insert(i, b.centres[i]);
   }
-  EXPECT_EQ(g.ranked(), g.classes() > 1);
   RandomStream rng(11, Stream::rearrangement);
   for (int q = 0; q < 300; ++q) {
     // Boxes from a point to a few diameters, some across the periodic faces and corners.
@@ -145,17 +146,48 @@ TEST(SizeClasses, TinySpheresInTheLastClassAskForNoMoreCells) {
   EXPECT_EQ(k, 2);  // 3 would be 73 times the single grid's cells: more than 16 a sphere
   SizeClassGrid g(30, 30, 0, 30, 1.0, radii, k);
   EXPECT_EQ(g.classes(), 2u);
-  g.insert(0, Vec3(1, 1, 1));
+  g.insert(0, Vec3(1, 1, 1), 1e-3);
   int found = 0;
-  g.for_each_near(Vec3(1, 1, 1), Vec3(1, 1, 1), 1e-3, [&](std::uint32_t j, const Vec3&, std::uint64_t) { found += j == 0; });
+  g.for_each_near(Vec3(1, 1, 1), Vec3(1, 1, 1), 1e-3, [&](std::uint32_t j, const Vec3&, double, std::uint64_t) { found += j == 0; });
   EXPECT_EQ(found, 1);
+}
+
+// A sphere shrunk on lock-up is held with the radius it was registered with, in the class of the
+// radius the grid was made for.
+TEST(SizeClasses, AShrunkSphereIsReportedWithItsOwnRadius) {
+  SizeClassGrid g(10, 10, 0, 10, 1.0, {1.0, 0.2}, 2);
+  g.insert(0, Vec3(2, 2, 1), 0.9);
+  g.insert(1, Vec3(3, 2, 1), 0.2 * 0.9 * 0.9);
+  std::vector<std::pair<std::uint32_t, double>> seen;
+  g.for_each_near(Vec3(2.5, 2, 1), Vec3(2.5, 2, 1), 0.5, [&](std::uint32_t j, const Vec3& c, double radius, std::uint64_t) {
+    EXPECT_EQ(c, j == 0 ? Vec3(2, 2, 1) : Vec3(3, 2, 1));
+    seen.emplace_back(j, radius);
+  });
+  std::sort(seen.begin(), seen.end());
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].second, 0.9);
+  EXPECT_EQ(seen[1].second, 0.2 * 0.9 * 0.9);
+}
+
+// Columns are kept sorted by height whatever the order the heights come in: a query low in a tall
+// column finds what lies there and nothing far above it.
+TEST(SizeClasses, ALowQueryInATallColumnFindsOnlyWhatIsNearIt) {
+  const std::size_t n = 50;
+  SizeClassGrid g(4.1, 4.1, 0, 100, 1.0, std::vector<double>(n, 1.0), 1);
+  for (std::uint32_t i = 0; i < n; ++i) g.insert(i, Vec3(1, 1, 2.0 * static_cast<double>((i * 17) % n)), 1.0);  // heights out of order
+  std::vector<double> heights;
+  g.for_each_near(Vec3(1, 1, 40), Vec3(1, 1, 40), 1.0, [&](std::uint32_t, const Vec3& c, double, std::uint64_t) {
+    if (c.x() == 1 && c.y() == 1) heights.push_back(c.z());
+  });
+  std::sort(heights.begin(), heights.end());
+  EXPECT_EQ(heights, (std::vector<double>{38, 40, 42}));
 }
 
 TEST(SizeClasses, HighestContactBoundsEveryFallingContact) {
   const double X = 20, Y = 20, Z = 10;
   const auto b = random_bed(3, 400, X, Y, Z, 1.0, 20);
   SizeClassGrid g(X, Y, 0, Z, 1.0, b.radii, 3);
-  for (std::uint32_t i = 0; i < b.centres.size(); ++i) g.insert(i, b.centres[i]);
+  for (std::uint32_t i = 0; i < b.centres.size(); ++i) g.insert(i, b.centres[i], b.radii[i]);
   RandomStream rng(5, Stream::rearrangement);
   for (int q = 0; q < 200; ++q) {
     const double x = X * rng.uniform(), y = Y * rng.uniform(), r = 0.05 + rng.uniform();
@@ -176,17 +208,17 @@ TEST(SizeClasses, RejectsBadInput) {
   EXPECT_THROW(SizeClassGrid(10, 10, 0, 10, 0.0, {}, 1), std::invalid_argument);
   EXPECT_THROW(SizeClassGrid(10, 10, 0, 10, 1.0, {1.0}, 0), std::invalid_argument);
   SizeClassGrid g(10, 10, 0, 10, 1.0, {1.0, 0.1, 0.1}, 3);
-  g.insert(1, Vec3(1, 1, 1));
-  EXPECT_THROW(g.insert(0, Vec3(2, 2, 2)), std::logic_error);  // out of order: the order within a cell would break
-  EXPECT_THROW(g.insert(1, Vec3(2, 2, 2)), std::logic_error);
-  EXPECT_THROW(g.insert(3, Vec3(2, 2, 2)), std::out_of_range);
+  g.insert(1, Vec3(1, 1, 1), 0.1);
+  EXPECT_THROW(g.insert(0, Vec3(2, 2, 2), 1.0), std::logic_error);  // out of order: the order within a cell would break
+  EXPECT_THROW(g.insert(1, Vec3(2, 2, 2), 0.1), std::logic_error);
+  EXPECT_THROW(g.insert(3, Vec3(2, 2, 2), 0.1), std::out_of_range);
 }
 
 TEST(SizeClasses, AnEmptyGridFindsNothing) {
   SizeClassGrid g(10, 10, 0, 10, 1.0, {}, 3);
   EXPECT_EQ(g.classes(), 1u);
   int calls = 0;
-  g.for_each_near(Vec3(0, 0, 0), Vec3(10, 10, 10), 1.0, [&](std::uint32_t, const Vec3&, std::uint64_t) { ++calls; });
+  g.for_each_near(Vec3(0, 0, 0), Vec3(10, 10, 10), 1.0, [&](std::uint32_t, const Vec3&, double, std::uint64_t) { ++calls; });
   EXPECT_EQ(calls, 0);
   EXPECT_EQ(g.highest_contact(5, 5, 1), -std::numeric_limits<double>::infinity());
 }
