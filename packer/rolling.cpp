@@ -303,10 +303,13 @@ class Descent {
     if (touching.size() >= 3) out = touching;
   }
 
-  // Vertical drop to the first contact or the floor, searched one cell layer at a time.
+  // Vertical drop to the first contact or the floor, searched one layer at a time. The drop is the
+  // smallest over every sphere below, so the layers' height changes only the time: layers of one
+  // largest radii sum r + r_max ran 7 to 8% faster than two (20 000 spheres, rcp, uniform and sigma =
+  // 0.5, medians of 5), half of one as fast, a quarter slower.
   Vec3 fall(const Vec3& p) {
     double best = p.z() - r_;  // drop to the floor
-    const double layer = 2 * r_max_ + 2 * r_;
+    const double layer = r_max_ + r_;
     // Nothing is touched above the highest centre below, plus both radii: the scan starts there
     // instead of stepping through the empty space between the start and the packing's surface.
     const double ceiling = grid_.highest_contact(p.x(), p.y(), r_);
