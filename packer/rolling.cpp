@@ -130,7 +130,7 @@ namespace {
 
 class Descent {
  public:
-  // r_max: the largest radius the grid holds (class 0's); it sets the height of a fall's search layers.
+  // r_max_ is the largest radius the grid holds (class 0's); it sets the height of a fall's search layers.
   Descent(const SizeClassGrid& grid, const RollingSpec& spec, double r, RandomStream* rng, DescentScratch& scratch)
       : grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r),
         grow_(kept_within(r + r_max_) - (r + r_max_)), rng_(rng), sc_(scratch), buf_(scratch.near) {

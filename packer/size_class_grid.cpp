@@ -38,7 +38,8 @@ int SizeClassGrid::classes_for(double size_x, double size_y, double z_lo, double
   // Measured (docs/performance.md): 20 000 spheres, rcp, two classes took 1.30x the time of one grid
   // at sigma = 0.2 (r_max / r_min = 2.8), 1.18x at 0.3 (4.7), 1.03x at 0.4 (7.9) and 0.82x at 0.5
   // (13); three took 0.91x at 0.5 and 0.43x at 0.8 (61), where two took 0.46x. So two classes from a
-  // ratio of 8, three from 32.
+  // ratio of 8, three from 32. Those were cell grids; with columns, one, two and three classes were
+  // measured again at sigma = 0.5 and four at 0.8 (docs/performance.md), and the rule stood.
   int k = wanted > 0 ? wanted : std::clamp(static_cast<int>(std::floor((std::log2(r_max / r_min) + 1) / 2)), 1, 3);
   // Counted as cells of the classes' edges (the measure the rule was made with), not columns.
   for (; k > 1; --k) {

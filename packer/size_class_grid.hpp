@@ -43,7 +43,7 @@ class SizeClassGrid {
   static int classes_for(double size_x, double size_y, double z_lo, double z_hi, double r_max, const std::vector<double>& radii,
                          int wanted = 0);
 
-  /// Adds sphere `id` at `centre` (wrapped into the period) with `radius` (m), at most its radius
+  /// Adds sphere `id` at `centre` (which must be wrapped into the period) with `radius` (m), at most its radius
   /// given to the constructor (a sphere shrunk on lock-up is smaller); ids must come in increasing order.
   void insert(std::uint32_t id, const Vec3& centre, double radius);
 
