@@ -27,6 +27,30 @@ namespace porepack::packer {
 /// most r_max (m), strictly larger than any contact distance.
 inline double contact_cell_edge(double r_max) { return 2 * r_max * (1 + 1e-6); }
 
+/// floor(t) as an integer, for |t| < 2^63: the same value as std::floor, which is a library call on
+/// baseline x86-64 and cost a tenth of a query.
+inline long floor_index(double t) {
+  const auto i = static_cast<long>(t);
+  return i - static_cast<long>(t < static_cast<double>(i));
+}
+/// floor(k / n) for n > 0; a query lies mostly within one period, where no division is needed.
+inline long floor_div(long k, long n) {
+  if (k >= 0 && k < n) return 0;
+  return k >= 0 ? k / n : -((-k + n - 1) / n);
+}
+inline int clamp_index(long i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : static_cast<int>(i)); }
+/// The cell of x along a periodic axis of period X (m) cut into n cells of edge X / n (m). Every grid
+/// takes its cells from here and from bounded_cell, so that SizeClassGrid's reference cells are
+/// CellGrid's, cell for cell.
+inline int periodic_cell(double x, double period, double edge, int n) { return clamp_index(floor_index(wrap_periodic(x, period) / edge), n); }
+/// The cell of z along the bounded axis from z_lo (m), n cells of edge (m); heights beyond either end
+/// go to the end cells (NaN to the first).
+inline int bounded_cell(double z, double z_lo, double edge, int n) {
+  const double t = (z - z_lo) / edge;
+  if (!(t > 0)) return 0;
+  return t >= n ? n - 1 : static_cast<int>(t);
+}
+
 class CellGrid {
  public:
   /// Grid over [0,X) x [0,Y) x [z_lo, z_hi] with cell edges >= min_edge (m).
@@ -73,21 +97,9 @@ class CellGrid {
 
  private:
   static constexpr std::uint32_t kNone = 0xffffffffu;
-  int cell_x(double x) const { return clamp_index(static_cast<long>(std::floor(wrap_periodic(x, size_x_) / ex_)), nx_); }
-  int cell_y(double y) const { return clamp_index(static_cast<long>(std::floor(wrap_periodic(y, size_y_) / ey_)), ny_); }
-  int cell_z(double z) const {
-    const double t = (z - z_lo_) / ez_;
-    if (!(t > 0)) return 0;  // also catches NaN
-    return t >= nz_ ? nz_ - 1 : static_cast<int>(t);
-  }
-  static int clamp_index(long i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : static_cast<int>(i)); }
-  static long floor_div(long k, long n) { return k >= 0 ? k / n : -((-k + n - 1) / n); }
-  // floor(t) as an integer, for |t| < 2^63: the same value as std::floor, which is a library call
-  // on baseline x86-64 and cost a tenth of a query.
-  static long floor_index(double t) {
-    const auto i = static_cast<long>(t);
-    return i - static_cast<long>(t < static_cast<double>(i));
-  }
+  int cell_x(double x) const { return periodic_cell(x, size_x_, ex_, nx_); }
+  int cell_y(double y) const { return periodic_cell(y, size_y_, ey_, ny_); }
+  int cell_z(double z) const { return bounded_cell(z, z_lo_, ez_, nz_); }
   std::uint32_t cell_index(int ix, int iy, int iz) const {
     return static_cast<std::uint32_t>((static_cast<long>(iz) * ny_ + iy) * nx_ + ix);
   }

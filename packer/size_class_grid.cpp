@@ -113,11 +113,10 @@ SizeClassGrid::SizeClassGrid(double size_x, double size_y, double z_lo, double z
 }
 
 std::uint64_t SizeClassGrid::reference_cell(const Vec3& centre) const {
-  // As CellGrid computes a cell (and clamps centres outside [z_lo, z_hi] into the end cells).
-  const auto cx = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.x(), size_x_) / ecx_), ncx_));
-  const auto cy = static_cast<std::uint64_t>(clamp_index(floor_index(wrap_periodic(centre.y(), size_y_) / ecy_), ncy_));
-  const double tz = (centre.z() - z_lo_) / ecz_;
-  const auto cz = static_cast<std::uint64_t>(!(tz > 0) ? 0 : (tz >= ncz_ ? ncz_ - 1 : static_cast<int>(tz)));
+  // The cell a CellGrid of edge d_c gives this centre (centres outside [z_lo, z_hi] in the end cells).
+  const auto cx = static_cast<std::uint64_t>(periodic_cell(centre.x(), size_x_, ecx_, ncx_));
+  const auto cy = static_cast<std::uint64_t>(periodic_cell(centre.y(), size_y_, ecy_, ncy_));
+  const auto cz = static_cast<std::uint64_t>(bounded_cell(centre.z(), z_lo_, ecz_, ncz_));
   return cx | cy << 21 | cz << 42;
 }
 
@@ -135,7 +134,7 @@ void SizeClassGrid::insert(std::uint32_t id, const Vec3& centre, double radius) 
   last_ = id;
   auto& c = classes_[class_of_[id]];
   POREPACK_ASSERT(radius <= c.r_max);
-  const long ix = clamp_index(floor_index(centre.x() / c.ex), c.nx), iy = clamp_index(floor_index(centre.y() / c.ey), c.ny);
+  const long ix = periodic_cell(centre.x(), size_x_, c.ex, c.nx), iy = periodic_cell(centre.y(), size_y_, c.ey, c.ny);
   auto& col = c.columns[static_cast<std::size_t>(iy) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(ix)];
   // Spheres settle about in the order they are inserted: the place is near the end.
   auto at = col.end();

@@ -84,16 +84,6 @@ class SizeClassGrid {
     long x0, y0, nx, ny;
   };
   static constexpr std::uint64_t kField = (1u << 21) - 1;
-  static long floor_index(double t) {
-    const auto i = static_cast<long>(t);
-    return i - static_cast<long>(t < static_cast<double>(i));
-  }
-  // floor(k / n) for n > 0; a query lies mostly within one period, where no division is needed.
-  static long floor_div(long k, long n) {
-    if (k >= 0 && k < n) return 0;
-    return k >= 0 ? k / n : -((-k + n - 1) / n);
-  }
-  static int clamp_index(long i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : static_cast<int>(i)); }
   std::uint64_t reference_cell(const Vec3& centre) const;
   // Two cells of room each side: a query reaches a hair beyond its box, images sit at rounding
   // distance from their cell faces, and the inverse edges round.
