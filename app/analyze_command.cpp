@@ -43,13 +43,20 @@ LoadedPacking load_packing(const fs::path& input, const fs::path& scene_file_giv
 
 int run_analyze(const AnalyzeOptions& opt) {
   common::Stopwatch clock;
+  // The packing is made: only how it is measured may change here. Any other key would be recorded in
+  // the scene echoed beside the measurements, as if it had made the packing.
+  for (const auto& o : opt.overrides)
+    if (o.rfind("analysis.", 0) != 0)
+      throw common::UsageError(fmt::format("porepack analyze --set takes [analysis] keys only, got '{}'; pack again to change the "
+                                           "packing (porepack pack SCENE --set ...)",
+                                           o));
   const auto loaded = load_packing(opt.input, opt.scene, opt.overrides);
   const auto& sc = loaded.scene;
   const auto& packing = loaded.packing;
   const auto& csv = loaded.csv;
   const double volume = loaded.solid_volume;
   std::optional<io::OutputDir> out;
-  if (!opt.output.empty()) out.emplace(opt.output, opt.force);
+  if (!opt.output.empty()) out.emplace(opt.output, opt.force, std::vector<fs::path>{opt.input, opt.scene});
 
   io::RunInfo info;
   info.timings["read"] = clock.seconds();
@@ -79,7 +86,7 @@ int run_slices(const SlicesOptions& opt) {
   POREPACK_CHECK(opt.every > 0, common::UsageError, "--every must be > 0, got {}", opt.every);
   POREPACK_CHECK(opt.width >= 16 && opt.width <= 20000, common::UsageError, "--width must be in [16, 20000] pixels, got {}", opt.width);
   const fs::path target = opt.output.empty() ? fs::path(opt.input.string() + "-slices") : opt.output;
-  io::OutputDir out(target, opt.force);
+  io::OutputDir out(target, opt.force, {opt.input, opt.scene});
   const auto m = measure_for_scene(packing, loaded.scene);
   double r_lo = packing.spheres[0].radius, r_hi = r_lo;
   for (const auto& s : packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);

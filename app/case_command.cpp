@@ -277,7 +277,7 @@ int run_mesh(const MeshOptions& opt) {
     warn_plan(planned, nullptr);  // still true of the surfaces kept
     return 0;
   }
-  io::OutputDir out(opt.output, opt.force);
+  io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const auto surface = meshing::build_surface(planned.plan);
   print_plan(planned.plan, surface);
   warn_plan(planned, nullptr);
@@ -299,7 +299,7 @@ int run_case(const MeshOptions& opt) {
     warn_plan(planned, coarse);  // still true of the case kept
     return 0;
   }
-  io::OutputDir out(opt.output, opt.force);
+  io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const auto& sc = planned.loaded.scene;
   const auto flow = flow_spec(sc);
   const auto surface = meshing::build_surface(planned.plan);
@@ -318,6 +318,7 @@ int run_case(const MeshOptions& opt) {
   warn_plan(planned, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          coarse);
+  out.declare_derived(foam_cases::allrun_products(flow, coarse != nullptr));
   out.commit();
   fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
              out.target().string(), clock.seconds(), out.target().string(), out.target().string());

@@ -47,7 +47,7 @@ int write_lattice(const scene::Scene& sc, const PackOptions& opt, io::OutputDir&
 int run_pack(const PackOptions& opt) {
   auto sc = scene::load_scene(opt.scene, opt.overrides);
   if (can_reuse(opt.output, scene::to_toml(sc), opt.reuse, true)) return 0;
-  io::OutputDir out(opt.output, opt.force);  // refuses an existing folder before any work
+  io::OutputDir out(opt.output, opt.force, {opt.scene});  // refuses an existing folder before any work
   if (sc.is_lattice()) return write_lattice(sc, opt, out);
 
   // Say what this run is, MFEM-style, before it starts.

@@ -14,7 +14,10 @@ permeability) and records k, the mesh and the wall time of meshing and of solvin
 - a second packing of that scene (seed 2) and a log-normal one (the lognormal tutorial's), each at a few
   resolutions, to see whether the first one's convergence is its own.
 Results are cached in bench/results/accuracy_cost.json (delete an entry or pass --rerun to measure
-again). POREPACK names the binary (default build/release/bin/porepack).
+again). POREPACK names the binary (default build/release/bin/porepack). The runs of the meshing with
+cyclic pairs, serial (until 2026-12-17), are kept in bench/results/accuracy_cost_cyclic.json: a section
+not measured again is shown from there, marked, and the random packing's rows are compared with them.
+The random packings run on 2 MPI ranks (meshing and solving), the lattices serially.
 """
 import argparse
 import json
@@ -31,6 +34,8 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from porepack_runs import BINARY, Cache, ROOT  # noqa: E402
 
 CACHE = ROOT / "bench" / "results" / "accuracy_cost.json"
+CYCLIC = ROOT / "bench" / "results" / "accuracy_cost_cyclic.json"  # cyclic pairs, serial meshing (before 2026-12-17)
+RANDOM_NP = 2  # ranks for the random packings: meshing and solving
 DOC = ROOT / "docs" / "accuracy-cost.md"
 FIGURES = ROOT / "docs" / "figures"
 ZH = {0.125: 0.4142, 0.343: 0.04207, 0.45: 0.01757, 0.5236: 0.01008}  # Zick & Homsy 1982, k/a^2
@@ -68,9 +73,24 @@ def step_walls(case, start):
     return out
 
 
+def as_cyclic(case):
+    """Makes a case written by porepack mesh as porepack did before 2026-12-17: cyclic pairs in blockMeshDict from the
+    start and no createPatch, serial only. For comparisons in one sitting (the machine's speed drifts by tens of per
+    cent from hour to hour)."""
+    bm = case / "system" / "blockMeshDict"
+    text = bm.read_text()
+    for a in "xyz":
+        for side, other in (("min", "max"), ("max", "min")):
+            text = text.replace(f"{a}_{side}_open {{ type patch;", f"{a}_{side} {{ type cyclic; neighbourPatch {a}_{other};")
+    bm.write_text(text)
+    rf = case / "run_functions"
+    rf.write_text(rf.read_text().replace("    runApplication createPatch -overwrite\n", "    : # cyclic from blockMesh on\n"))
+
+
 def run_case(cache, key, scene, overrides, np=1, rerun=False):
     if key in cache.data and not rerun:
         return cache.data[key]
+    cyclic = key.startswith("cyclic ")  # the meshing before 2026-12-17, for a comparison in one sitting
     work = pathlib.Path(tempfile.mkdtemp(prefix="porepack-acc-"))
     keep = False  # a failed case is kept, to see why
     try:
@@ -83,6 +103,9 @@ def run_case(cache, key, scene, overrides, np=1, rerun=False):
             args += ["--set", o]
         porepack(*args)
         case = work / "case"
+        if cyclic:
+            assert np == 1, "cyclic pairs mesh serially only"
+            as_cyclic(case)
         start = time.perf_counter()
         start_ns = time.time_ns()
         proc = subprocess.run(["./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
@@ -160,29 +183,34 @@ def experiments():
         out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343),
                     ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}", "flow.extrapolate=false"], 1))
     for cpd in (c for c in RANDOM_CPD if c <= 24):
-        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"],
+                    RANDOM_NP))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
         out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
-                    ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], 1))
+                    ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], RANDOM_NP))
     # The finest random meshes last: the longest runs (standard's 32 cells per diameter and beyond, to see
     # whether the random packing's k settles).
     for cpd in (c for c in RANDOM_CPD if c > 24):
-        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+        out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"],
+                    RANDOM_NP))
     # The standard preset as a user runs it: 32 cells per D, extrapolated linearly with a 16-cell mesh.
-    out.append(("random standard", RANDOM_SCENE, ["flow.accuracy=standard"], 1))
+    out.append(("random standard", RANDOM_SCENE, ["flow.accuracy=standard"], RANDOM_NP))
     # A second packing at three resolutions, each mesh on its own.
     for cpd in SEED2_CPD:
         out.append((f"random seed=2 cpd={cpd}", SEED2_SCENE,
-                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP))
     # A log-normal packing, to see whether the uniform packings' linear convergence holds for a wide size distribution.
     for cpd in LOGNORMAL_CPD:
         out.append((f"lognormal cpd={cpd}", LOGNORMAL_SCENE,
-                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
-    # Serial against 2 ranks, each pair back to back on an otherwise idle machine.
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP))
+    # Serial against 2 ranks, each pair back to back on an otherwise idle machine, and the same case meshed with
+    # cyclic pairs as before 2026-12-17 (serial only) right after, in the same sitting.
     for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
         for np in (1, 2):
             out.append((f"parallel {name} cpd={cpd} np={np}", scene,
                         [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], np))
+        out.append((f"cyclic {name} cpd={cpd} np=1", scene,
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
     return out
 
 
@@ -193,7 +221,11 @@ def solve_wall(rec):
     """Solving wall time: simpleFoam (with 2 ranks also decomposePar and reconstructPar), from the step
     times where measured, else simpleFoam's ClockTime (whole seconds)."""
     if "steps" in rec:
-        return sum(t for name, t in rec["steps"].items() if any(s in name for s in SOLVE_STEPS))
+        # log.decomposePar.mesh and log.reconstructParMesh are the meshing's (2 ranks); .simplec a first, diverged run's.
+        def solving(name):
+            base = name.split("/")[-1].removesuffix(".simplec")
+            return base in tuple(f"log.{s}" for s in SOLVE_STEPS)
+        return sum(t for name, t in rec["steps"].items() if solving(name))
     return rec["solve_wall"]
 
 
@@ -248,21 +280,58 @@ def series_section(d, prefix, cpds, title, intro):
     return out
 
 
+CYCLIC_MARK = " (cyclic pairs, serial meshing: measured before 2026-12-17)"
+
+
+def source(current, cyclic, keys):
+    """The runs a section is made from: this meshing's if any of `keys` was measured with it, else the cyclic
+    meshing's, with the mark that says so."""
+    keys = list(keys)
+    if any(k in current for k in keys) or not any(k in cyclic for k in keys):
+        return current, ""
+    return cyclic, CYCLIC_MARK
+
+
+def comparison_section(current, cyclic):
+    """The random packing's series meshed both ways: plain patches coupled by createPatch against cyclic pairs."""
+    rows = [c for c in RANDOM_CPD if "results" in current.get(f"random cpd={c}", {}) and "results" in cyclic.get(f"random cpd={c}", {})]
+    if not rows:
+        return []
+    out = ["", "### Plain patches against cyclic pairs", "",
+           "The same packing and box, each mesh from the same triangles: meshed now (plain patches on the box while "
+           f"snappyHexMesh meshes, coupled as cyclicAMI afterwards, {RANDOM_NP} ranks) and before 2026-12-17 (cyclic pairs "
+           "from the start, serial). Allrun is the whole case, meshing and solving.", "",
+           "| cells per D | cells (plain / cyclic) | k plain (m²) | k cyclic (m²) | plain vs cyclic | mesh porosity (plain / cyclic) | "
+           "Allrun plain (s) | Allrun cyclic (s) |", "|---|---|---|---|---|---|---|---|"]
+    for c in rows:
+        a, b = current[f"random cpd={c}"], cyclic[f"random cpd={c}"]
+        out.append(f"| {c} | {a['results']['mesh']['cells']} / {b['results']['mesh']['cells']} | {k_of(a):.5g} | {k_of(b):.5g} | "
+                   f"{100 * (k_of(a) / k_of(b) - 1):+.2f}% | {a['results']['porosity']['mesh']:.4f} / {b['results']['porosity']['mesh']:.4f} | "
+                   f"{a['allrun_wall']:.0f} | {b['allrun_wall']:.0f} |")
+    return out
+
+
 def report(cache):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    d = cache.data
+    current = cache.data
+    cyclic = json.loads(CYCLIC.read_text()) if CYCLIC.exists() else {}
+    d, mark = source(current, cyclic, [f"sc c={c} cpd={cpd}" for c in ZH for cpd in SC_CPD])
     out = ["# Accuracy against time: the flow stage", "",
            "Made by `/usr/bin/python3 bench/accuracy_cost.py` from porepack's own cases (pack, case, Allrun, permeability), "
            "cached in `bench/results/accuracy_cost.json` with the command of each run. Times are wall seconds from the "
            "case's Allrun on this 2-core machine, one run at a time: solving is simpleFoam (with 2 ranks also decomposePar "
-           "and reconstructPar), meshing the rest of the Allrun (surfaceCheck, blockMesh, snappyHexMesh, checkMesh; "
-           "always serial). Runs measured before per-step times were recorded give simpleFoam's ClockTime, in whole "
-           "seconds; `Allrun` is always exact. `cells per D` is `[mesh] cells_per_diameter`: surface cells per "
-           "mean sphere diameter (the background mesh is half as fine, refinement level 1).", ""]
+           "and reconstructPar), meshing the rest of the Allrun (surfaceCheck, blockMesh, snappyHexMesh, createPatch, "
+           "checkMesh; with 2 ranks also decomposePar and reconstructParMesh). The lattices run serially, the random "
+           f"packings on {RANDOM_NP} MPI ranks, meshing and solving. Runs measured before per-step times were recorded give "
+           "simpleFoam's ClockTime, in whole seconds; `Allrun` is always exact. `cells per D` is `[mesh] cells_per_diameter`: "
+           "surface cells per mean sphere diameter (the background mesh is half as fine, refinement level 1). Since "
+           "2026-12-17 the box's faces are plain patches while snappyHexMesh meshes and are coupled as cyclicAMI pairs "
+           "afterwards (docs/meshing.md, \"Meshing on MPI ranks\"); a section not measured again since is shown from the "
+           "cyclic meshing's runs (`bench/results/accuracy_cost_cyclic.json`) and says so in its title.", ""]
     # SC against Zick & Homsy
-    out += ["## Simple cubic array against Zick & Homsy (1982)", "",
+    out += [f"## Simple cubic array against Zick & Homsy (1982){mark}", "",
             "Error of k against Table 2 of Zick & Homsy (1982), J. Fluid Mech. 115:13 (`../shared/notes/references.md`); "
             "tolerance 1e-4 (standard).", "",
             "| c | cells per D | cells | k/a² | error | mesh (s) | solve (s) | iterations |", "|---|---|---|---|---|---|---|---|"]
@@ -295,9 +364,10 @@ def report(cache):
     axes[0].axhline(2, color="grey", lw=0.8, ls="--")
     axes[0].legend(fontsize=8)
     axes[0].set_title("simple cubic vs Zick & Homsy (stars: standard, fine, extrapolated)")
+    d, mark = source(current, cyclic, [f"sc c=0.125 cpd={cpd}" for cpd in FEW_CPD])
     few = [(cpd, d[f"sc c=0.125 cpd={cpd}"]) for cpd in FEW_CPD + [12] if "results" in d.get(f"sc c=0.125 cpd={cpd}", {})]
     if few:
-        out += ["", "### A sphere a few cells across", "",
+        out += ["", f"### A sphere a few cells across{mark}", "",
                 "c = 0.125 on meshes coarser than the table's, to see where a sphere stops being meshed (docs/meshing.md, "
                 "\"Small spheres\"). At 3 cells the mesh has lost the sphere: no wall is left, and the k it gives (after one "
                 "iteration) means nothing.", "",
@@ -309,7 +379,8 @@ def report(cache):
             out.append(f"| {cpd} | {r['mesh']['cells']} | {r['porosity']['mesh']:.5f} | {100 * solid:+.1f}% | "
                        f"{r['permeability']['m2'] / (1e-4) ** 2:.5f} | {100 * r['references']['zick_homsy_1982']['relative_error']:+.2f}% |")
     # presets
-    out += ["", "### The presets on the simple cubic array", "",
+    d, mark = source(current, cyclic, [f"sc c={c} {p}" for c in ZH for p in PRESETS])
+    out += ["", f"### The presets on the simple cubic array{mark}", "",
             "`porepack case` with only `[flow] accuracy` set, as a user runs it. For a lattice, `standard` and `fine` also "
             "solve a mesh half as fine and extrapolate k to h → 0 as h² (`[flow] extrapolate`, on by default for "
             "lattices at 32 cells per diameter or more); the fine-mesh error is beside it.", "",
@@ -324,22 +395,32 @@ def report(cache):
             out.append(f"| {c} | {preset} | {r['mesh']['cells_per_diameter']:g} | {r['permeability']['m2'] / 1e-8:.5f} | "
                        f"{100 * zh['relative_error']:+.2f}% | {100 * zh['fine_mesh_relative_error']:+.2f}% | {rec['allrun_wall']:.1f} |")
     # parallel
-    out += ["", "### Two MPI ranks", "",
-            "The mesh is made serially either way (snappyHexMesh cannot decompose a fully periodic box); simpleFoam runs on "
-            "1 or 2 ranks. Each pair ran back to back with nothing else of ours on the machine (which is shared).", "",
-            "| case | ranks | cells | k (m²) | k vs serial | mesh (s) | solve (s) | solve speed-up |", "|---|---|---|---|---|---|---|---|"]
+    d, mark = source(current, cyclic, [f"parallel {n} cpd={c} np={k}" for n, c in (("sc c=0.343", 64), ("random", 24)) for k in (1, 2)])
+    out += ["", f"### Two MPI ranks{mark}", "",
+            ("The mesh is made serially either way (snappyHexMesh cannot decompose a fully periodic box); simpleFoam runs on "
+             "1 or 2 ranks." if mark else
+             "snappyHexMesh, createPatch and simpleFoam on 1 or 2 ranks: the 2-rank mesh is another mesh of the same "
+             "triangles (the decomposition changes where snappyHexMesh refines and snaps), so k differs by that mesh's "
+             "own noise.") + " Each pair ran back to back with nothing else of ours on the machine (which is shared).", "",
+            "| case | ranks | cells | k (m²) | k vs serial | mesh (s) | solve (s) | mesh speed-up | solve speed-up |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for name, cpd in (("sc c=0.343", 64), ("random", 24)):
         a, b = d.get(f"parallel {name} cpd={cpd} np=1"), d.get(f"parallel {name} cpd={cpd} np=2")
         if not (a and b):
             continue
-        for rec, n in ((a, 1), (b, 2)):
+        rows = [(a, "1"), (b, "2")]
+        cyc = current.get(f"cyclic {name} cpd={cpd} np=1") if not mark else None
+        if cyc and "results" in cyc:
+            rows.append((cyc, "1, cyclic pairs (before 2026-12-17)"))
+        for rec, n in rows:
             out.append(f"| {name}, {cpd} cells per D | {n} | {rec['results']['mesh']['cells']} | {k_of(rec):.6g} | "
                        f"{100 * (k_of(rec) / k_of(a) - 1):+.4f}% | {mesh_wall(rec):.1f} | {solve_wall(rec):.1f} | "
-                       f"{solve_wall(a) / solve_wall(rec):.2f} |")
+                       f"{mesh_wall(a) / mesh_wall(rec):.2f} | {solve_wall(a) / solve_wall(rec):.2f} |")
     # tolerance
+    d, mark = source(current, cyclic, [f"sc c=0.343 cpd=24 tol={t:g}" for t in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)])
     ref = d.get("sc c=0.343 cpd=24 tol=1e-06")
     if ref:
-        out += ["", "## Solver tolerance", "",
+        out += ["", f"## Solver tolerance{mark}", "",
                 "SC c = 0.343, 24 cells per D; `[flow] tolerance` is the initial residual of p and U at which SIMPLE "
                 "stops. Error against the run at 1e-6.", "",
                 "| tolerance | iterations | k change vs 1e-6 | solve (s) |", "|---|---|---|---|"]
@@ -349,10 +430,11 @@ def report(cache):
                 out.append(f"| {tol:g} | {rec['results']['iterations']} | {100 * (k_of(rec) / k_of(ref) - 1):+.4f}% | {solve_wall(rec):.1f} |")
     # random packing
     # The finest random mesh that ran.
+    d, mark = source(current, cyclic, [f"random cpd={c}" for c in RANDOM_CPD])
     fine = next((d[f"random cpd={c}"] for c in reversed(RANDOM_CPD) if "results" in d.get(f"random cpd={c}", {})), None)
     fine_cpd = fine["overrides"][0].split("=")[1] if fine else ""
     if fine:
-        out += ["", "## A random packing", "",
+        out += ["", f"## A random packing{mark}", "",
                 "The quick start's packing (`tutorials/quick_start/scene.toml`: 300 uniform spheres, rcp), its default "
                 "sample box (4 diameters, periodic, placed where its faces are clearest: docs/meshing.md), errors against "
                 f"the finest mesh that ran ({fine_cpd} cells per D). `cells cut`: broken cells that snappyHexMesh left "
@@ -387,22 +469,28 @@ def report(cache):
         axes[1].set_xlabel("wall time of the Allrun (s)")
         axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
         axes[1].set_title("quick-start packing")
+        if not mark:
+            out += comparison_section(current, cyclic)
         std = d.get("random standard")
         if std and "results" in std:
             ex = std["results"]["extrapolation"]
             out += ["", f"The standard preset as a user runs it (`--set flow.accuracy=standard` alone: 32 cells per D, and coarse/ "
                         f"at 16 on the same triangles, extrapolated linearly in h): k = {k_of(std):.4g} m² from "
                         f"{ex['k_fine_m2']:.4g} (32) and {ex['k_coarse_m2']:.4g} (16); Allrun {std['allrun_wall']:.0f} s."]
+        d2, mark2 = source(current, cyclic, [f"random seed=2 cpd={c}" for c in SEED2_CPD])
         out += series_section(
-            d, "random seed=2", SEED2_CPD, "A second packing",
+            d2, "random seed=2", SEED2_CPD, "A second packing" + mark2,
             "The quick start's scene with `seed = 2`: another packing of the same spheres, meshed and solved the same way.")
+        d2, mark2 = source(current, cyclic, [f"lognormal cpd={c}" for c in LOGNORMAL_CPD])
         out += series_section(
-            d, "lognormal", LOGNORMAL_CPD, "A log-normal packing",
+            d2, "lognormal", LOGNORMAL_CPD, "A log-normal packing" + mark2,
             "The log-normal tutorial's scene (`tutorials/lognormal`: 500 spheres, σ = 0.5, rcp, a box five median diameters "
             "wide), meshed and solved the same way; cells per D count along the mean diameter (0.53 mm in the box), so the "
             "smallest spheres the size distribution allows (r = 0.28 r_o, 0.14 mm across) get about a quarter as many, 4 at 16 "
             "cells per D; the box's smallest is 0.18 mm.")
-        out += ["", "### Contact treatments", "",
+        d, mark = source(current, cyclic, ["random cpd=16"] + [f"random cpd=16 {t} {c}" for t, c in
+                                                             (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2))])
+        out += ["", f"### Contact treatments{mark}", "",
                 "Same packing and mesh (16 cells per D); change of k against exact contacts on that mesh, and the "
                 "solid volume the treatment adds or removes in the box (the placed box of the series above; the exact row "
                 "is its 16 cells per D).", "",

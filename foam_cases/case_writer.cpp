@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -50,7 +51,8 @@ std::string block_mesh_dict(const meshing::MeshPlan& plan) {
   const Vec3& a = plan.box.lo;
   const Vec3& b = plan.box.hi;
   std::string s = header("dictionary", "system", "blockMeshDict");
-  s += "// The sample box, periodic along every axis: three cyclic pairs (porepack's [mesh] box).\n";
+  s += "// The sample box (porepack's [mesh] box). Its faces are plain patches while snappyHexMesh meshes it,\n"
+       "// which it then can on MPI ranks; createPatch (system/createPatchDict) couples them as periodic pairs.\n";
   s += fmt::format("scale 1;\n\nvertices\n(\n    ({0:.12g} {1:.12g} {2:.12g})\n    ({3:.12g} {1:.12g} {2:.12g})\n"
                    "    ({3:.12g} {4:.12g} {2:.12g})\n    ({0:.12g} {4:.12g} {2:.12g})\n    ({0:.12g} {1:.12g} {5:.12g})\n"
                    "    ({3:.12g} {1:.12g} {5:.12g})\n    ({3:.12g} {4:.12g} {5:.12g})\n    ({0:.12g} {4:.12g} {5:.12g})\n);\n\n",
@@ -58,13 +60,36 @@ std::string block_mesh_dict(const meshing::MeshPlan& plan) {
   s += fmt::format("blocks\n(\n    hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\n", plan.cells[0],
                    plan.cells[1], plan.cells[2]);
   s += "boundary\n(\n"
-       "    x_min { type cyclic; neighbourPatch x_max; faces ((0 4 7 3)); }\n"
-       "    x_max { type cyclic; neighbourPatch x_min; faces ((1 2 6 5)); }\n"
-       "    y_min { type cyclic; neighbourPatch y_max; faces ((0 1 5 4)); }\n"
-       "    y_max { type cyclic; neighbourPatch y_min; faces ((3 7 6 2)); }\n"
-       "    z_min { type cyclic; neighbourPatch z_max; faces ((0 3 2 1)); }\n"
-       "    z_max { type cyclic; neighbourPatch z_min; faces ((4 5 6 7)); }\n"
+       "    x_min_open { type patch; faces ((0 4 7 3)); }\n"
+       "    x_max_open { type patch; faces ((1 2 6 5)); }\n"
+       "    y_min_open { type patch; faces ((0 1 5 4)); }\n"
+       "    y_max_open { type patch; faces ((3 7 6 2)); }\n"
+       "    z_min_open { type patch; faces ((0 3 2 1)); }\n"
+       "    z_max_open { type patch; faces ((4 5 6 7)); }\n"
        ");\n\nmergePatchPairs\n(\n);\n";
+  return s;
+}
+
+// Couples the faces of the box once snappyHexMesh has meshed it with plain patches: cyclicAMI, since
+// the two sides of a pair no longer match face for face (docs/meshing.md, "Meshing on MPI ranks").
+std::string create_patch_dict(const meshing::MeshPlan& plan) {
+  std::string s = header("dictionary", "system", "createPatchDict");
+  s += "// The box's opposite faces, meshed as plain patches (blockMeshDict), coupled as periodic pairs.\n"
+       "// partialFaceAreaWeightAMI: snappyHexMesh leaves the two sides of a pair with different faces near\n"
+       "// the spheres; faces whose overlap is under lowWeightCorrection of their area take the cell value.\n"
+       "pointSync false;\n\npatches\n(\n";
+  const Vec3 size = plan.box.size();
+  for (int a = 0; a < 3; ++a) {
+    Vec3 sep = Vec3::Zero();
+    sep[a] = size[a];
+    for (const auto& [self, other, sign] : {std::tuple{"min", "max", 1.0}, std::tuple{"max", "min", -1.0}})
+      s += fmt::format(
+          "    {{\n        name {0}_{1};\n        patchInfo\n        {{\n            type cyclicAMI;\n            neighbourPatch {0}_{2};\n"
+          "            transform translational;\n            separationVector {3};\n            method partialFaceAreaWeightAMI;\n"
+          "            lowWeightCorrection 0.2;\n        }}\n        constructFrom patches;\n        patches ({0}_{1}_open);\n    }}\n",
+          kAxes[a], self, other, vec(sign * sep));
+  }
+  s += ");\n";
   return s;
 }
 
@@ -217,6 +242,9 @@ const char* kRunFunctions = R"SH(# Sourced by Allrun: the runApplication idiom o
 #                                             that log exists (./Allclean removes it); a failed step
 #                                             stops the script with its exit code
 #   runParallel [-s SUFFIX] APP [ARGS...]     the same on $NP MPI ranks (mpirun -np $NP APP -parallel)
+#   meshPore                                  blockMesh, snappyHexMesh, createPatch, checkPoreMesh, serial or
+#                                             on $NP ranks (then the mesh stays decomposed: processor*/)
+#   linkMesh DIR                              uses DIR's mesh here (serial or decomposed), by links
 #   runFlow                                   0.orig -> 0, simpleFoam serial or on $NP ranks; if
 #                                             it diverges, once more with system/fvSolution.simple
 export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
@@ -227,7 +255,7 @@ NP=${NP:-1}
 
 requireOpenFOAM() {
   local app
-  for app in blockMesh snappyHexMesh checkMesh simpleFoam surfaceCheck foamDictionary topoSet subsetMesh; do
+  for app in blockMesh snappyHexMesh createPatch checkMesh simpleFoam surfaceCheck foamDictionary topoSet subsetMesh decomposePar; do
     if ! command -v "$app" >/dev/null; then
       echo "$app not found: this case needs OpenFOAM v1912 (Debian 12: apt-get install openfoam; porepack's scripts/setup.sh installs it)" >&2
       exit 1
@@ -289,41 +317,82 @@ _brokenIn() {
   grep -qE "Zero or negative cell volume|faces are incorrectly oriented|Number of non-orthogonality errors" "$1"
 }
 
+# The mesh's polyMesh folders: constant/polyMesh, or each rank's once meshPore has meshed on $NP ranks.
+_decomposed() { [[ -e processor0/constant/polyMesh ]]; }
+_meshDirs() {
+  if _decomposed; then printf '%s\n' processor*/constant/polyMesh; else echo constant/polyMesh; fi
+}
+
+# runMesh [-s SUFFIX] APP [ARGS...]: APP on the mesh as it is, serial or decomposed.
+runMesh() {
+  if _decomposed; then runParallel "$@"; else runApplication "$@"; fi
+}
+
 _emptySet() {  # CLASS NAME: a set of nothing where checkMesh wrote none, for topoSetDict.cut
-  local f=constant/polyMesh/sets/$2
-  [[ -f $f ]] && return 0
-  mkdir -p constant/polyMesh/sets
-  printf 'FoamFile\n{\n    version 2.0;\n    format ascii;\n    class %s;\n    location "constant/polyMesh/sets";\n    object %s;\n}\n0()\n' "$1" "$2" >"$f"
+  local d f
+  for d in $(_meshDirs); do
+    f=$d/sets/$2
+    [[ -f $f ]] && continue
+    mkdir -p "$d/sets"
+    printf 'FoamFile\n{\n    version 2.0;\n    format ascii;\n    class %s;\n    location "constant/polyMesh/sets";\n    object %s;\n}\n0()\n' "$1" "$2" >"$f"
+  done
 }
 
 checkPoreMesh() {
-  runApplication checkMesh
+  runMesh checkMesh
   requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
   _brokenIn log.checkMesh || return 0
-  local bad cells
+  local bad cells d
   cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
   # checkMesh writes nonOrthoFaces for faces beyond 70 degrees even where none is beyond 90: those
   # cells are cut only on a mesh that has faces beyond 90 (a few severe faces are normal).
-  if ! grep -qF "Number of non-orthogonality errors" log.checkMesh; then rm -f constant/polyMesh/sets/nonOrthoFaces; fi
+  if ! grep -qF "Number of non-orthogonality errors" log.checkMesh; then
+    for d in $(_meshDirs); do rm -f "$d/sets/nonOrthoFaces"; done
+  fi
   _emptySet cellSet zeroVolumeCells
   _emptySet faceSet wrongOrientedFaces
   _emptySet faceSet nonOrthoFaces
-  runApplication topoSet -constant -dict system/topoSetDict.cut
-  # The size of keep before it is inverted: the cells to cut.
+  runMesh topoSet -constant -dict system/topoSetDict.cut
+  # The size of keep before it is inverted: the cells to cut (topoSet reports the sum over the ranks).
   bad=$(sed -n 's/.*cellSet keep now size *\([0-9]*\).*/\1/p' log.topoSet | sed -n 3p)
   if [[ -z "$bad" || -z "$cells" ]] || (( bad * 10000 > cells && bad > 1 )); then
     echo "log.checkMesh: snappyHexMesh left ${bad:-some} broken cells of ${cells:-?} (inverted, or on wrongly oriented or folded faces), more than one in 10^4: the flow would not converge. Try another [mesh] cells_per_diameter or box (docs/meshing.md)" >&2
     exit 1
   fi
   echo "checkMesh found $bad broken cells of $cells (inverted, or on wrongly oriented or folded faces): cutting them out"
-  runApplication subsetMesh keep -patch spheres -overwrite
-  rm -rf constant/polyMesh/sets
-  runApplication -s cut checkMesh
+  runMesh subsetMesh keep -patch spheres -overwrite
+  for d in $(_meshDirs); do rm -rf "$d/sets"; done
+  runMesh -s cut checkMesh
   requireInLog log.checkMesh.cut "Number of regions: 1 (OK)" "the pore space is not one connected region once the broken cells are cut out"
   if _brokenIn log.checkMesh.cut; then
     echo "log.checkMesh.cut: broken cells are left after cutting out those checkMesh found" >&2
     exit 1
   fi
+}
+
+# meshPore: blockMesh, snappyHexMesh and createPatch, serially or on $NP MPI ranks, then checkPoreMesh.
+# The box's faces are plain patches while snappyHexMesh meshes (so that any decomposition works:
+# docs/meshing.md); createPatch then couples them as cyclicAMI pairs (system/createPatchDict). On N
+# ranks the mesh stays decomposed in processor*/ for checkMesh and the flow: nothing is reconstructed
+# (porepack permeability reads the ranks' files; ParaView opens a decomposed case).
+_setDecomposition() {
+  foamDictionary -entry numberOfSubdomains -set "$NP" system/decomposeParDict >/dev/null
+  foamDictionary -entry coeffs/n -set "($NP 1 1)" system/decomposeParDict >/dev/null
+}
+
+meshPore() {
+  runApplication blockMesh
+  if (( NP > 1 )); then
+    _setDecomposition
+    runApplication -s mesh decomposePar -force
+    rm -rf constant/polyMesh  # the background mesh, now in processor*/: nothing should read it as the pore mesh
+    runParallel snappyHexMesh -overwrite
+    runParallel createPatch -overwrite
+  else
+    runApplication snappyHexMesh -overwrite
+    runApplication createPatch -overwrite
+  fi
+  checkPoreMesh
 }
 
 runParallel() {
@@ -333,14 +402,32 @@ runParallel() {
   _run "log.$app$suffix" mpirun -np "$NP" "$app" -parallel "$@"
 }
 
+linkMesh() {  # DIR: the mesh of the run folder DIR, serial or decomposed, linked into this one
+  mkdir -p constant
+  if [[ -e $1/processor0/constant/polyMesh ]]; then
+    local p
+    for p in "$1"/processor*; do
+      mkdir -p "${p##*/}/constant"
+      ln -sfn "../../$p/constant/polyMesh" "${p##*/}/constant/polyMesh"
+    done
+  else
+    ln -sfn "../$1/constant/polyMesh" constant/polyMesh
+  fi
+}
+
 _flowOnce() {
-  rm -rf 0 [1-9]* processor* postProcessing && cp -r 0.orig 0  # no earlier run's fields or flow rates left
-  if (( NP > 1 )); then
-    foamDictionary -entry numberOfSubdomains -set "$NP" system/decomposeParDict >/dev/null
-    foamDictionary -entry coeffs/n -set "($NP 1 1)" system/decomposeParDict >/dev/null
+  # No earlier run's fields or flow rates left; a decomposed mesh stays.
+  rm -rf 0 [1-9]* postProcessing processor*/0 processor*/[1-9]*
+  cp -r 0.orig 0
+  if _decomposed; then
+    _setDecomposition  # a parallel run checks numberOfSubdomains against its ranks
+    local p
+    for p in processor*; do cp -r 0.orig "$p/0"; done  # setConstraintTypes covers the processor faces
+    runParallel simpleFoam
+  elif (( NP > 1 )); then
+    _setDecomposition
     runApplication decomposePar -force
     runParallel simpleFoam
-    runApplication reconstructPar -latestTime
   else
     runApplication simpleFoam
   fi
@@ -354,7 +441,7 @@ runFlow() {
   if grep -qF "diverging condition satisfied" log.simpleFoam; then
     echo "simpleFoam diverged with SIMPLEC; running it again with SIMPLE, under-relaxed (system/fvSolution.simple). The first run's logs: log.*.simplec"
     local log
-    for log in log.simpleFoam log.decomposePar log.reconstructPar; do
+    for log in log.simpleFoam log.decomposePar; do
       if [[ -f $log ]]; then mv "$log" "$log.simplec"; fi
     done
     cp system/fvSolution.simple system/fvSolution.retry
@@ -368,14 +455,15 @@ std::string allrun(const FlowSpec& flow, bool coarse) {
   std::string s = R"SH(#!/usr/bin/env bash
 # Meshes the pore space and runs the Stokes flow through it; `porepack permeability .` then reports k.
 #   ./Allrun          serial
-#   ./Allrun -np N    simpleFoam on N MPI ranks (the mesh is made serially: snappyHexMesh -parallel
-#                     cannot cut a fully periodic box, whose cyclic pairs every decomposition splits)
+#   ./Allrun -np N    snappyHexMesh and simpleFoam on N MPI ranks
 # ./Allclean starts again. Each step logs to log.<application>.
 cd "${0%/*}" || exit 1
 NP=1
 while (( $# )); do
   case "$1" in
-    -np) NP=${2:-}; shift 2 ;;
+    -np)
+      if (( $# < 2 )); then echo "Allrun: -np needs a number of MPI ranks, e.g. -np 2" >&2; exit 2; fi
+      NP=$2; shift 2 ;;
     *) echo "Allrun: unknown option '$1'; allowed: -np N" >&2; exit 2 ;;
   esac
 done
@@ -387,21 +475,19 @@ requireOpenFOAM
 runApplication surfaceCheck -outputThreshold 0 constant/triSurface/spheres.stl
 requireInLog log.surfaceCheck "Surface is closed." "the sphere surface has open edges"
 requireInLog log.surfaceCheck "Surface has no illegal triangles." "the sphere surface has illegal triangles"
-runApplication blockMesh
-runApplication snappyHexMesh -overwrite
-checkPoreMesh
+meshPore
 )SH";
   s += fmt::format("\n# Flow along {}.\nrunFlow\n", kAxes[flow.directions[0]]);
   for (std::size_t k = 1; k < flow.directions.size(); ++k) {
     s += fmt::format(
         "\n# Flow along {0}, on the same mesh.\n"
-        "(cd {1} && mkdir -p constant && ln -sfn ../../constant/polyMesh constant/polyMesh && . ../run_functions && runFlow) || exit $?\n",
+        "(cd {1} && . ../run_functions && linkMesh .. && runFlow) || exit $?\n",
         kAxes[flow.directions[k]], run_folder(flow, k));
   }
   if (coarse) {
     s += "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
          "(cd coarse && mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && . ../run_functions &&\n"
-         " runApplication blockMesh && runApplication snappyHexMesh -overwrite && checkPoreMesh && runFlow) || exit $?\n";
+         " meshPore && runFlow) || exit $?\n";
   }
   return s;
 }
@@ -421,6 +507,18 @@ clean
 }
 
 }  // namespace
+
+std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse) {
+  std::vector<std::string> folders;
+  for (std::size_t k = 0; k < flow.directions.size(); ++k) folders.push_back(k == 0 ? std::string() : run_folder(flow, k) + "/");
+  if (coarse) folders.push_back("coarse/");
+  std::vector<std::string> out = {"results.json", ".results.json.tmp", "coarse/constant/triSurface"};
+  for (const auto& f : folders)
+    for (const char* p : {"0", "#", "processor*", "postProcessing", "constant/polyMesh", "constant/triSurface/spheres.vtp", "log.*",
+                          "system/fvSolution.retry"})
+      out.push_back(f + p);
+  return out;
+}
 
 std::string run_folder(const FlowSpec& flow, std::size_t k) {
   return k == 0 ? std::string(".") : fmt::format("flow_{}", kAxes[flow.directions.at(k)]);
@@ -480,12 +578,14 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       write_text(dir / "coarse/system/blockMeshDict", block_mesh_dict(*coarse));
       write_text(dir / "coarse/system/snappyHexMeshDict", snappy_dict(*coarse));
       write_text(dir / "coarse/system/topoSetDict.cut", cut_dict());
+      write_text(dir / "coarse/system/createPatchDict", create_patch_dict(*coarse));
     }
     runs.push_back({{"folder", run_folder(flow, k)}, {"direction", kAxes[axis]}, {"ubar", u_interstitial}});
   }
   write_text(dir / "system/blockMeshDict", block_mesh_dict(plan));
   write_text(dir / "system/snappyHexMeshDict", snappy_dict(plan));
   write_text(dir / "system/topoSetDict.cut", cut_dict());
+  write_text(dir / "system/createPatchDict", create_patch_dict(plan));
   fs::create_directories(dir / "constant/triSurface");
   io::write_stl(dir / "constant/triSurface/spheres.stl", surface, "spheres", ascii_stl);
   io::write_surface_vtp(dir / "spheres.vtp", surface);
@@ -531,9 +631,12 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   std::string readme = fmt::format(
       "# OpenFOAM case written by porepack\n\n"
       "Steady {} flow (simpleFoam, SIMPLEC, laminar) through the pore space of a {:.4g} x {:.4g} x {:.4g} m box of "
-      "spheres, periodic along every axis (three cyclic pairs), driven by `meanVelocityForce`: a uniform pressure "
+      "spheres, periodic along every axis (three cyclicAMI pairs, coupled by createPatch after meshing), driven by `meanVelocityForce`: a uniform pressure "
       "gradient that holds the mean interstitial velocity at Ubar. No inlet or outlet.\n\n"
-      "    ./Allrun [-np N]              # mesh (serial), then simpleFoam, serial or on N MPI ranks\n"
+      "    ./Allrun [-np N]              # mesh, then simpleFoam, serially or on N MPI ranks\n"
+      "                                  # (on N ranks the mesh and fields stay in processor*/: open the case in\n"
+      "                                  # ParaView as a decomposed case, or reconstructParMesh -constant and\n"
+      "                                  # reconstructPar -latestTime first)\n"
       "    porepack permeability .       # k from the converged run -> results.json\n"
       "    ./Allclean                    # back to what porepack wrote\n\n"
       "k = mu U_s / |grad p|: U_s is the integral of U over the fluid (function object flowRate) divided by the box "

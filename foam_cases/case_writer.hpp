@@ -1,6 +1,7 @@
 #pragma once
 // OpenFOAM v1912 case directories that compute the permeability of a sample box's pore space:
-// blockMesh (a box with three cyclic pairs) + snappyHexMesh (the spheres' STL) + simpleFoam (SIMPLEC,
+// blockMesh (a box with plain patches) + snappyHexMesh (the spheres' STL, serial or on MPI ranks) +
+// createPatch (the faces coupled as cyclicAMI pairs) + simpleFoam (SIMPLEC,
 // laminar) driven by meanVelocityForce, so that no inlet or outlet biases the result.
 #include <array>
 #include <filesystem>
@@ -31,6 +32,11 @@ struct FlowSpec {
 
 /// Where the runs of a case are: "." for the first direction, "flow_y", "flow_z" for the others.
 std::string run_folder(const FlowSpec& flow, std::size_t k);
+
+/// What the case's Allrun, Allclean and `porepack permeability` make in it, relative to the case
+/// folder, as io::OutputDir::declare_derived patterns: the mesh, time and processor folders, logs,
+/// results.json. `porepack case --force` may replace these with the case; nothing else the user put there.
+std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse);
 
 /// Writes a complete case into `dir` (which must exist and be empty): system/, constant/ (with
 /// triSurface/spheres.stl), 0.orig/, Allrun, Allclean, run_functions, README.md, case.json (what

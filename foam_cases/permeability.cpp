@@ -121,12 +121,39 @@ double zick_homsy_k_over_a2(double c) {
   return -1;
 }
 
+namespace {
+std::string results_of(const fs::path& case_dir);
+}  // namespace
+
 std::string permeability_results(const fs::path& case_dir) {
+  try {
+    return results_of(case_dir);
+  } catch (const json::exception& e) {
+    // A case.json edited by hand or cut short: name it rather than report an internal error.
+    throw InputError(fmt::format("'{}': {}; is it a case.json that `porepack case` wrote? (write the case again)",
+                                 (case_dir / "case.json").string(), e.what()));
+  }
+}
+
+namespace {
+std::string results_of(const fs::path& case_dir) {
   const json info = json::parse(read_file(case_dir / "case.json", "is this a case `porepack case` wrote?"));
   const double nu = info.at("fluid").at("nu"), mu = info.at("fluid").at("viscosity"), rho = info.at("fluid").at("density");
   const double v_box = info.at("box").at("volume"), D = info.at("diameter");
 
-  const std::string boundary = read_file(case_dir / "constant/polyMesh/boundary", "run ./Allrun in the case first");
+  // The mesh's patches: constant/polyMesh/boundary, or each rank's where Allrun -np N left the mesh decomposed.
+  std::vector<std::string> boundaries;
+  if (!fs::exists(case_dir / "processor0/constant/polyMesh/boundary")) {
+    boundaries.push_back(read_file(case_dir / "constant/polyMesh/boundary", "run ./Allrun in the case first"));
+  } else {
+    for (int r = 0; fs::exists(case_dir / fmt::format("processor{}/constant/polyMesh/boundary", r)); ++r)
+      boundaries.push_back(read_file(case_dir / fmt::format("processor{}/constant/polyMesh/boundary", r), "run ./Allrun in the case first"));
+  }
+  const auto faces_on = [&](const std::string& patch) {
+    long sum = 0;
+    for (const auto& b : boundaries) sum += std::max(0L, patch_faces(b, patch));
+    return sum;
+  };
   // Allrun's checkPoreMesh may have cut out inverted cells: log.checkMesh.cut then checks the mesh solved on.
   const std::string first_check = read_file(case_dir / "log.checkMesh", "run ./Allrun in the case first");
   const bool was_cut = fs::exists(case_dir / "log.checkMesh.cut");
@@ -149,11 +176,12 @@ std::string permeability_results(const fs::path& case_dir) {
     const std::string folder = r.at("folder");
     runs.push_back(read_run(case_dir / folder, folder, r.at("direction")));
     const std::string dir = runs.back().direction;
-    const long faces = std::min(patch_faces(boundary, dir + "_min"), patch_faces(boundary, dir + "_max"));
+    const long faces = std::min(faces_on(dir + "_min"), faces_on(dir + "_max"));
     if (faces == 0)
       throw InputError(fmt::format("{}: the meshed pore space has no face on the {}_min/{}_max cyclic pair: it does not percolate "
                                    "along {}",
-                                   (case_dir / "constant/polyMesh/boundary").string(), dir, dir, dir));
+                                   (case_dir / (boundaries.size() > 1 ? "processor*/constant/polyMesh/boundary" : "constant/polyMesh/boundary")).string(),
+                                   dir, dir, dir));
   }
 
   json out;
@@ -315,5 +343,7 @@ std::string permeability_results(const fs::path& case_dir) {
   if (info.contains("scene")) out["scene"] = info["scene"];
   return out.dump(2) + "\n";
 }
+
+}  // namespace
 
 }  // namespace porepack::foam_cases

@@ -1,20 +1,118 @@
 #include "io/output_dir.hpp"
 
+#include <fnmatch.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
 #include <system_error>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
 
 namespace porepack::io {
 namespace fs = std::filesystem;
 
-OutputDir::OutputDir(fs::path target, bool force) : target_(std::move(target)), force_(force) {
+namespace {
+
+// Every path in `dir`, relative to it, without following links (a link is a path of its own).
+std::vector<std::string> relative_paths(const fs::path& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::none, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const auto st = it->symlink_status(ec);
+    if (fs::is_directory(st)) continue;  // a folder is covered by what is in it
+    out.push_back(it->path().lexically_relative(dir).generic_string());
+  }
+  if (ec) throw common::InputError(fmt::format("cannot read folder '{}': {}", dir.string(), ec.message()));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool positive_integer(const std::string& name) {
+  return !name.empty() && name[0] != '0' && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// `path` (relative, generic) or one of its parent folders matches `pattern` name by name.
+bool covered_by(const std::string& path, const std::string& pattern) {
+  std::vector<std::string> names, pats;
+  for (auto [s, v] : {std::pair{&path, &names}, std::pair{&pattern, &pats}}) {
+    std::stringstream in(*s);
+    std::string part;
+    while (std::getline(in, part, '/')) v->push_back(part);
+  }
+  if (pats.empty() || pats.size() > names.size()) return false;
+  for (std::size_t i = 0; i < pats.size(); ++i) {
+    const bool ok = pats[i] == "#" ? positive_integer(names[i]) : fnmatch(pats[i].c_str(), names[i].c_str(), FNM_PERIOD) == 0;
+    if (!ok) return false;
+  }
+  return true;
+}
+
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(inner, ec);
+  if (ec) return false;
+  const fs::path b = fs::weakly_canonical(outer, ec);
+  if (ec) return false;
+  auto ia = a.begin();
+  for (auto ib = b.begin(); ib != b.end(); ++ib, ++ia) {
+    if (ib->empty()) continue;  // a trailing separator
+    if (ia == a.end() || *ia != *ib) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string why_not_replaceable(const fs::path& folder, const std::vector<fs::path>& inputs) {
+  std::error_code ec;
+  const auto st = fs::symlink_status(folder, ec);
+  if (fs::is_symlink(st)) return "it is a link, not a folder porepack wrote";
+  if (!fs::is_directory(st)) return "it is a file, not a folder porepack wrote";
+  for (const auto& in : inputs)
+    if (!in.empty() && is_within(in, folder)) return fmt::format("it holds this command's input '{}'", in.string());
+  const fs::path marker = folder / kOutputMarker;
+  std::ifstream in(marker);
+  if (!in) return fmt::format("porepack did not write it (it has no {})", kOutputMarker);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return fmt::format("its {} is not porepack's", marker.string());
+  }
+  if (!j.is_object() || !j.contains("files") || !j["files"].is_array()) return fmt::format("its {} is not porepack's", marker.string());
+  std::set<std::string> written;
+  for (const auto& f : j["files"])
+    if (f.is_string()) written.insert(f.get<std::string>());
+  std::vector<std::string> derived;
+  if (j.contains("derived") && j["derived"].is_array())
+    for (const auto& p : j["derived"])
+      if (p.is_string()) derived.push_back(p.get<std::string>());
+  std::vector<std::string> foreign;
+  for (const auto& p : relative_paths(folder)) {
+    if (p == kOutputMarker || written.count(p)) continue;
+    if (std::any_of(derived.begin(), derived.end(), [&](const std::string& d) { return covered_by(p, d); })) continue;
+    foreign.push_back(p);
+  }
+  if (foreign.empty()) return {};
+  const std::size_t shown = std::min<std::size_t>(foreign.size(), 5);
+  return fmt::format("it holds {} file{} porepack did not write ({}{})", foreign.size(), foreign.size() == 1 ? "" : "s",
+                     fmt::join(foreign.begin(), foreign.begin() + static_cast<std::ptrdiff_t>(shown), ", "),
+                     foreign.size() > shown ? ", ..." : "");
+}
+
+OutputDir::OutputDir(fs::path target, bool force, std::vector<fs::path> inputs)
+    : target_(std::move(target)), force_(force), inputs_(std::move(inputs)) {
   if (target_.empty()) throw common::UsageError("output folder name is empty");
   target_ = target_.lexically_normal();
   if (target_.filename().empty()) target_ = target_.parent_path();  // "out/" -> "out"
@@ -49,13 +147,26 @@ void OutputDir::check_target() const {
   std::error_code ec;
   const auto st = fs::symlink_status(target_, ec);
   if (!fs::exists(st)) return;
-  const bool empty_dir = fs::is_directory(st) && fs::is_empty(target_, ec);
-  if (empty_dir || force_) return;
-  throw common::InputError(fmt::format("'{}' exists and is not empty; give --force to replace it, or choose another folder",
-                                       target_.string()));
+  if (fs::is_directory(st) && fs::is_empty(target_, ec)) return;
+  const std::string why = why_not_replaceable(target_, inputs_);
+  if (why.empty() && force_) return;
+  if (why.empty())
+    throw common::InputError(fmt::format("'{}' exists and is not empty; give --force to replace it (porepack wrote it), or choose another "
+                                         "folder",
+                                         target_.string()));
+  throw common::InputError(fmt::format("'{}' exists and porepack will not replace it{}: {}; choose another folder", target_.string(),
+                                       force_ ? ", --force or not" : " (--force would not either)", why));
 }
 
 void OutputDir::commit() {
+  {
+    const nlohmann::json marker = {{"written_by", "porepack"}, {"version", POREPACK_VERSION}, {"files", relative_paths(temp_)},
+                                   {"derived", derived_}};
+    std::ofstream out(temp_ / kOutputMarker, std::ios::binary);
+    out << marker.dump(1) << "\n";
+    out.close();
+    if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", (temp_ / kOutputMarker).string(), std::strerror(errno)));
+  }
   check_target();
   std::error_code ec;
   fs::path old;

@@ -70,6 +70,8 @@ std::string describe(const toml::node& n) {
     os << '"' << n.value_or<std::string>("") << '"';
   } else if (n.is_table()) {
     return "a table";
+  } else if (n.is_floating_point()) {
+    return fmt::format("{}", n.as_floating_point()->get());  // the shortest that reads back: 2.1, not 2.1000000000000001
   } else if (n.is_array()) {
     os << *n.as_array();
   } else {
@@ -135,7 +137,8 @@ class SectionReader {
   }
   [[noreturn]] void fail_type(const std::string& key, const char* expected) const {
     const auto* n = node(key);
-    fail(key, fmt::format("expected {}, got {} {}", expected, type_name(*n), describe(*n)));
+    fail(key, n->is_table() ? fmt::format("expected {}, got a table", expected)
+                            : fmt::format("expected {}, got {} {}", expected, type_name(*n), describe(*n)));
   }
 
   // A real number; integers are accepted. `ok` says whether it is in range; `range` says what is.
@@ -445,8 +448,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const auto kind = packer::lattice_kind_from(pk.lattice);
     const double touching = packer::touching_solid_fraction(kind);
     const auto c = packing.number("solid_fraction", [&](double v) { return v > 0 && v <= touching; },
-                                  fmt::format("in (0, {:.6f}] (touching spheres)", touching));
-    if (!c) throw InputError(fmt::format("{}: [packing] solid_fraction (c, 0 < c <= {:.6f}) is required with lattice", source, touching));
+                                  fmt::format("in (0, {}] (touching spheres)", touching));
+    if (!c) throw InputError(fmt::format("{}: [packing] solid_fraction (c, 0 < c <= {}) is required with lattice", source, touching));
     pk.solid_fraction = *c;
     if (auto cells = packing.numbers("lattice_cells", 3)) {
       for (int k = 0; k < 3; ++k) {

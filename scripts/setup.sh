@@ -39,3 +39,8 @@ fi
 cmake --preset release >/dev/null
 cmake --build --preset release
 echo "setup: built $(pwd)/build/release/bin/porepack"
+# setup.sh writes nothing outside the repository: put the command on PATH in your shell if you like.
+case ":$PATH:" in
+  *":$(pwd)/build/release/bin:"*) ;;
+  *) echo "setup: to call it as porepack: export PATH=\"$(pwd)/build/release/bin:\$PATH\"" ;;
+esac

@@ -151,15 +151,58 @@ TEST_F(Cli, ResolvedSceneReproducesThePacking) {
 }
 
 TEST_F(Cli, RefusesToOverwriteUnlessForced) {
-  fs::create_directories(dir_ / "p");
-  std::ofstream(dir_ / "p" / "mine.txt") << "keep";
-  const auto r = run("pack " + scene() + " -o " + out("p"));
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const auto r = run("pack " + scene() + " -o " + out("p") + " --set packing.seed=6");
   EXPECT_EQ(r.code, 3);
   EXPECT_THAT(r.output, HasSubstr("exists and is not empty; give --force"));
-  EXPECT_TRUE(fs::exists(dir_ / "p" / "mine.txt"));
-  ASSERT_EQ(run("pack " + scene() + " -o " + out("p") + " --force").code, 0);
-  EXPECT_FALSE(fs::exists(dir_ / "p" / "mine.txt"));
+  const std::string before = slurp(dir_ / "p" / "packing.csv");
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p") + " --force --set packing.seed=6").code, 0);
+  EXPECT_NE(slurp(dir_ / "p" / "packing.csv"), before);
+  EXPECT_EQ(entries(), 1u);
+}
+
+// Issue 15's data loss, each as the user ran it: --force replaced whatever -o named.
+TEST_F(Cli, ForceNeverDeletesWhatPorepackDidNotWrite) {
+  fs::create_directories(dir_ / "mine");
+  std::ofstream(dir_ / "mine" / "notes.txt") << "keep";
+  auto r = run("pack " + scene() + " -o " + out("mine") + " --force");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("porepack will not replace it, --force or not: porepack did not write it"));
+  EXPECT_TRUE(fs::exists(dir_ / "mine" / "notes.txt"));
+
+  // The scene given as its own output.
+  fs::copy_file(scene(), dir_ / "scene.toml");
+  r = run("pack " + out("scene.toml") + " -o " + out("scene.toml") + " --force");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("it is a file"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "scene.toml"));
+
+  // The project folder that holds the scene.
+  fs::create_directories(dir_ / "proj");
+  fs::copy_file(scene(), dir_ / "proj" / "scene.toml");
+  r = run("pack " + out("proj/scene.toml") + " -o " + out("proj") + " --force");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "proj" / "scene.toml"));
+
+  // A packing analysed or meshed into its own folder.
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  for (const std::string cmd : {"analyze", "mesh", "case"}) {
+    r = run(cmd + " " + out("p") + " -o " + out("p") + " --force");
+    EXPECT_EQ(r.code, 3) << cmd << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("holds this command's input")) << cmd;
+    EXPECT_TRUE(fs::exists(dir_ / "p" / "packing.csv")) << cmd;
+  }
+  r = run("analyze " + out("p/packing.csv") + " -o " + out("p") + " --force");
+  EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "p" / "packing.csv"));
+
+  // A file the user added to porepack's own output folder.
+  std::ofstream(dir_ / "p" / "my_plot.py") << "keep";
+  r = run("pack " + scene() + " -o " + out("p") + " --force");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("my_plot.py"));
+  EXPECT_TRUE(fs::exists(dir_ / "p" / "my_plot.py"));
+  EXPECT_EQ(entries(), 4u) << "temporary folder left behind";
 }
 
 TEST_F(Cli, BadSceneIsExitThreeWithFileAndLine) {
@@ -207,6 +250,33 @@ TEST_F(Cli, AnalyzeNeedsAScene) {
   EXPECT_THAT(r.output, HasSubstr("give --scene FILE"));
 }
 
+// Issue 15: `analyze --set packing.seed=9` was recorded in the echoed scene, as if it had made the packing.
+TEST_F(Cli, AnalyzeTakesOnlyAnalysisKeys) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  for (const char* bad : {"packing.seed=9", "sizes.median_radius=1", "mesh.cells_per_diameter=8"}) {
+    const auto r = run("analyze " + out("p") + " -o " + out("a") + " --set " + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(std::string("takes [analysis] keys only, got '") + bad + "'"));
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "a"));
+  const auto ok = run("analyze " + out("p") + " -o " + out("a") + " --set analysis.margin=2");
+  EXPECT_EQ(ok.code, 0) << ok.output;
+}
+
+// Issue 15: a corrupt case.json was an internal error without its name.
+TEST_F(Cli, ACorruptCaseJsonIsNamed) {
+  fs::create_directories(dir_ / "c");
+  std::ofstream(dir_ / "c" / "case.json") << "{\"fluid\": ";
+  auto r = run("permeability " + out("c"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(out("c") + "/case.json': "));
+  EXPECT_THAT(r.output, HasSubstr("is it a case.json that `porepack case` wrote?"));
+  std::ofstream(dir_ / "c" / "case.json") << "{\"fluid\": {}}";
+  r = run("permeability " + out("c"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("case.json': "));
+}
+
 TEST_F(Cli, CtrlCLeavesNothingHalfWritten) {
   const std::string cmd = std::string(POREPACK_BINARY) + " --quiet pack " + scene() + " -o " + out("big") +
                           " --set packing.count=3000000 >/dev/null 2>&1 & pid=$!; sleep 1; kill -INT $pid; wait $pid";
@@ -245,6 +315,29 @@ TEST_F(Cli, CaseTakesMeshAndFlowFromAnotherSceneOfTheSamePacking) {
   const auto bad = run("mesh " + out("p") + " --scene " + out("same.toml") + " -o " + out("m2") + " --set packing.max_moves=7");
   EXPECT_EQ(bad.code, 3);
   EXPECT_THAT(bad.output, HasSubstr("only [mesh], [flow] and [analysis] may differ"));
+}
+
+// A case that Allrun has run holds its mesh, logs and time folders: --force replaces them with the
+// case, but not a file the user put beside them.
+TEST_F(Cli, ForceReplacesARunCaseButNotTheUsersFiles) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const std::string make = "case " + out("p") + " -o " + out("c") + " --set mesh.cells_per_diameter=8";
+  ASSERT_EQ(run(make).code, 0);
+  for (const char* f : {"log.snappyHexMesh", "constant/polyMesh/boundary", "processor1/constant/polyMesh/faces", "0/U", "31/U",
+                        "postProcessing/flowRate/0/volFieldValue.dat", "results.json", "log.simpleFoam.simplec"}) {
+    fs::create_directories((dir_ / "c" / f).parent_path());
+    std::ofstream(dir_ / "c" / f) << "made by Allrun";
+  }
+  auto r = run(make + " --force --set flow.tolerance=1e-5");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "log.snappyHexMesh"));
+  std::ofstream(dir_ / "c" / "my.foam") << "";
+  fs::create_directories(dir_ / "c" / "constant" / "notes");
+  std::ofstream(dir_ / "c" / "constant" / "notes" / "n.txt") << "keep";
+  r = run(make + " --force");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("holds 2 files porepack did not write (constant/notes/n.txt, my.foam)"));
+  EXPECT_TRUE(fs::exists(dir_ / "c" / "my.foam"));
 }
 
 TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {

@@ -57,7 +57,14 @@ TEST(CaseWriter, WritesACompleteCase) {
     EXPECT_TRUE(fs::exists(dir.path / f)) << f;
   EXPECT_NE(fs::status(dir.path / "Allrun").permissions() & fs::perms::owner_exec, fs::perms::none);
   EXPECT_THAT(slurp(dir.path / "system/blockMeshDict"), ::testing::HasSubstr(fmt::format("({} {} {})", plan.cells[0], plan.cells[1], plan.cells[2])));
-  EXPECT_THAT(slurp(dir.path / "system/blockMeshDict"), ::testing::HasSubstr("neighbourPatch z_max"));
+  // Plain patches while snappyHexMesh meshes (on any number of ranks), coupled afterwards by createPatch.
+  EXPECT_THAT(slurp(dir.path / "system/blockMeshDict"), ::testing::HasSubstr("z_max_open { type patch;"));
+  const std::string create = slurp(dir.path / "system/createPatchDict");
+  EXPECT_THAT(create, ::testing::HasSubstr("name z_min;"));
+  EXPECT_THAT(create, ::testing::HasSubstr("type cyclicAMI;\n            neighbourPatch z_max;"));
+  EXPECT_THAT(create, ::testing::HasSubstr(fmt::format("separationVector (0 0 {:.12g});", plan.box.size().z())));
+  EXPECT_THAT(create, ::testing::HasSubstr("patches (z_max_open);"));
+  EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("\nmeshPore\n"));
   EXPECT_THAT(slurp(dir.path / "system/fvSchemes"), ::testing::HasSubstr("div(phi,U) bounded Gauss linear;"));  // creeping
   EXPECT_THAT(slurp(dir.path / "constant/transportProperties"), ::testing::HasSubstr("nu              1e-06;"));
   const auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
@@ -111,7 +118,7 @@ TEST(CaseWriter, AFewBrokenCellsAreCutOutAndManyStopAllrun) {
   for (const auto& c : {Case{"", 0, 0}, Case{skewed, 0, 0}, Case{inverted, 2, 0}, Case{folded, 10, 0}, Case{wrong, 1, 0}, Case{inverted, 11, 1}}) {
     TempDir dir;
     write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
-    EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("\ncheckPoreMesh\n"));
+    EXPECT_THAT(slurp(dir.path / "run_functions"), ::testing::HasSubstr("\n  checkPoreMesh\n"));
     const int rc = check_pore_mesh_with_stubs(dir.path, c.broken, c.bad);
     EXPECT_EQ(rc, c.rc) << c.broken << slurp(dir.path / "stub.out");
     const bool cut = c.rc == 0 && c.bad > 0;  // one in 10^4 of the stub's 100000 cells at most
@@ -179,6 +186,22 @@ TEST(CaseWriter, ADivergedSimplecRunIsRunAgainWithSimple) {
   write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
   EXPECT_EQ(run_flow_with_stubs(dir.path, 1, StubFlow::diverges), 1);
   EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("diverged with SIMPLEC and again with under-relaxed SIMPLE"));
+}
+
+// Issue 15: `./Allrun -np` without a number looped forever (`shift 2` with one argument left).
+TEST(CaseWriter, AllrunRefusesAMissingOrBadRankCount) {
+  TempDir dir;
+  const auto plan = sc_plan();
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+  for (const auto& [args, message] : {std::pair{"-np", "-np needs a number of MPI ranks"}, std::pair{"-np 0", "positive integer, got '0'"},
+                                      std::pair{"-np two", "positive integer, got 'two'"}, std::pair{"-n 2", "unknown option '-n'"}}) {
+    const std::string cmd = "cd " + dir.path.string() + " && timeout 20 ./Allrun " + args + " >out.txt 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status)) << args;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args << ": " << slurp(dir.path / "out.txt");  // 124: timed out
+    EXPECT_THAT(slurp(dir.path / "out.txt"), ::testing::HasSubstr(message)) << args;
+    EXPECT_FALSE(fs::exists(dir.path / "log.blockMesh")) << args;
+  }
 }
 
 TEST(CaseWriter, InertiaOnlyWhenReynoldsMatters) {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -80,6 +81,27 @@ TEST_F(OpenFoam, TwoRanksGiveTheSerialPermeability) {
   EXPECT_LT(err, 0.15);
 }
 
+// A random packing meshed on 2 ranks: the decomposition moves where snappyHexMesh refines and snaps, so the
+// mesh is another mesh of the same triangles, and k moves by that mesh's own noise. On the quick start's packing
+// at 24 cells per D the two k differed by 0.003% (docs/accuracy-cost.md, "Two MPI ranks"); on this small box at
+// 10 cells per D by 1.3% (2026-12-17), as much as two lateral origins of one medium differ at 12 to 16 cells per
+// D (docs/accuracy-cost.md, "What the tables say"). Allowed: 2%.
+TEST_F(OpenFoam, ARandomPackingMeshedOnTwoRanksGivesTheSerialPermeability) {
+  std::ofstream(dir_ / "random.toml") << "[domain]\nsize = [1.5e-3, 1.5e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 2.5e-4\n"
+                                         "[packing]\ncount = 120\nseed = 3\n[analysis]\nmargin = 1.0\n";
+  ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "random.toml").string() + " -o " + (dir_ / "rk").string()), 0);
+  const std::string sets = "--set mesh.cells_per_diameter=10 --set flow.extrapolate=false";
+  const auto serial = solve("random_serial", sets, 1, "rk");
+  const auto parallel = solve("random_parallel", sets, 2, "rk");
+  EXPECT_TRUE(fs::exists(dir_ / "random_parallel/processor1/constant/polyMesh/boundary")) << "the mesh was not made on 2 ranks";
+  EXPECT_FALSE(fs::exists(dir_ / "random_parallel/constant/polyMesh")) << "the background mesh was left where the pore mesh belongs";
+  EXPECT_EQ(parallel["mesh"]["regions"], 1);
+  EXPECT_TRUE(parallel["converged"].get<bool>());
+  const double ks = serial["permeability"]["m2"], kp = parallel["permeability"]["m2"];
+  EXPECT_NEAR(kp / ks, 1.0, 0.02);
+  EXPECT_NEAR(parallel["mesh"]["cells"].get<double>() / serial["mesh"]["cells"].get<double>(), 1.0, 0.01);
+}
+
 TEST_F(OpenFoam, TensorOfTheCubicArrayIsIsotropicAndAllcleanUndoesAllrun) {
   const auto r = solve("tensor", "--set flow.tensor=true --set mesh.cells_per_diameter=16", 1);
   const auto& K = r["tensor_m2"];
@@ -132,11 +154,10 @@ TEST_F(OpenFoam, TouchingSpheresMeshAndConverge) {
   EXPECT_LT(std::abs(err), 0.25);
 }
 
-TEST_F(OpenFoam, BrokenCellOnThreeCyclicFacesIsCutAndTheFlowConverges) {
+TEST_F(OpenFoam, BrokenCellOnThreePeriodicFacesIsCutAndTheFlowConverges) {
   // snappyHexMesh's broken cells can sit on the periodic faces (docs/meshing.md). This checkMesh runs
   // the real one and then, the first time, reports the cell in the corner at the origin (on x_min,
-  // y_min and z_min, far from the sphere) as inverted, so that checkPoreMesh cuts it for real:
-  // subsetMesh uncouples its three cyclic partner faces, which join the sphere wall.
+  // y_min and z_min, far from the sphere) as inverted, so that checkPoreMesh cuts it for real.
   std::string real(4096, '\0');
   FILE* p = popen("bash -c \"command -v checkMesh\"", "r");
   ASSERT_NE(p, nullptr);
@@ -159,10 +180,21 @@ TEST_F(OpenFoam, BrokenCellOnThreeCyclicFacesIsCutAndTheFlowConverges) {
   EXPECT_EQ(r["mesh"]["cells_cut"], 1);
   EXPECT_TRUE(r["converged"].get<bool>());
   EXPECT_EQ(r["mesh"]["regions"], 1);
-  std::ifstream in(c / "log.subsetMesh");
+  // The cell's faces on x_min, y_min and z_min went with it; their partners across the box stay, and
+  // cyclicAMI's low-weight correction gives them the cell's value (docs/meshing.md).
+  std::ifstream in(c / "constant/polyMesh/boundary");
   std::stringstream s;
   s << in.rdbuf();
-  EXPECT_NE(s.str().find("Uncoupled 3 faces on coupled patches"), std::string::npos) << s.str();
+  const auto faces = [&](const std::string& patch) {
+    const std::regex re("\\n\\s*" + patch + R"(\s*\{[^}]*?nFaces\s+(\d+);)");
+    std::smatch m;
+    const std::string text = s.str();
+    return std::regex_search(text, m, re) ? std::stol(m[1]) : -1L;
+  };
+  for (const std::string a : {"x", "y", "z"}) {
+    EXPECT_GT(faces(a + "_min"), 0) << a;
+    EXPECT_LT(faces(a + "_min"), faces(a + "_max")) << a << ": the corner cell's face is still on " << a << "_min";
+  }
   // One cell of 3075 in the open corner: k as without it, within the coarse mesh's error.
   const double err = r["references"]["zick_homsy_1982"]["relative_error"];
   EXPECT_GT(err, 0.0);

@@ -86,11 +86,20 @@ TEST_F(OutputFolder, AppearsOnlyOnCommit) {
   EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 1);
 }
 
-TEST_F(OutputFolder, RefusesANonEmptyFolderUnlessForced) {
+TEST_F(OutputFolder, ReplacesItsOwnFolderOnlyWhenForced) {
   const fs::path target = root_ / "out";
-  fs::create_directories(target);
-  write(target / "old.txt", "keep me");
-  EXPECT_THROW(OutputDir(target, false), common::InputError);
+  {
+    OutputDir out(target, false);
+    write(out.path() / "old.txt", "porepack's");
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(target / kOutputMarker));
+  try {
+    OutputDir again(target, false);
+    ADD_FAILURE() << "an existing folder was accepted without --force";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("give --force to replace it (porepack wrote it)"));
+  }
   EXPECT_TRUE(fs::exists(target / "old.txt"));
   {
     OutputDir out(target, true);
@@ -100,6 +109,72 @@ TEST_F(OutputFolder, RefusesANonEmptyFolderUnlessForced) {
   EXPECT_FALSE(fs::exists(target / "old.txt"));
   EXPECT_TRUE(fs::exists(target / "new.txt"));
   EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 1);
+}
+
+// The data loss of issue 15: --force replaced any folder, the user's own and the command's input.
+TEST_F(OutputFolder, ForceNeverReplacesAFolderPorepackDidNotWrite) {
+  const fs::path target = root_ / "mine";
+  fs::create_directories(target);
+  write(target / "notes.txt", "keep me");
+  try {
+    OutputDir out(target, true);
+    ADD_FAILURE() << "a folder without porepack's marker was replaced";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("porepack will not replace it, --force or not: porepack did not write it"));
+  }
+  EXPECT_TRUE(fs::exists(target / "notes.txt"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 1) << "temporary folder left";
+}
+
+TEST_F(OutputFolder, ForceNeverReplacesAFile) {
+  write(root_ / "scene.toml", "[domain]\n");
+  EXPECT_THROW(OutputDir(root_ / "scene.toml", true), common::InputError);
+  EXPECT_TRUE(fs::is_regular_file(root_ / "scene.toml"));
+  fs::create_directories(root_ / "real");
+  fs::create_directory_symlink(root_ / "real", root_ / "link");
+  EXPECT_THROW(OutputDir(root_ / "link", true), common::InputError);
+  EXPECT_TRUE(fs::is_symlink(root_ / "link"));
+}
+
+TEST_F(OutputFolder, ForceKeepsAFolderThatHoldsFilesPorepackDidNotWrite) {
+  const fs::path target = root_ / "out";
+  {
+    OutputDir out(target, false);
+    write(out.path() / "a.txt", "x");
+    fs::create_directories(out.path() / "sub");
+    write(out.path() / "sub/b.txt", "x");
+    out.declare_derived({"log.*", "#", "sub/processor*"});
+    out.commit();
+  }
+  // What the folder's scripts make may go with it...
+  write(target / "log.simpleFoam", "x");
+  fs::create_directories(target / "62" / "uniform");
+  write(target / "62/uniform/time", "x");
+  fs::create_directories(target / "sub/processor1/constant");
+  write(target / "sub/processor1/constant/f", "x");
+  EXPECT_EQ(why_not_replaceable(target, {}), "");
+  // ...but not the user's own files, nor names the patterns do not cover ("#" is a positive integer).
+  write(target / "sub/mine.txt", "keep");
+  fs::create_directories(target / "062");
+  write(target / "062/f", "keep");
+  EXPECT_THAT(why_not_replaceable(target, {}), HasSubstr("holds 2 files porepack did not write (062/f, sub/mine.txt)"));
+  EXPECT_THROW(OutputDir(target, true), common::InputError);
+  EXPECT_TRUE(fs::exists(target / "sub/mine.txt"));
+}
+
+TEST_F(OutputFolder, ForceNeverReplacesTheCommandsInput) {
+  const fs::path target = root_ / "out";
+  {
+    OutputDir out(target, false);
+    write(out.path() / "packing.csv", "x,y,z,r\n");
+    out.commit();
+  }
+  EXPECT_THAT(why_not_replaceable(target, {target / "packing.csv"}), HasSubstr("holds this command's input"));
+  EXPECT_THAT(why_not_replaceable(target, {root_ / "out/"}), HasSubstr("holds this command's input"));
+  EXPECT_THAT(why_not_replaceable(root_, {root_ / "out" / ".." / "out" / "packing.csv"}), HasSubstr("holds this command's input"));
+  EXPECT_EQ(why_not_replaceable(target, {root_ / "elsewhere.toml", root_ / "outside"}), "");
+  EXPECT_THROW(OutputDir(target, true, {target}), common::InputError);
+  EXPECT_TRUE(fs::exists(target / "packing.csv"));
 }
 
 TEST_F(OutputFolder, AcceptsAnEmptyFolderAndATrailingSlash) {

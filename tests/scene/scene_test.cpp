@@ -119,6 +119,15 @@ count = 10
   EXPECT_THAT(e, HasSubstr("s.toml:4:17: [sizes] median_radius: expected a number, got a string \"big\""));
 }
 
+// Issue 15: "got a table a table", and numbers echoed with 17 digits ("got 2.1000000000000001").
+TEST(Scene, BadValuesAreQuotedAsWritten) {
+  EXPECT_THAT(error_of(kMinimal + "seed = 2.1\n"), HasSubstr("got a number 2.1"));
+  EXPECT_THAT(error_of(kMinimal + "seed = 2.1\n"), ::testing::Not(HasSubstr("2.10000")));
+  const auto e = error_of("[domain]\nsize = [1e-2, 1e-2]\n[sizes]\nmedian_radius = { a = 1 }\n[packing]\ncount = 10\n");
+  EXPECT_THAT(e, HasSubstr("median_radius: expected a number, got a table"));
+  EXPECT_THAT(e, ::testing::Not(HasSubstr("a table a table")));
+}
+
 TEST(Scene, IntegerWhereAnIntegerIsNeeded) {
   EXPECT_THAT(error_of(kMinimal + "seed = 1.5\n"), HasSubstr("[packing] seed: expected an integer, got a number 1.5"));
 }
@@ -229,7 +238,10 @@ TEST(Scene, LatticeSetsThePeriodAndRejectsRandomKeys) {
   EXPECT_EQ(*s.packing.count, 1u);
   EXPECT_THAT(error_of(kLattice + "count = 5\n"), HasSubstr("applies to random packings only"));
   EXPECT_THAT(error_of(kLattice + "solid_fraction_ = 1\n"), HasSubstr("unknown key"));
-  EXPECT_THAT(error_of(kLattice, {"packing.solid_fraction=0.6"}), HasSubstr("(0, 0.523599] (touching spheres)"));
+  EXPECT_THAT(error_of(kLattice, {"packing.solid_fraction=0.6"}), HasSubstr("(0, 0.5235987755982988] (touching spheres)"));
+  // Issue 15: the range was printed rounded, (0, 0.523599], and refused the value it showed (it is above pi / 6).
+  EXPECT_THAT(error_of(kLattice, {"packing.solid_fraction=0.523599"}), HasSubstr("got 0.523599"));
+  EXPECT_EQ(parse_scene(kLattice, "s.toml", {"packing.solid_fraction=0.5235987755982988"}).packing.solid_fraction, 0.5235987755982988);
   EXPECT_THAT(error_of(kLattice + "[domain]\nsize = [1, 1]\n"), HasSubstr("[domain] does not apply to a lattice"));
   EXPECT_THAT(error_of(kMinimal + "solid_fraction = 0.3\n"), HasSubstr("applies only with lattice"));
   std::string ln = kLattice;
