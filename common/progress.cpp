@@ -35,8 +35,9 @@ Progress::~Progress() {
 }
 
 void Progress::update(std::size_t done) {
-  if ((++calls_ & 1023u) != 0) return;
-  throw_if_interrupted();
+  throw_if_interrupted();  // every call: a loop of few, slow items (the field's rows) must stop too
+  // The clock every 1024 calls, and every call for the first 1024 items, each of which may be slow.
+  if ((++calls_ & 1023u) != 0 && done >= 1024) return;
   if (!enabled_) return;
   const auto now = Clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();

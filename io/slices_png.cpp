@@ -1,5 +1,7 @@
 #include "io/slices_png.hpp"
 
+#include "common/interrupt.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,6 +37,7 @@ void write_slices_png(const std::filesystem::path& dir, const packer::Packing& p
   const int height = std::max(1, static_cast<int>(std::lround(d.size_y / px)));
   const double log_lo = std::log(r_lo), span = std::max(1e-300, std::log(r_hi) - log_lo);
   for (std::size_t k = 0; k < heights.size(); ++k) {
+    common::throw_if_interrupted();
     const double z = heights[k];
     vtkNew<vtkImageData> image;
     image->SetDimensions(width, height, 1);

@@ -18,6 +18,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 
 namespace porepack::io {
 namespace {
@@ -45,6 +46,7 @@ void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface
   if (ascii) {
     out << "solid " << solid << "\n";
     for (const auto& t : s.triangles) {
+      if ((&t - s.triangles.data()) % 65536 == 65535) common::throw_if_interrupted();
       const Vec3 n = unit_normal(s, t);
       out << fmt::format("  facet normal {:.9g} {:.9g} {:.9g}\n    outer loop\n", n.x(), n.y(), n.z());
       for (auto v : t) out << fmt::format("      vertex {:.12g} {:.12g} {:.12g}\n", s.points[v].x(), s.points[v].y(), s.points[v].z());
@@ -59,6 +61,7 @@ void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface
     const auto count = static_cast<std::uint32_t>(s.triangles.size());
     out.write(reinterpret_cast<const char*>(&count), 4);
     for (const auto& t : s.triangles) {
+      if ((&t - s.triangles.data()) % 65536 == 65535) common::throw_if_interrupted();
       const Vec3 n = unit_normal(s, t);
       for (int k = 0; k < 3; ++k) put_float(out, n[k]);
       for (auto v : t)

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "common/interrupt.hpp"
+
 namespace porepack::meshing {
 namespace {
 
@@ -47,6 +49,7 @@ std::pair<Vec3, double> pore_point(const std::vector<PlacedSphere>& spheres, con
   Vec3 best = box.lo;
   double best_clearance = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < cells[0]; i += stride) {
+    common::throw_if_interrupted();
     for (int j = 0; j < cells[1]; j += stride) {
       for (int k = 0; k < cells[2]; k += stride) {
         const Vec3 p = box.lo + (Vec3(i, j, k) + frac).cwiseProduct(h);
@@ -122,7 +125,8 @@ std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
       if ((p - s->centre).squaredNorm() < s->radius * s->radius) return false;
     return true;
   };
-  for (int i = (stride[0] - 1) / 2; i < n[0]; i += stride[0])
+  for (int i = (stride[0] - 1) / 2; i < n[0]; i += stride[0]) {
+    common::throw_if_interrupted();
     for (int j = (stride[1] - 1) / 2; j < n[1]; j += stride[1])
       for (int k = (stride[2] - 1) / 2; k < n[2]; k += stride[2]) {
         const Vec3 c = plan.box.lo + (Vec3(i, j, k) + Vec3::Constant(0.5)).cwiseProduct(h);
@@ -144,6 +148,7 @@ std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
           counted += in_fluid(q) ? 1 : 0;
         }
       }
+  }
   if (!(sampled > 0)) return std::nullopt;
   return counted * (static_cast<double>(n[0]) * n[1] * n[2]) / sampled;
 }
@@ -152,6 +157,7 @@ TriangleSurface build_surface(const MeshPlan& plan) {
   const double facet = plan.spec.facet_size * plan.surface_cell;
   TriangleSurface surface;
   for (std::size_t k = 0; k < plan.spheres.size(); ++k) {
+    common::throw_if_interrupted();
     const auto& s = plan.spheres[k];
     surface.append(geodesic_sphere(s.centre, s.radius, geodesic_frequency(s.radius, facet)), static_cast<std::int32_t>(k));
   }

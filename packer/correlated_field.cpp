@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <gsl/gsl_randist.h>
 
+#include "common/interrupt.hpp"
 #include "common/progress.hpp"
 #include "packer/random_stream.hpp"
 
@@ -61,12 +62,14 @@ double image_sum(const FieldSpec& s, double hx, double hy, double hz) {
   const int ky = static_cast<int>(std::ceil(cut * s.length_y / s.size_y)) + 1;
   const double tz = hz / s.length_z;
   double c = 0;
-  for (int a = -kx; a <= kx; ++a)
+  for (int a = -kx; a <= kx; ++a) {
+    common::throw_if_interrupted();  // 10^8 images where the lengths are far beyond the domain
     for (int b = -ky; b <= ky; ++b) {
       const double tx = (hx + a * s.size_x) / s.length_x, ty = (hy + b * s.size_y) / s.length_y;
       const double d = std::sqrt(tx * tx + ty * ty + tz * tz);
       if (d <= cut) c += std::exp(-d);
     }
+  }
   return c;
 }
 }  // namespace
@@ -110,18 +113,22 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
     for (int c = 0; c < m; ++c) {
       const double hz = std::min(c, m - c) * f.dz / s.length_z;
       const double hz2 = hz * hz;
-      for (int b = 0; b < f.ny; ++b)
+      for (int b = 0; b < f.ny; ++b) {
         for (int a = 0; a < f.nx; ++a) {
           double cov = 0;
-          for (double x2 : tx[a])
+          for (double x2 : tx[a]) {
+            // With lengths far beyond the domain one node sums 10^8 images: look for Ctrl-C within it.
+            common::throw_if_interrupted();
             for (double y2 : ty[b]) {
               const double d2 = x2 + y2 + hz2;
               if (d2 <= cut * cut) cov += std::exp(-std::sqrt(d2));
             }
+          }
           auto& e = buf[(static_cast<std::size_t>(c) * f.ny + b) * f.nx + a];
           e[0] = cov / c0;
           e[1] = 0;
         }
+      }
       progress.update(static_cast<std::size_t>(c) + 1);
     }
     progress.finish();

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "common/interrupt.hpp"
 #include "common/progress.hpp"
 #include "packer/random_stream.hpp"
 #include "packer/rolling.hpp"
@@ -106,6 +107,7 @@ class Rearranger {
   // Moves p along O_t (Eqs. 3.4-3.8) until it overlaps no registered sphere and not the floor.
   bool remove_overlaps(Vec3& p, double r) {
     for (int move = 0; move <= spec_.max_moves; ++move) {
+      if ((move & 4095) == 4095) common::throw_if_interrupted();  // max_moves may be 10^8 for one sphere
       Vec3 o = Vec3::Zero();
       bool overlapping = false;
       if (p.z() - r < -kOverlapTol * r) {

@@ -277,6 +277,28 @@ TEST_F(Cli, ACorruptCaseJsonIsNamed) {
   EXPECT_THAT(r.output, HasSubstr("case.json': "));
 }
 
+// Issue 15: mesh, case and slices ran to the end and exited 0 after Ctrl-C or SIGTERM, and the correlated
+// field of lengths far beyond the domain ignored both. Each of these runs for several seconds (a fine mesh of
+// the box, many slices, a field of 10^8 images a node) and must stop within a second of the signal.
+TEST_F(Cli, CtrlCStopsMeshCaseAndSlices) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  std::ofstream(dir_ / "long.toml") << slurp(scene()) << "\n[correlation]\nlengths = [1.0, 1.0, 1.0]\n";  // 250 times the domain
+  for (const auto& [what, signal] : {std::pair{"pack " + out("long.toml") + " -o " + out("m"), "INT"},
+                                     // One sphere's overlap removal may take 10^8 moves (issue 15): it looks for a signal too.
+                                     std::pair{"pack " + scene() + " -o " + out("m") + " --set packing.max_moves=100000000", "TERM"},
+                                     std::pair{"mesh " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160", "INT"},
+                                     std::pair{"case " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160", "TERM"},
+                                     std::pair{"slices " + out("p") + " -o " + out("m") + " --every 1 --width 4000", "INT"}}) {
+    const std::string cmd = std::string(POREPACK_BINARY) + " --quiet " + what + " >/dev/null 2>&1 & pid=$!; sleep 1; kill -" + signal +
+                            " $pid; s=$(date +%s%N); wait $pid; rc=$?; echo $(( ($(date +%s%N) - s) / 1000000 )) >" + out("ms") + "; exit $rc";
+    const int status = std::system(("bash -c '" + cmd + "'").c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 130) << what;
+    EXPECT_LT(std::stol(slurp(dir_ / "ms")), 1000) << what << ": milliseconds from the signal to the exit";
+    fs::remove(dir_ / "ms");
+    EXPECT_EQ(entries(), 2u) << what << ": output or temporary folder left behind";  // p and long.toml
+  }
+}
+
 TEST_F(Cli, CtrlCLeavesNothingHalfWritten) {
   const std::string cmd = std::string(POREPACK_BINARY) + " --quiet pack " + scene() + " -o " + out("big") +
                           " --set packing.count=3000000 >/dev/null 2>&1 & pid=$!; sleep 1; kill -INT $pid; wait $pid";
