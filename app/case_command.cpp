@@ -16,6 +16,7 @@
 #include "common/progress.hpp"
 #include "foam_cases/case_writer.hpp"
 #include "foam_cases/permeability.hpp"
+#include "foam_cases/run_cost.hpp"
 #include "io/output_dir.hpp"
 #include "io/surface_files.hpp"
 #include "meshing/mesh_plan.hpp"
@@ -247,6 +248,41 @@ void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* 
              s.smallest_diameter / m.surface_cell, 100 * s.solid_share, fix);
 }
 
+// A case that needs more memory than this is said to be large before it is written (issue 15's goal: nothing
+// grows past 8 GB without having said so).
+constexpr double kLargeMeshBytes = 8e9;
+
+// A duration for a person: seconds, minutes or hours.
+std::string duration(double s) {
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+// What the case will cost to mesh, from the cell estimate, before anything runs; a warning where it is more
+// than this machine has or more than an hour.
+void print_cost(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
+  if (!plan.estimated_cells || (coarse && !coarse->estimated_cells)) return;
+  const auto cost = foam_cases::estimate_run_cost(*plan.estimated_cells, coarse ? *coarse->estimated_cells : 0);
+  const double have = foam_cases::physical_memory_bytes();
+  fmt::print("  cost, from the estimate{}: snappyHexMesh about {:.2g} GB of memory in all (N ranks share it), about {} serially or {} on "
+             "2 ranks (a random packing's rate on this 2-core machine: docs/meshing.md, \"How many cells\")\n",
+             coarse ? " with coarse/" : "", cost.snappy_bytes / 1e9, duration(cost.mesh_seconds_serial), duration(cost.mesh_seconds_two_ranks));
+  if (have > 0 && cost.snappy_bytes > have) {
+    std::fflush(stdout);
+    fmt::print(stderr,
+               "warning: meshing this case needs about {:.2g} GB, more than this machine's {:.2g} GB: run its Allrun with -np N where "
+               "N ranks have that much between them (a cluster: docs/flow.md), or lower [mesh] cells_per_diameter (now {:g}; the memory "
+               "goes as its cube) or the box\n",
+               cost.snappy_bytes / 1e9, have / 1e9, plan.spec.cells_per_diameter);
+  } else if (cost.mesh_seconds_two_ranks > 3600 || cost.snappy_bytes > kLargeMeshBytes) {
+    std::fflush(stdout);
+    fmt::print(stderr, "warning: a large case: meshing it takes about {:.2g} GB and {} on 2 ranks of this machine ({} serially); [mesh] "
+                       "cells_per_diameter (now {:g}) sets both, as its cube\n",
+               cost.snappy_bytes / 1e9, duration(cost.mesh_seconds_two_ranks), duration(cost.mesh_seconds_serial), plan.spec.cells_per_diameter);
+  }
+}
+
 // What porepack can tell before meshing about how far the case's k will be from the packing's.
 void warn_plan(const Planned& planned, const meshing::MeshPlan* coarse) {
   warn_unrepresentative(planned.plan, planned.bulk_porosity, planned.loaded.scene.mesh.box_z.has_value());
@@ -315,6 +351,7 @@ int run_case(const MeshOptions& opt) {
                                  planned.coarse->spec.cells_per_diameter < kEstimateCloseFrom ? ", an estimate that can be far above below 16 per D" : "")
                    : std::string(),
                flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
+  print_cost(planned.plan, coarse);
   warn_plan(planned, coarse);
   foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
                          coarse);

@@ -362,6 +362,23 @@ TEST_F(Cli, ForceReplacesARunCaseButNotTheUsersFiles) {
   EXPECT_TRUE(fs::exists(dir_ / "c" / "my.foam"));
 }
 
+// Issue 15: a case of 7.66 M cells (the README's minimal scene at the default preset) was written without a
+// word of its cost. porepack case now says what meshing it will take, and warns beyond 8 GB or this machine.
+TEST_F(Cli, CaseSaysWhatMeshingItWillCost) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  auto r = run("case " + out("p") + " -o " + out("small") + " --set mesh.cells_per_diameter=8");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cost, from the estimate: snappyHexMesh about"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("warning: a large case")));
+  // Many cells, few triangles: one sphere of a lattice, finely meshed.
+  std::ofstream(dir_ / "sc.toml") << "[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"sc\"\n"
+                                     "solid_fraction = 0.343\n";
+  ASSERT_EQ(run("pack " + out("sc.toml") + " -o " + out("sc")).code, 0);
+  r = run("case " + out("sc") + " -o " + out("large") + " --set mesh.cells_per_diameter=300 --set flow.extrapolate=false");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::AnyOf(HasSubstr("warning: a large case"), HasSubstr("more than this machine's")));
+}
+
 TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
   const auto before = fs::last_write_time(dir_ / "p/packing.csv");

@@ -1,0 +1,30 @@
+#pragma once
+// What an OpenFOAM case will cost to mesh, estimated from its cell count before anything runs, so that
+// `porepack case` can say it (and warn) before a user starts a run this machine cannot finish.
+#include <cstddef>
+
+namespace porepack::foam_cases {
+
+/// Peak resident memory of snappyHexMesh per cell of the mesh it makes (bytes): 849 MB for 286 k cells of
+/// a 40-sphere packing, serially (../shared/notes/openfoam-v1912.md). N ranks share the cells.
+inline constexpr double kSnappyBytesPerCell = 3.0e3;
+/// Wall seconds of snappyHexMesh per cell of a random packing's mesh, serially and on 2 ranks: the quick
+/// start's packing at 24 cells per D (docs/accuracy-cost.md, "Two MPI ranks": 229 s for 313 426 cells, 123 s
+/// for 313 322). Lattices mesh faster per cell.
+inline constexpr double kMeshSecondsPerCellSerial = 0.73e-3;
+inline constexpr double kMeshSecondsPerCellTwoRanks = 0.39e-3;
+
+/// The estimate for a case whose meshes have these cell counts (the run's, and coarse/'s), made one
+/// after another: the memory is the largest mesh's, the time the sum.
+struct RunCost {
+  double cells = 0;                ///< all meshes
+  double snappy_bytes = 0;         ///< peak memory of snappyHexMesh, all ranks together (bytes)
+  double mesh_seconds_serial = 0;  ///< wall time of snappyHexMesh serially (s)
+  double mesh_seconds_two_ranks = 0;
+};
+RunCost estimate_run_cost(double cells, double coarse_cells = 0);
+
+/// Physical memory of this machine (bytes); 0 if unknown.
+double physical_memory_bytes();
+
+}  // namespace porepack::foam_cases
