@@ -20,6 +20,9 @@ namespace {
 using common::InputError;
 using nlohmann::json;
 constexpr double kDarcy = 9.869233e-13;  // m^2
+// A run whose k moved by more than this over its last tenth of iterations is reported as not converged in k.
+constexpr double kDriftWarning = 0.005;
+
 // A mesh whose solid volume is this far (relative) from the spheres' it was made from does not resolve
 // them: the quick start's packing at 8 cells per diameter was +17% (k -33% against the finest mesh), at
 // 12 +6% (docs/accuracy-cost.md); a lost sphere is -100%.
@@ -101,6 +104,12 @@ Run read_run(const fs::path& dir, const std::string& folder, const std::string& 
     throw InputError(fmt::format("'{}': no volume in the header or no (x y z) row", dat.string()));
   for (int k = 0; k < 3; ++k) r.integral[k] = std::stod(m[k + 1]);
   return r;
+}
+
+// How much k moved over the last tenth of a run's iterations: what the stopping rule left.
+double last_tenth_drift(const Run& r) {
+  const auto& h = r.gradient_history;
+  return h.size() >= 10 ? std::abs(h.back() / h[h.size() - h.size() / 10 - 1] - 1) : 0.0;
 }
 
 // nFaces of a patch in constant/polyMesh/boundary (-1 if not found).
@@ -196,10 +205,7 @@ std::string results_of(const fs::path& case_dir) {
     json col;
     for (int i = 0; i < 3; ++i) tensor[i][r.axis] = nu * (r.integral[i] / v_box) / r.gradient;
     const double us = r.integral[r.axis] / v_box;
-    // How much k moved over the last tenth of the iterations: what the stopping rule left.
-    double drift = 0;
-    const auto& h = r.gradient_history;
-    if (h.size() >= 10) drift = std::abs(h.back() / h[h.size() - h.size() / 10 - 1] - 1);
+    const double drift = last_tenth_drift(r);
     run_json.push_back({{"folder", r.folder},
                         {"direction", r.direction},
                         {"k_m2", tensor[r.axis][r.axis]},
@@ -242,7 +248,8 @@ std::string results_of(const fs::path& case_dir) {
                                               "cells per diameter; a log-normal one falls more steeply from 24 on, and this k0 still lay within "
                                               "2% of where its finest meshes point (docs/accuracy-cost.md); the reported permeability is k0"}};
     run_json.push_back({{"folder", c.folder}, {"direction", c.direction}, {"k_m2", kc}, {"iterations", c.iterations},
-                        {"converged", c.converged}, {"algorithm", algorithm(c)}, {"cpu_seconds", c.execution_time}});
+                        {"converged", c.converged}, {"k_change_last_tenth", last_tenth_drift(c)}, {"algorithm", algorithm(c)},
+                        {"cpu_seconds", c.execution_time}});
     retried = retried || c.retried;
     if (!c.converged) out["converged_coarse"] = false;
   }
@@ -292,6 +299,14 @@ std::string results_of(const fs::path& case_dir) {
                                      small["smallest_cells_across"].get<double>(), 100 * small["sphere_volume_share"].get<double>(),
                                      small["under_cells_across"].get<double>()));
   };
+  // A run the residuals stopped while k still moved: its k is that far from the converged one (a random
+  // packing's 32-cell mesh at draft's 1e-3 stopped with k moving 1.9% over its last tenth, 2026-12-17).
+  for (const auto& r : run_json)
+    if (const double d = r.value("k_change_last_tenth", 0.0); d > kDriftWarning)
+      warnings.push_back(fmt::format("k of the run in {} still moved by {:.2g}% over its last tenth of iterations when [flow] tolerance{} "
+                                     "stopped it: it is that far from converged; a tighter tolerance (standard's 1e-4) converges it",
+                                     r["folder"].get<std::string>(), 100 * d,
+                                     info.contains("tolerance") ? fmt::format(" = {:g}", info["tolerance"].get<double>()) : std::string()));
   if (info.contains("packing_bulk_porosity")) {
     const double box = info.at("porosity").at("box_packed").get<double>(), bulk = info["packing_bulk_porosity"].get<double>();
     if (!meshing::stands_for_packing(box, bulk))

@@ -271,6 +271,34 @@ TEST(Permeability, KFromTheLogAndTheFlowRate) {
   EXPECT_NEAR(j["references"]["zick_homsy_1982"]["k_over_a2"].get<double>(), 0.04207, 1e-12);
 }
 
+// A run the residuals stopped while k still moved is said to be unconverged in k (a random packing at 32 cells
+// per D and draft's 1e-3 stopped with k moving 1.9% over its last tenth).
+TEST(Permeability, WarnsWhenKStillMovedAtTheEnd) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0.1 -0.2)", 3.0);
+  std::ostringstream log;
+  for (int i = 1; i <= 40; ++i)  // the gradient still falls by 0.1% an iteration at the end
+    log << "Time = " << i << "\n\nPressure gradient source: uncorrected Ubar = 1, pressure gradient = " << 2.0e-6 * (1 + 0.001 * (40 - i))
+        << "\n";
+  std::ofstream(dir.path / "log.simpleFoam") << log.str() << "ExecutionTime = 1.5 s  ClockTime = 2 s\n\nSIMPLE solution converged in 40 "
+                                                              "iterations\n\nEnd\n\n";
+  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_NEAR(j["runs"][0]["k_change_last_tenth"].get<double>(), 0.004 / 1.004, 1e-9);
+  bool warned = false;
+  for (const auto& w : j["warnings"]) warned |= w.get<std::string>().find("still moved by 0.4%") != std::string::npos;
+  EXPECT_FALSE(warned) << "0.4% is under the 0.5% the warning starts at";
+  std::ostringstream log2;
+  for (int i = 1; i <= 40; ++i)
+    log2 << "Time = " << i << "\n\nPressure gradient source: uncorrected Ubar = 1, pressure gradient = " << 2.0e-6 * (1 + 0.005 * (40 - i))
+         << "\n";
+  std::ofstream(dir.path / "log.simpleFoam") << log2.str() << "ExecutionTime = 1.5 s  ClockTime = 2 s\n\nSIMPLE solution converged in 40 "
+                                                               "iterations\n\nEnd\n\n";
+  const auto j2 = nlohmann::json::parse(permeability_results(dir.path));
+  ASSERT_FALSE(j2["warnings"].empty());
+  EXPECT_THAT(j2["warnings"][0].get<std::string>(), ::testing::HasSubstr("still moved by 2% over its last tenth"));
+}
+
 TEST(Permeability, UnfinishedOrMissingRunsNameTheFile) {
   TempDir dir;
   fake_case(dir.path);
