@@ -3,6 +3,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <numbers>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -40,6 +42,30 @@ int write_lattice(const scene::Scene& sc, const PackOptions& opt, io::OutputDir&
   fmt::print("porosity {:.6f} (exact); wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json}}\n", 1 - sc.packing.solid_fraction,
              out.target().string());
   return 0;
+}
+
+// The bulk window is measured after the packing, but a packing whose spheres could not fill it even at a porosity
+// of kLoosestPorosity is refused before the rearrangement, not after it (issue 15: margin = 1000 failed after 1.76 s
+// of 1.9 s).
+constexpr double kLoosestPorosity = 0.7;
+
+void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, const scene::Scene& sc) {
+  double solid = 0, sum_d = 0, d_max = 0;
+  for (const auto& s : placed.spheres) {
+    solid += 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+    sum_d += 2 * s.radius;
+    d_max = std::max(d_max, 2 * s.radius);
+  }
+  if (placed.spheres.empty()) return;
+  const double d = sum_d / static_cast<double>(placed.spheres.size());
+  const double thickest = solid / (placed.domain.size_x * placed.domain.size_y * (1 - kLoosestPorosity)) + d_max;
+  if (thickest > 2 * sc.analysis.margin * d) return;
+  throw common::InputError(fmt::format(
+      "{}: {} spheres in a {} x {} m domain pack at most {:.3g} mean diameters thick (at a porosity of {}), too thin for a bulk window "
+      "with [analysis] margin = {} (it needs more than {} mean diameters); lower [analysis] margin or pack more spheres "
+      "([packing] count)",
+      sc.source, placed.spheres.size(), placed.domain.size_x, placed.domain.size_y, thickest / d, kLoosestPorosity, sc.analysis.margin,
+      2 * sc.analysis.margin));
 }
 
 }  // namespace
@@ -106,6 +132,7 @@ int run_pack(const PackOptions& opt) {
   }
   info.timings["placement"] = clock.seconds();
   info.stage = "initial_placement";
+  if (p.rearrange) refuse_a_packing_too_thin_for_its_window(packing, sc);
   info.initial_porosity_eq_3_3 = packer::initial_porosity_eq_3_3(packing);
   if (p.rearrange) {
     clock = {};

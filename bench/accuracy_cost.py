@@ -300,7 +300,8 @@ def comparison_section(current, cyclic):
     out = ["", "### Plain patches against cyclic pairs", "",
            "The same packing and box, each mesh from the same triangles: meshed now (plain patches on the box while "
            f"snappyHexMesh meshes, coupled as cyclicAMI afterwards, {RANDOM_NP} ranks) and before 2026-12-17 (cyclic pairs "
-           "from the start, serial). Allrun is the whole case, meshing and solving.", "",
+           "from the start, serial). Allrun is the whole case, meshing and solving; the cyclic runs were timed on other days, "
+           "when the machine was faster (the pair measured in one sitting is in \"Two MPI ranks\").", "",
            "| cells per D | cells (plain / cyclic) | k plain (m²) | k cyclic (m²) | plain vs cyclic | mesh porosity (plain / cyclic) | "
            "Allrun plain (s) | Allrun cyclic (s) |", "|---|---|---|---|---|---|---|---|"]
     for c in rows:

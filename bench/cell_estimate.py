@@ -26,7 +26,9 @@ FITTED = {"sc c=0.125 cpd=32", "sc c=0.125 cpd=64", "sc c=0.343 cpd=16", "sc c=0
 
 
 def main():
-    records = json.loads(ac.CACHE.read_text())
+    # This meshing's runs, and the cyclic meshing's where a mesh was not made again (their cell counts differ by
+    # tenths of a per cent: docs/accuracy-cost.md, "Plain patches against cyclic pairs").
+    records = {**(json.loads(ac.CYCLIC.read_text()) if ac.CYCLIC.exists() else {}), **json.loads(ac.CACHE.read_text())}
     rows, packs = [], {}
     with tempfile.TemporaryDirectory(prefix="porepack-est-") as tmp:
         work = pathlib.Path(tmp)

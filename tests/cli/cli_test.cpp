@@ -214,8 +214,9 @@ TEST_F(Cli, BadSceneIsExitThreeWithFileAndLine) {
 }
 
 TEST_F(Cli, FailureLeavesNothingBehind) {
-  // A margin too wide for the packing fails after placement, inside the output stage.
-  const auto r = run("pack " + scene() + " -o " + out("p") + " --set analysis.margin=500");
+  // A margin too wide for the packing as packed (about 12 diameters thick), though not for the loosest it could
+  // have been, fails after the packing, inside the output stage.
+  const auto r = run("pack " + scene() + " -o " + out("p") + " --set analysis.margin=8");
   EXPECT_EQ(r.code, 3);
   EXPECT_THAT(r.output, HasSubstr("[analysis] the packing is"));
   EXPECT_EQ(entries(), 0u);
@@ -377,6 +378,22 @@ TEST_F(Cli, CaseSaysWhatMeshingItWillCost) {
   r = run("case " + out("sc") + " -o " + out("large") + " --set mesh.cells_per_diameter=300 --set flow.extrapolate=false");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_THAT(r.output, ::testing::AnyOf(HasSubstr("warning: a large case"), HasSubstr("more than this machine's")));
+}
+
+// Issue 15 item 11: a bulk window the packing can never fill was refused only after the packing.
+TEST_F(Cli, AWindowTooThickForThePackingIsRefusedBeforePacking) {
+  const auto r = run("pack " + scene() + " -o " + out("p") + " --set analysis.margin=1000");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("too thin for a bulk window with [analysis] margin = 1000"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("rearrangement")));
+  for (const char* count : {"1", "2"}) {
+    const auto few = run("pack " + scene() + " -o " + out("p") + " --set packing.count=" + count);
+    EXPECT_EQ(few.code, 3) << few.output;
+    EXPECT_THAT(few.output, HasSubstr("lower [analysis] margin or pack more spheres")) << count;
+  }
+  // Below the bound it still packs: 600 spheres are about 12 diameters thick; margin 3 needs 6.
+  EXPECT_EQ(run("pack " + scene() + " -o " + out("ok") + " --set analysis.margin=3").code, 0);
+  EXPECT_EQ(entries(), 1u);
 }
 
 TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
