@@ -560,6 +560,18 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   f.tolerance = fl.number("tolerance", [](double v) { return v > 0 && v < 0.1; }, "in (0, 0.1)").value_or(acc.tolerance);
   f.max_iterations = static_cast<int>(fl.integer("max_iterations", 10, 1'000'000).value_or(acc.max_iterations));
 
+  // A sphere wider than the lateral period overlaps its own image across it, which no move can undo
+  // (issue 15: domain.size = [1e-4, 1e-4] with 0.2 mm spheres packed to porosity -1.24).
+  if (!lattice) {
+    const double d_max = 2 * sc.size_distribution().max_radius();
+    const double period = std::min(sc.domain.size_x, sc.domain.size_y);
+    if (d_max > period)
+      throw InputError(fmt::format("{}: [sizes] allows spheres up to {:.4g} m across, wider than the lateral period {:.4g} m ([domain] "
+                                   "size): such a sphere overlaps its own periodic image; widen [domain] size to at least {:.4g} m or "
+                                   "narrow [sizes] (sigma, truncation, the table)",
+                                   source, d_max, period, d_max));
+  }
+
   // [mesh]
   const SectionReader me(section_table(root, "mesh", loc), "mesh", loc,
                          {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "stl"});

@@ -128,6 +128,15 @@ TEST(Scene, BadValuesAreQuotedAsWritten) {
   EXPECT_THAT(e, ::testing::Not(HasSubstr("a table a table")));
 }
 
+// Issue 15 item 4: spheres wider than the lateral period overlapped their own images (porosity -1.24, -34.3).
+TEST(Scene, SpheresWiderThanThePeriodAreRefused) {
+  EXPECT_THAT(error_of(kMinimal, {"domain.size=[1e-4, 1e-4]"}), HasSubstr("wider than the lateral period 0.0001 m"));
+  EXPECT_THAT(error_of(kMinimal, {"domain.size=[2e-3, 2e-3]", "sizes.sigma=2.0"}), HasSubstr("overlaps its own periodic image"));
+  EXPECT_THAT(error_of(kMinimal, {"domain.size=[2e-3, 2e-3]", "sizes.sigma=1.0"}), HasSubstr("widen [domain] size to at least"));
+  // A sphere exactly as wide as the period touches its image: allowed (uniform, d = 2 r_o = 5e-4).
+  EXPECT_EQ(error_of(kMinimal, {"domain.size=[5e-4, 1e-3]", "sizes.distribution=\"uniform\""}), "no error");
+}
+
 TEST(Scene, IntegerWhereAnIntegerIsNeeded) {
   EXPECT_THAT(error_of(kMinimal + "seed = 1.5\n"), HasSubstr("[packing] seed: expected an integer, got a number 1.5"));
 }
