@@ -13,6 +13,7 @@
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "common/progress.hpp"
+#include "foam_cases/run_cost.hpp"
 #include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
 #include "io/packing_vtp.hpp"
@@ -49,6 +50,31 @@ int write_lattice(const scene::Scene& sc, const PackOptions& opt, io::OutputDir&
 // of 1.9 s).
 constexpr double kLoosestPorosity = 0.7;
 
+// The porosity profile's slabs at most: 10^7 (issue 15: profile_bin = 1e-9 ended in bad_alloc after 72 s).
+constexpr double kMaxProfileSlabs = 1e7;
+// Peak memory of a packing per sphere (bytes), rounded up from docs/performance.md's 127 to 149 at 10^6.
+constexpr double kPackBytesPerSphere = 150;
+
+// What the packing will need in memory, from the scene, before anything is drawn: refused above this machine's
+// memory, said above 8 GB.
+void check_packing_memory(const scene::Scene& sc) {
+  const auto dist = sc.size_distribution();
+  const double mean_volume = 4.0 / 3.0 * std::numbers::pi * dist.moment(3);
+  const double n = sc.packing.count ? static_cast<double>(*sc.packing.count)
+                                    : sc.domain.size_x * sc.domain.size_y * sc.domain.height.value_or(0) *
+                                          (1 - sc.packing.initial_porosity) / mean_volume;
+  const double bytes = n * kPackBytesPerSphere;
+  const double have = foam_cases::physical_memory_bytes();
+  const std::string what = sc.packing.count ? "[packing] count" : "[domain] height (by Eq. 3.3)";
+  if (have > 0 && bytes > have)
+    throw common::InputError(fmt::format("{}: {} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md), "
+                                         "more than this machine's {:.3g} GB; pack fewer",
+                                         sc.source, n, what, bytes / 1e9, kPackBytesPerSphere, have / 1e9));
+  if (bytes > 8e9)
+    fmt::print(stderr, "warning: {:.3g} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md)\n", n, what,
+               bytes / 1e9, kPackBytesPerSphere);
+}
+
 void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, const scene::Scene& sc) {
   double solid = 0, sum_d = 0, d_max = 0;
   for (const auto& s : placed.spheres) {
@@ -58,13 +84,21 @@ void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, con
   }
   if (placed.spheres.empty()) return;
   const double d = sum_d / static_cast<double>(placed.spheres.size());
-  const double thickest = solid / (placed.domain.size_x * placed.domain.size_y * (1 - kLoosestPorosity)) + d_max;
+  // The placement itself (rearrange = false) is as loose as phi_0.
+  const double loosest = std::max(kLoosestPorosity, sc.packing.initial_porosity);
+  const double thickest = solid / (placed.domain.size_x * placed.domain.size_y * (1 - loosest)) + d_max;
+  const double slabs = thickest / (sc.analysis.profile_bin * d);
+  if (slabs > kMaxProfileSlabs)
+    throw common::InputError(fmt::format("{}: [analysis] profile_bin = {} mean diameters cuts a packing up to {:.3g} mean diameters thick "
+                                         "into up to {:.3g} slabs, more than the {:g} a profile may have; give at least {:.3g}",
+                                         sc.source, sc.analysis.profile_bin, thickest / d, slabs, kMaxProfileSlabs,
+                                         thickest / d / kMaxProfileSlabs));
   if (thickest > 2 * sc.analysis.margin * d) return;
   throw common::InputError(fmt::format(
       "{}: {} spheres in a {} x {} m domain pack at most {:.3g} mean diameters thick (at a porosity of {}), too thin for a bulk window "
       "with [analysis] margin = {} (it needs more than {} mean diameters); lower [analysis] margin or pack more spheres "
       "([packing] count)",
-      sc.source, placed.spheres.size(), placed.domain.size_x, placed.domain.size_y, thickest / d, kLoosestPorosity, sc.analysis.margin,
+      sc.source, placed.spheres.size(), placed.domain.size_x, placed.domain.size_y, thickest / d, loosest, sc.analysis.margin,
       2 * sc.analysis.margin));
 }
 
@@ -88,6 +122,7 @@ int run_pack(const PackOptions& opt) {
   fmt::print("\n");
   std::fflush(stdout);
 
+  check_packing_memory(sc);
   io::RunInfo info;
   common::Stopwatch clock;
   if (sc.packing.target_porosity && sc.packing.rearrange) {
@@ -132,7 +167,7 @@ int run_pack(const PackOptions& opt) {
   }
   info.timings["placement"] = clock.seconds();
   info.stage = "initial_placement";
-  if (p.rearrange) refuse_a_packing_too_thin_for_its_window(packing, sc);
+  refuse_a_packing_too_thin_for_its_window(packing, sc);
   info.initial_porosity_eq_3_3 = packer::initial_porosity_eq_3_3(packing);
   if (p.rearrange) {
     clock = {};

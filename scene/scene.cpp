@@ -530,7 +530,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   a.margin = an.number("margin", [](double v) { return v >= 0 && v <= 1000; }, "in [0, 1000] mean diameters").value_or(3.0);
   a.rdf = an.boolean("rdf").value_or(true);
   a.rdf_max = an.number("rdf_max", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] mean diameters").value_or(5.0);
-  a.rdf_bin = an.number("rdf_bin", [&](double v) { return v > 0 && v <= a.rdf_max; }, "> 0 and <= rdf_max").value_or(0.02);
+  // At most 10^6 bins: g(r) needs far fewer, and 5 / 1e-9 of them grew to 24 GB (issue 15).
+  a.rdf_bin = an.number("rdf_bin", [&](double v) { return v >= a.rdf_max * 1e-6 && v <= a.rdf_max; },
+                        fmt::format("in [rdf_max / 10^6, rdf_max] = [{:.3g}, {}] mean diameters", a.rdf_max * 1e-6, a.rdf_max))
+                  .value_or(0.02);
   a.profile_bin = an.number("profile_bin", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] mean diameters").value_or(0.1);
   a.contact_tolerance =
       an.number("contact_tolerance", [](double v) { return v >= 0 && v < 0.1; }, "in [0, 0.1) (relative gap)").value_or(1e-6);

@@ -396,6 +396,21 @@ TEST_F(Cli, AWindowTooThickForThePackingIsRefusedBeforePacking) {
   EXPECT_EQ(entries(), 1u);
 }
 
+// Issue 15 item 3: sizes that follow from the scene are checked before the work (count = 1e9 and profile_bin =
+// 1e-9 ended in bad_alloc after 72-94 s; rdf_bin = 1e-9 grew to 24 GB).
+TEST_F(Cli, WorkBeyondTheMachineIsRefusedBeforeItStarts) {
+  auto r = run("pack " + scene() + " -o " + out("p") + " --set packing.count=1000000000");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("spheres ([packing] count) need about 150 GB to pack"));
+  r = run("pack " + scene() + " -o " + out("p") + " --set analysis.profile_bin=1e-9");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("profile_bin = 1e-09 mean diameters cuts a packing"));
+  r = run("pack " + scene() + " -o " + out("p") + " --set analysis.rdf_bin=1e-9");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("rdf_bin: must be in [rdf_max / 10^6, rdf_max] = [5e-06, 5]"));
+  EXPECT_EQ(entries(), 0u);
+}
+
 TEST_F(Cli, ReuseKeepsAnOutputOfTheSameScene) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
   const auto before = fs::last_write_time(dir_ / "p/packing.csv");
