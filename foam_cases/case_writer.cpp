@@ -512,10 +512,14 @@ std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse) {
   std::vector<std::string> folders;
   for (std::size_t k = 0; k < flow.directions.size(); ++k) folders.push_back(k == 0 ? std::string() : run_folder(flow, k) + "/");
   if (coarse) folders.push_back("coarse/");
-  std::vector<std::string> out = {"results.json", ".results.json.tmp", "coarse/constant/triSurface"};
+  std::vector<std::string> out = {"results.json", ".results.json.tmp"};
+  if (coarse) out.push_back("coarse/constant/triSurface");  // Allrun's link to the root's surface
+  // Narrow on purpose: what a user adds beside them (log.notes, postProcessing/plots, processor_notes.txt) is refused.
   for (const auto& f : folders)
-    for (const char* p : {"0", "#", "processor*", "postProcessing", "constant/polyMesh", "constant/triSurface/spheres.vtp", "log.*",
-                          "system/fvSolution.retry"})
+    for (const char* p : {"0", "#", "processor[0-9]*", "postProcessing/flowRate", "postProcessing/divergence", "constant/polyMesh",
+                          "constant/triSurface/spheres.vtp", "system/fvSolution.retry", "log.surfaceCheck", "log.blockMesh",
+                          "log.decomposePar*", "log.snappyHexMesh", "log.createPatch", "log.checkMesh*", "log.topoSet*", "log.subsetMesh",
+                          "log.simpleFoam*", "log.reconstructPar*"})
       out.push_back(f + p);
   return out;
 }

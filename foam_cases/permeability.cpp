@@ -303,8 +303,9 @@ std::string results_of(const fs::path& case_dir) {
   // packing's 32-cell mesh at draft's 1e-3 stopped with k moving 1.9% over its last tenth, 2026-12-17).
   for (const auto& r : run_json)
     if (const double d = r.value("k_change_last_tenth", 0.0); d > kDriftWarning)
-      warnings.push_back(fmt::format("k of the run in {} still moved by {:.2g}% over its last tenth of iterations when [flow] tolerance{} "
-                                     "stopped it: it is that far from converged; a tighter tolerance (standard's 1e-4) converges it",
+      warnings.push_back(fmt::format("k of the run in {} still moved by {:.2g}% over its last tenth of iterations when it stopped "
+                                     "([flow] tolerance{}, or max_iterations): it is that far from converged; a tighter tolerance "
+                                     "(standard's 1e-4), and enough iterations, converge it",
                                      r["folder"].get<std::string>(), 100 * d,
                                      info.contains("tolerance") ? fmt::format(" = {:g}", info["tolerance"].get<double>()) : std::string()));
   if (info.contains("packing_bulk_porosity")) {

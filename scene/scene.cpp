@@ -570,7 +570,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const double period = std::min(sc.domain.size_x, sc.domain.size_y);
     if (d_max > period)
       throw InputError(fmt::format("{}: [sizes] allows spheres up to {:.4g} m across, wider than the lateral period {:.4g} m ([domain] "
-                                   "size): such a sphere overlaps its own periodic image; widen [domain] size to at least {:.4g} m or "
+                                   "size): such a sphere overlaps its own periodic image; widen [domain] size to at least {} m or "
                                    "narrow [sizes] (sigma, truncation, the table)",
                                    source, d_max, period, d_max));
   }

@@ -355,11 +355,12 @@ TEST_F(Cli, ForceReplacesARunCaseButNotTheUsersFiles) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "c" / "log.snappyHexMesh"));
   std::ofstream(dir_ / "c" / "my.foam") << "";
+  std::ofstream(dir_ / "c" / "log.notes") << "mine, though named like a log";
   fs::create_directories(dir_ / "c" / "constant" / "notes");
   std::ofstream(dir_ / "c" / "constant" / "notes" / "n.txt") << "keep";
   r = run(make + " --force");
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("holds 2 files porepack did not write (constant/notes/n.txt, my.foam)"));
+  EXPECT_THAT(r.output, HasSubstr("holds 3 files porepack did not write (constant/notes/n.txt, log.notes, my.foam)"));
   EXPECT_TRUE(fs::exists(dir_ / "c" / "my.foam"));
 }
 
