@@ -13,6 +13,7 @@
 #include "analysis/porosity.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/machine.hpp"
 #include "common/progress.hpp"
 #include "foam_cases/case_writer.hpp"
 #include "foam_cases/permeability.hpp"
@@ -264,7 +265,7 @@ std::string duration(double s) {
 void print_cost(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
   if (!plan.estimated_cells || (coarse && !coarse->estimated_cells)) return;
   const auto cost = foam_cases::estimate_run_cost(*plan.estimated_cells, coarse ? *coarse->estimated_cells : 0);
-  const double have = foam_cases::physical_memory_bytes();
+  const double have = common::physical_memory_bytes();
   fmt::print("  cost, from the estimate{}: snappyHexMesh about {:.2g} GB of memory in all (N ranks share it), about {} serially or {} on "
              "2 ranks (a random packing's rate on this 2-core machine: docs/meshing.md, \"How many cells\")\n",
              coarse ? " with coarse/" : "", cost.snappy_bytes / 1e9, duration(cost.mesh_seconds_serial), duration(cost.mesh_seconds_two_ranks));

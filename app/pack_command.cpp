@@ -12,8 +12,8 @@
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/machine.hpp"
 #include "common/progress.hpp"
-#include "foam_cases/run_cost.hpp"
 #include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
 #include "io/packing_vtp.hpp"
@@ -64,7 +64,7 @@ void check_packing_memory(const scene::Scene& sc) {
                                     : sc.domain.size_x * sc.domain.size_y * sc.domain.height.value_or(0) *
                                           (1 - sc.packing.initial_porosity) / mean_volume;
   const double bytes = n * kPackBytesPerSphere;
-  const double have = foam_cases::physical_memory_bytes();
+  const double have = common::physical_memory_bytes();
   const std::string what = sc.packing.count ? "[packing] count" : "[domain] height (by Eq. 3.3)";
   if (have > 0 && bytes > have)
     throw common::InputError(fmt::format("{}: {} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md), "

@@ -24,7 +24,4 @@ struct RunCost {
 };
 RunCost estimate_run_cost(double cells, double coarse_cells = 0);
 
-/// Physical memory of this machine (bytes); 0 if unknown.
-double physical_memory_bytes();
-
 }  // namespace porepack::foam_cases
