@@ -249,10 +249,6 @@ void warn_small_spheres(const meshing::MeshPlan& plan, const meshing::MeshPlan* 
              s.smallest_diameter / m.surface_cell, 100 * s.solid_share, fix);
 }
 
-// A case that needs more memory than this is said to be large before it is written (issue 15's goal: nothing
-// grows past 8 GB without having said so).
-constexpr double kLargeMeshBytes = 8e9;
-
 // A duration for a person: seconds, minutes or hours.
 std::string duration(double s) {
   if (s < 120) return fmt::format("{:.0f} s", s);
@@ -276,7 +272,7 @@ void print_cost(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) 
                "N ranks have that much between them (a cluster: docs/flow.md), or lower [mesh] cells_per_diameter (now {:g}; the memory "
                "goes as its cube) or the box\n",
                cost.snappy_bytes / 1e9, have / 1e9, plan.spec.cells_per_diameter);
-  } else if (cost.mesh_seconds_two_ranks > 3600 || cost.snappy_bytes > kLargeMeshBytes) {
+  } else if (cost.mesh_seconds_two_ranks > 3600 || cost.snappy_bytes > common::kAnnouncedMemoryBytes) {
     std::fflush(stdout);
     fmt::print(stderr, "warning: a large case: meshing it takes about {:.2g} GB and {} on 2 ranks of this machine ({} serially); [mesh] "
                        "cells_per_diameter (now {:g}) sets both, as its cube\n",

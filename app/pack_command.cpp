@@ -70,7 +70,7 @@ void check_packing_memory(const scene::Scene& sc) {
     throw common::InputError(fmt::format("{}: {} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md), "
                                          "more than this machine's {:.3g} GB; pack fewer",
                                          sc.source, n, what, bytes / 1e9, kPackBytesPerSphere, have / 1e9));
-  if (bytes > 8e9)
+  if (bytes > common::kAnnouncedMemoryBytes)
     fmt::print(stderr, "warning: {:.3g} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md)\n", n, what,
                bytes / 1e9, kPackBytesPerSphere);
 }

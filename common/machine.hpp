@@ -3,6 +3,10 @@
 
 namespace porepack::common {
 
+/// Memory (bytes) above which a stage says what it will take before it starts (issue 15: nothing grows past
+/// 8 GB without having said so).
+inline constexpr double kAnnouncedMemoryBytes = 8e9;
+
 /// Physical memory of this machine (bytes); 0 if unknown.
 double physical_memory_bytes();
 
