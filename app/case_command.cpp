@@ -60,17 +60,40 @@ bool can_reuse(const fs::path& dir, const std::string& resolved_toml, bool reuse
 
 namespace {
 
-struct Planned {
-  LoadedPacking loaded;
+// One sample box: its mesh, the coarse one of an extrapolation, and its facts for case.json.
+struct BoxPlan {
   meshing::MeshPlan plan;
   std::optional<meshing::MeshPlan> coarse;  // [flow] extrapolate: the same box, cells twice as large
   std::string extra_json;  // lattice or packing facts for case.json
+  const meshing::MeshPlan* coarse_or_null() const { return coarse ? &*coarse : nullptr; }
+};
+
+struct Planned {
+  LoadedPacking loaded;
+  std::vector<BoxPlan> boxes;  // one, or [flow] samples disjoint boxes from the bottom up
   std::string scene_toml;
   double bulk_porosity = -1;  // of the packing's bulk window; -1 for a lattice
 };
 
+// The folder of box i (from 0) of a case of [flow] samples > 1.
+std::string sample_folder(std::size_t i) { return fmt::format("sample_{}", i + 1); }
+
+// The floors of the boxes [flow] samples asks for in the bulk window, or a refusal that says what fits.
+std::vector<double> sample_floors(const scene::Scene& sc, const analysis::Slab& bulk, double h, std::size_t spheres, double top, double D) {
+  const int k = sc.flow.samples;
+  auto floors = meshing::stacked_floors(bulk.z_lo, bulk.z_hi, h, k);
+  if (!floors.empty()) return floors;
+  const double needed_top = k * h + 2 * sc.analysis.margin * D;
+  throw common::InputError(fmt::format(
+      "{}: [flow] samples = {} needs a bulk window {} cubic boxes tall, {:.4g} m (each as tall as the lateral period, {:.4g} m); "
+      "the packing's is {:.4g} m ({} spheres, top {:.4g} m, [analysis] margin = {} mean diameters). Pack about {:.0f} spheres "
+      "([packing] count, the same [domain] size), or ask for at most {} samples",
+      sc.source, k, k, k * h, h, std::max(0.0, bulk.thickness()), spheres, top, sc.analysis.margin,
+      std::ceil(1.05 * static_cast<double>(spheres) * needed_top / top), std::max(1, static_cast<int>(bulk.thickness() / h))));
+}
+
 Planned plan_for(const MeshOptions& opt) {
-  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, {}, {}, -1};
+  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, -1};
   // The packing is made: a scene given with --scene, and --set, may change how it is meshed and
   // solved ([mesh], [flow]), not the packing itself.
   const fs::path made_with = p.loaded.csv.parent_path() / "scene.toml";
@@ -86,18 +109,22 @@ Planned plan_for(const MeshOptions& opt) {
   auto& sc = p.loaded.scene;
   sc.has_flow = true;  // a case's scene says how it was meshed and solved
   const auto& spheres = p.loaded.packing.spheres;
-  meshing::Box box;
-  std::optional<meshing::FaceClearance> clearance;  // packings only: a lattice's box is its period
+  std::vector<meshing::Box> boxes;
+  std::vector<std::optional<meshing::FaceClearance>> clearances;  // packings only: a lattice's box is its period
   double& bulk_porosity = p.bulk_porosity;
   if (sc.is_lattice()) {
+    meshing::Box box;
     box.hi = {sc.domain.size_x, sc.domain.size_y, *sc.domain.height};  // the lattice's period
+    boxes.push_back(box);
+    clearances.emplace_back();
   } else {
     double top = 0, sum_d = 0;
     for (const auto& s : spheres) top = std::max(top, s.centre.z() + s.radius), sum_d += 2 * s.radius;
     const double D = sum_d / static_cast<double>(std::max<std::size_t>(1, spheres.size()));
     const analysis::Slab bulk{sc.analysis.margin * D, top - sc.analysis.margin * D};
     const double period = std::max(sc.domain.size_x, sc.domain.size_y);
-    double z0, h;  // the box's lo.z and its height
+    std::vector<double> floors;  // the boxes' lo.z
+    double h;  // their height
     if (sc.mesh.box_z) {
       const auto [lo_z, z1] = *sc.mesh.box_z;
       if (z1 > top)
@@ -105,25 +132,29 @@ Planned plan_for(const MeshOptions& opt) {
       if (lo_z < bulk.z_lo || z1 > bulk.z_hi)
         fmt::print(stderr, "warning: [mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m ([analysis] margin = {} D): "
                            "the box holds floor or top layers\n", lo_z, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin);
-      z0 = lo_z, h = z1 - lo_z;
+      floors = {lo_z}, h = z1 - lo_z;
     } else {
       if (!(bulk.thickness() > 0))
         throw common::InputError(fmt::format("{}: the packing ({} spheres, top {:.6g} m) has no bulk window with [analysis] margin = {} "
                                              "mean diameters; pack more spheres, lower the margin or give [mesh] box_z",
                                              sc.source, spheres.size(), top, sc.analysis.margin));
-      // In the middle of the bulk window. Not chosen for clear faces: the height decides which spheres
-      // the tile holds and how the z tiling joins them, and the clearest heights are where few spheres
-      // cross the faces, i.e. loose seams (measured: docs/meshing.md).
-      h = std::min(bulk.thickness(), period);
-      z0 = 0.5 * (bulk.z_lo + bulk.z_hi) - h / 2;
+      // In the middle of the bulk window, or K cubes stacked in it. Not chosen for clear faces: the height
+      // decides which spheres the tile holds and how the z tiling joins them, and the clearest heights are
+      // where few spheres cross the faces, i.e. loose seams (measured: docs/meshing.md).
+      h = sc.flow.samples > 1 ? period : std::min(bulk.thickness(), period);
+      floors = sample_floors(sc, bulk, h, spheres.size(), top, D);
     }
     // Where the lateral faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp), and the
     // packing is periodic laterally, so every lateral origin samples the same medium: the origin is
     // chosen where the faces are clearest.
-    try {
-      std::tie(box, clearance) = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0);
-    } catch (const std::invalid_argument& e) {
-      throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+    for (const double z0 : floors) {
+      try {
+        const auto [box, clearance] = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0);
+        boxes.push_back(box);
+        clearances.emplace_back(clearance);
+      } catch (const std::invalid_argument& e) {
+        throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+      }
     }
     if (bulk.thickness() > 0) bulk_porosity = analysis::slab_porosity(p.loaded.packing, bulk);
   }
@@ -134,31 +165,37 @@ Planned plan_for(const MeshOptions& opt) {
   spec.contact_change = sc.mesh.contact_change;
   spec.contact_tolerance = sc.analysis.contact_tolerance;
   spec.facet_size = sc.mesh.facet_size;
-  try {
-    p.plan = meshing::plan_mesh(spheres, box, spec);
-    p.plan.face_clearance = clearance;
-    if (sc.flow.extrapolate) {
-      auto half = spec;
-      half.cells_per_diameter /= 2;
-      if (half.cells_per_diameter < 16)
-        fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
-                           "k was measured to converge regularly (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
-      p.coarse = meshing::plan_mesh(spheres, box, half);
+  const std::string scene_json = scene::to_json(sc);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    BoxPlan b;
+    try {
+      b.plan = meshing::plan_mesh(spheres, boxes[i], spec);
+      b.plan.face_clearance = clearances[i];
+      if (sc.flow.extrapolate) {
+        auto half = spec;
+        half.cells_per_diameter /= 2;
+        if (half.cells_per_diameter < 16 && i == 0)
+          fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
+                             "k was measured to converge regularly (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
+        b.coarse = meshing::plan_mesh(spheres, boxes[i], half);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
     }
-  } catch (const std::invalid_argument& e) {
-    throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+    // The scene goes into case.json, beside the lattice's facts or the packing's (its Sauter diameter is
+    // for the Kozeny-Carman estimate).
+    const std::string facts =
+        sc.is_lattice()
+            ? fmt::format(R"("lattice": {{"kind": "{}", "solid_fraction": {}, "radius": {}, "spacing": {}, "cells": [{}, {}, {}]}})",
+                          sc.packing.lattice, sc.packing.solid_fraction, *sc.sizes.median_radius,
+                          sc.domain.size_x / sc.packing.lattice_cells[0], sc.packing.lattice_cells[0], sc.packing.lattice_cells[1],
+                          sc.packing.lattice_cells[2])
+            : fmt::format(R"("packing": {}, "sauter_diameter": {}, "packing_bulk_porosity": {})",
+                          nlohmann::json(p.loaded.csv.string()).dump(), b.plan.sauter_diameter, bulk_porosity);
+    const std::string sample = boxes.size() > 1 ? fmt::format(R"(, "sample": {{"index": {}, "of": {}}})", i + 1, boxes.size()) : "";
+    b.extra_json = fmt::format(R"({{{}{}, "scene": {}}})", facts, sample, scene_json);
+    p.boxes.push_back(std::move(b));
   }
-  // The scene goes into case.json, beside the lattice's facts or the packing's (its Sauter diameter is
-  // for the Kozeny-Carman estimate).
-  const std::string facts =
-      sc.is_lattice()
-          ? fmt::format(R"("lattice": {{"kind": "{}", "solid_fraction": {}, "radius": {}, "spacing": {}, "cells": [{}, {}, {}]}})",
-                        sc.packing.lattice, sc.packing.solid_fraction, *sc.sizes.median_radius,
-                        sc.domain.size_x / sc.packing.lattice_cells[0], sc.packing.lattice_cells[0], sc.packing.lattice_cells[1],
-                        sc.packing.lattice_cells[2])
-          : fmt::format(R"("packing": "{}", "sauter_diameter": {}, "packing_bulk_porosity": {})", p.loaded.csv.string(),
-                        p.plan.sauter_diameter, bulk_porosity);
-  p.extra_json = fmt::format(R"({{{}, "scene": {}}})", facts, scene::to_json(sc));
   p.scene_toml = scene::to_toml(sc, {fmt::format("meshed from {}", p.loaded.csv.string())});
   return p;
 }
@@ -258,13 +295,24 @@ std::string duration(double s) {
 
 // What the case will cost to mesh, from the cell estimate, before anything runs; a warning where it is more
 // than this machine has or more than an hour.
-void print_cost(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) {
-  if (!plan.estimated_cells || (coarse && !coarse->estimated_cells)) return;
-  const auto cost = foam_cases::estimate_run_cost(*plan.estimated_cells, coarse ? *coarse->estimated_cells : 0);
+void print_cost(const std::vector<BoxPlan>& boxes) {
+  std::vector<double> cells;
+  for (const auto& b : boxes) {
+    for (const meshing::MeshPlan* m : {&b.plan, b.coarse_or_null()}) {
+      if (!m) continue;
+      if (!m->estimated_cells) return;
+      cells.push_back(*m->estimated_cells);
+    }
+  }
+  const auto cost = foam_cases::estimate_run_cost(cells);
   const double have = common::physical_memory_bytes();
-  fmt::print("  cost, from the estimate{}: snappyHexMesh about {:.2g} GB of memory in all (N ranks share it), about {} serially or {} on "
+  const auto& plan = boxes.front().plan;
+  fmt::print("  cost, from the estimate{}: snappyHexMesh about {:.2g} GB of memory{} (N ranks share it), about {} serially or {} on "
              "2 ranks (a random packing's rate on this 2-core machine: docs/meshing.md, \"How many cells\")\n",
-             coarse ? " with coarse/" : "", cost.snappy_bytes / 1e9, duration(cost.mesh_seconds_serial), duration(cost.mesh_seconds_two_ranks));
+             boxes.size() > 1 ? fmt::format(" for the {} boxes, meshed one after another", boxes.size())
+                              : boxes.front().coarse ? std::string(" with coarse/") : std::string(),
+             cost.snappy_bytes / 1e9, boxes.size() > 1 ? " for the largest" : " in all", duration(cost.mesh_seconds_serial),
+             duration(cost.mesh_seconds_two_ranks));
   if (have > 0 && cost.snappy_bytes > have) {
     std::fflush(stdout);
     fmt::print(stderr,
@@ -275,15 +323,18 @@ void print_cost(const meshing::MeshPlan& plan, const meshing::MeshPlan* coarse) 
   } else if (cost.mesh_seconds_two_ranks > 3600 || cost.snappy_bytes > common::kAnnouncedMemoryBytes) {
     std::fflush(stdout);
     fmt::print(stderr, "warning: a large case: meshing it takes about {:.2g} GB and {} on 2 ranks of this machine ({} serially); [mesh] "
-                       "cells_per_diameter (now {:g}) sets both, as its cube\n",
-               cost.snappy_bytes / 1e9, duration(cost.mesh_seconds_two_ranks), duration(cost.mesh_seconds_serial), plan.spec.cells_per_diameter);
+                       "cells_per_diameter (now {:g}) sets both, as its cube{}\n",
+               cost.snappy_bytes / 1e9, duration(cost.mesh_seconds_two_ranks), duration(cost.mesh_seconds_serial), plan.spec.cells_per_diameter,
+               boxes.size() > 1 ? fmt::format(", and [flow] samples (now {}) the time", boxes.size()) : std::string());
   }
 }
 
 // What porepack can tell before meshing about how far the case's k will be from the packing's.
-void warn_plan(const Planned& planned, const meshing::MeshPlan* coarse) {
-  warn_unrepresentative(planned.plan, planned.bulk_porosity, planned.loaded.scene.mesh.box_z.has_value());
-  warn_small_spheres(planned.plan, coarse);
+void warn_plan(const Planned& planned) {
+  for (const auto& b : planned.boxes) {
+    warn_unrepresentative(b.plan, planned.bulk_porosity, planned.loaded.scene.mesh.box_z.has_value());
+    warn_small_spheres(b.plan, b.coarse_or_null());
+  }
 }
 
 foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
@@ -302,23 +353,40 @@ foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
 
 }  // namespace
 
+// The folder of each box under the output: the output itself for one box, sample_<i>/ for [flow] samples.
+fs::path box_folder(const fs::path& root, const Planned& planned, std::size_t i) {
+  return planned.boxes.size() == 1 ? root : root / sample_folder(i);
+}
+
+// The heading of box i's summary where there are several.
+void print_box_heading(const Planned& planned, std::size_t i) {
+  if (planned.boxes.size() > 1) fmt::print("box {} of {} ({}/):\n", i + 1, planned.boxes.size(), sample_folder(i));
+}
+
 int run_mesh(const MeshOptions& opt) {
   common::Stopwatch clock;
   fmt::print("porepack mesh {} -> {}\n", opt.input.string(), opt.output.string());
   auto planned = plan_for(opt);
   if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) {
-    warn_plan(planned, nullptr);  // still true of the surfaces kept
+    warn_plan(planned);  // still true of the surfaces kept
     return 0;
   }
   io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
-  const auto surface = meshing::build_surface(planned.plan);
-  print_plan(planned.plan, surface);
-  warn_plan(planned, nullptr);
-  io::write_stl(out.path() / "spheres.stl", surface, "spheres", planned.loaded.scene.mesh.stl == "ascii");
-  io::write_surface_vtp(out.path() / "spheres.vtp", surface);
+  const bool ascii = planned.loaded.scene.mesh.stl == "ascii";
+  for (std::size_t i = 0; i < planned.boxes.size(); ++i) {
+    const auto surface = meshing::build_surface(planned.boxes[i].plan);
+    print_box_heading(planned, i);
+    print_plan(planned.boxes[i].plan, surface);
+    const fs::path dir = box_folder(out.path(), planned, i);
+    fs::create_directories(dir);
+    io::write_stl(dir / "spheres.stl", surface, "spheres", ascii);
+    io::write_surface_vtp(dir / "spheres.vtp", surface);
+  }
+  warn_plan(planned);
   std::ofstream(out.path() / "scene.toml") << planned.scene_toml;
   out.commit();
-  fmt::print("wrote {}/{{spheres.stl, spheres.vtp, scene.toml}} in {:.2f} s\n", out.target().string(), clock.seconds());
+  fmt::print("wrote {}/{{{}spheres.stl, {}spheres.vtp, scene.toml}} in {:.2f} s\n", out.target().string(),
+             planned.boxes.size() > 1 ? "sample_*/" : "", planned.boxes.size() > 1 ? "sample_*/" : "", clock.seconds());
   return 0;
 }
 
@@ -327,44 +395,61 @@ int run_case(const MeshOptions& opt) {
   fmt::print("porepack case {} -> {}\n", opt.input.string(), opt.output.string());
   if (!opt.overrides.empty()) fmt::print("  overrides: --set {}\n", fmt::join(opt.overrides, " --set "));
   auto planned = plan_for(opt);
-  const meshing::MeshPlan* coarse = planned.coarse ? &*planned.coarse : nullptr;
   if (can_reuse(opt.output, planned.scene_toml, opt.reuse)) {
-    warn_plan(planned, coarse);  // still true of the case kept
+    warn_plan(planned);  // still true of the case kept
     return 0;
   }
   io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const auto& sc = planned.loaded.scene;
   const auto flow = flow_spec(sc);
-  const auto surface = meshing::build_surface(planned.plan);
-  print_plan(planned.plan, surface);
-  fmt::print("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, rho = {:g} kg/m^3\n",
-             flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
-             flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
-  if (planned.coarse)
-    fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D{}) in coarse/; k is taken to h -> 0 {}\n",
-               planned.coarse->cells[0], planned.coarse->cells[1], planned.coarse->cells[2], planned.coarse->spec.cells_per_diameter,
-               planned.coarse->estimated_cells
-                   ? fmt::format(", about {} cells{}", three_digits(*planned.coarse->estimated_cells),
-                                 planned.coarse->spec.cells_per_diameter < kEstimateCloseFrom ? ", an estimate that can be far above below 16 per D" : "")
-                   : std::string(),
-               flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
-  print_cost(planned.plan, coarse);
-  warn_plan(planned, coarse);
-  foam_cases::write_case(out.path(), planned.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, planned.extra_json,
-                         coarse);
-  out.declare_derived(foam_cases::allrun_products(flow, coarse != nullptr));
+  const bool several = planned.boxes.size() > 1;
+  if (several)
+    fmt::print("  {} disjoint boxes of the packing's bulk window, one above the other ([flow] samples): each is a case of its own, and "
+               "porepack permeability gives their mean k and its standard error\n",
+               planned.boxes.size());
+  std::vector<std::string> folders;
+  for (std::size_t i = 0; i < planned.boxes.size(); ++i) {
+    const auto& b = planned.boxes[i];
+    const auto surface = meshing::build_surface(b.plan);
+    print_box_heading(planned, i);
+    print_plan(b.plan, surface);
+    if (i == 0)
+      fmt::print("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, rho = {:g} kg/m^3\n",
+                 flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
+                 flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density);
+    if (b.coarse)
+      fmt::print("  extrapolated: also {} x {} x {} background cells ({:.4g} per D{}) in coarse/; k is taken to h -> 0 {}\n",
+                 b.coarse->cells[0], b.coarse->cells[1], b.coarse->cells[2], b.coarse->spec.cells_per_diameter,
+                 b.coarse->estimated_cells
+                     ? fmt::format(", about {} cells{}", three_digits(*b.coarse->estimated_cells),
+                                   b.coarse->spec.cells_per_diameter < kEstimateCloseFrom ? ", an estimate that can be far above below 16 per D" : "")
+                     : std::string(),
+                 flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
+    const fs::path dir = box_folder(out.path(), planned, i);
+    fs::create_directories(dir);
+    foam_cases::write_case(dir, b.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, b.extra_json, b.coarse_or_null());
+    if (several) folders.push_back(sample_folder(i));
+  }
+  print_cost(planned.boxes);
+  warn_plan(planned);
+  if (several) {
+    nlohmann::json set = nlohmann::json::parse(planned.boxes.front().extra_json);
+    set.erase("sample");
+    set.erase("sauter_diameter");  // each box's own
+    foam_cases::write_sample_set(out.path(), folders, flow, planned.scene_toml, set);
+  }
+  out.declare_derived(foam_cases::allrun_products(flow, planned.boxes.front().coarse.has_value(), folders));
   out.commit();
   fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
              out.target().string(), clock.seconds(), out.target().string(), out.target().string());
   return 0;
 }
 
-int run_permeability(const PermeabilityOptions& opt) {
-  const fs::path results = opt.case_dir / "results.json";
-  if (fs::exists(results) && !opt.force)
-    throw common::InputError(fmt::format("'{}' exists; give --force to replace it", results.string()));
-  const std::string text = foam_cases::permeability_results(opt.case_dir);
-  const fs::path temp = opt.case_dir / ".results.json.tmp";
+namespace {
+
+// Writes `text` to `file` through a temporary beside it, so that a failed write leaves no half file.
+void write_atomically(const fs::path& file, const std::string& text) {
+  const fs::path temp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
   {
     std::ofstream out(temp, std::ios::binary);
     out << text;
@@ -374,7 +459,52 @@ int run_permeability(const PermeabilityOptions& opt) {
       throw common::InternalError(fmt::format("cannot write '{}'", temp.string()));
     }
   }
-  fs::rename(temp, results);
+  fs::rename(temp, file);
+}
+
+// porepack permeability on a set of sample boxes: each box's results.json, then the set's with `medium`.
+int run_sample_set_permeability(const PermeabilityOptions& opt, const std::vector<std::string>& folders) {
+  std::vector<fs::path> targets{opt.case_dir / "results.json"};
+  for (const auto& f : folders) targets.push_back(opt.case_dir / f / "results.json");
+  if (!opt.force)
+    for (const auto& file : targets)
+      if (fs::exists(file)) throw common::InputError(fmt::format("'{}' exists; give --force to replace it", file.string()));
+  std::vector<std::string> texts;
+  for (const auto& f : folders) texts.push_back(foam_cases::permeability_results(opt.case_dir / f));  // all read before any is written
+  for (std::size_t i = 0; i < folders.size(); ++i) write_atomically(targets[i + 1], texts[i]);
+  const std::string text = foam_cases::sample_set_results(opt.case_dir, folders, texts);
+  write_atomically(targets[0], text);
+  const auto j = nlohmann::json::parse(text);
+  for (const auto& s : j["samples"])
+    fmt::print("{}: k = {:.6g} m^2, k/D^2 = {:.6g}, porosity {:.5f} as packed, {} spheres, {} cells{}\n", s["folder"].get<std::string>(),
+               s["k_m2"].get<double>(), s["k_over_d2"].get<double>(), s["porosity_box_packed"].get<double>(), s["spheres"].get<long>(),
+               s["cells"].get<long>(), s["converged"].get<bool>() ? "" : ", NOT converged");
+  const auto& m = j["medium"];
+  const auto interval = m["k_interval_95"];
+  fmt::print("medium, from {} boxes: k = {:.6g} m^2 = {:.6g} darcy, standard error {:.3g} m^2 ({:.2f}%), 95% interval [{:.6g}, {:.6g}] m^2; "
+             "k/D^2 = {:.6g} (D = {:.6g} m); boxes' sd {:.2f}%\n",
+             m["samples"].get<int>(), m["k"].get<double>(), m["k_darcy"].get<double>(), m["k_standard_error"].get<double>(),
+             100 * m["k_relative_standard_error"].get<double>(), interval[0].get<double>(), interval[1].get<double>(),
+             m["k_over_d2"].get<double>(), m["diameter"].get<double>(), 100 * m["k_sd_between_boxes"].get<double>() / m["k"].get<double>());
+  if (!m["mesh_error"]["fine_minus_extrapolated"].is_null())
+    fmt::print("the boxes' k are extrapolated to h -> 0; their finer meshes were {:+.2f}% off on average\n",
+               100 * m["mesh_error"]["fine_minus_extrapolated"].get<double>());
+  fmt::print("wrote {} and each box's results.json\n", targets[0].string());
+  std::fflush(stdout);
+  if (!j["converged"].get<bool>()) fmt::print(stderr, "warning: a box's simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
+  for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+  return 0;
+}
+
+}  // namespace
+
+int run_permeability(const PermeabilityOptions& opt) {
+  if (const auto folders = foam_cases::sample_folders(opt.case_dir); !folders.empty()) return run_sample_set_permeability(opt, folders);
+  const fs::path results = opt.case_dir / "results.json";
+  if (fs::exists(results) && !opt.force)
+    throw common::InputError(fmt::format("'{}' exists; give --force to replace it", results.string()));
+  const std::string text = foam_cases::permeability_results(opt.case_dir);
+  write_atomically(results, text);
   const auto j = nlohmann::json::parse(text);
   const auto& k = j["permeability"];
   fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} (D = {:.6g} m)\n", k["direction"].get<std::string>(),

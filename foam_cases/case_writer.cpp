@@ -508,7 +508,16 @@ clean
 
 }  // namespace
 
-std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse) {
+std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse, const std::vector<std::string>& samples) {
+  if (!samples.empty()) {
+    std::vector<std::string> out = {"results.json", ".results.json.tmp"};
+    for (const auto& s : samples) {
+      out.push_back(s + "/log.Allrun");
+      out.push_back(s + "/log.Allrun.running");
+      for (const auto& p : allrun_products(flow, coarse)) out.push_back(s + "/" + p);
+    }
+    return out;
+  }
   std::vector<std::string> folders;
   for (std::size_t k = 0; k < flow.directions.size(); ++k) folders.push_back(k == 0 ? std::string() : run_folder(flow, k) + "/");
   if (coarse) folders.push_back("coarse/");
@@ -651,6 +660,81 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       flow.creeping() ? "creeping" : "laminar", size.x(), size.y(), size.z(), along, re, plan.diameter,
       coarse ? " coarse/ is the same box with cells twice as large: k is extrapolated to h -> 0 from the two." : "");
   write_text(dir / "README.md", readme);
+}
+
+void write_sample_set(const fs::path& dir, const std::vector<std::string>& samples, const FlowSpec& flow, const std::string& scene_toml,
+                      const nlohmann::json& set_json) {
+  std::string names;
+  for (const auto& s : samples) names += (names.empty() ? "" : " ") + s;
+  write_text(dir / "Allrun", fmt::format(R"SH(#!/usr/bin/env bash
+# {0} sample boxes of one packing, each a complete case of its own ({1}/ to {2}/). Runs each box's
+# Allrun in turn; `porepack permeability .` then reports every box's k and the medium's: their mean and its
+# standard error.
+#   ./Allrun [-np N] [BOX ...]   every box, or only those named, each on N MPI ranks (default 1)
+# A box whose Allrun finished (BOX/log.Allrun) is kept; one that did not (BOX/log.Allrun.running) is
+# cleaned and run again. The boxes are independent: run them side by side, or one cluster job per box
+# (./Allrun -np 16 {1}), and `porepack permeability .` once all are done. ./Allclean starts again.
+cd "${{0%/*}}" || exit 1
+NP=1
+boxes=()
+while (( $# )); do
+  case "$1" in
+    -np)
+      if (( $# < 2 )); then echo "Allrun: -np needs a number of MPI ranks, e.g. -np 2" >&2; exit 2; fi
+      NP=$2; shift 2 ;;
+    sample_[1-9]*)
+      if [[ ! -x ${{1%/}}/Allrun ]]; then echo "Allrun: no box '$1' here; the boxes are {3}" >&2; exit 2; fi
+      boxes+=("${{1%/}}"); shift ;;
+    *) echo "Allrun: unknown option '$1'; allowed: -np N and box folders ({3})" >&2; exit 2 ;;
+  esac
+done
+if ! [[ "$NP" =~ ^[1-9][0-9]*$ ]]; then echo "Allrun: -np needs a positive integer, got '$NP'" >&2; exit 2; fi
+if (( ${{#boxes[@]}} == 0 )); then boxes=({3}); fi
+set -o pipefail
+for box in "${{boxes[@]}}"; do
+  if [[ -f $box/log.Allrun ]]; then
+    echo "$box: solved before (its log.Allrun is there): kept"
+    continue
+  fi
+  if compgen -G "$box/log.*" >/dev/null; then
+    echo "$box: an earlier Allrun did not finish: cleaned and run again"
+    (cd "$box" && ./Allclean) || exit 1
+  fi
+  echo "$box: ./Allrun -np $NP (log: $box/log.Allrun)"
+  if ! (cd "$box" && ./Allrun -np "$NP") 2>&1 | tee "$box/log.Allrun.running"; then
+    echo "$box failed: see $box/log.Allrun.running; ./Allrun runs it again" >&2
+    exit 1
+  fi
+  mv "$box/log.Allrun.running" "$box/log.Allrun"
+done
+echo "Allrun: done; porepack permeability . gives each box's k and the medium's"
+)SH", samples.size(), samples.front(), samples.back(), names), true);
+  write_text(dir / "Allclean", fmt::format(R"SH(#!/usr/bin/env bash
+# Removes what Allrun made in every box (meshes, time folders, logs, results.json); keeps the case as porepack wrote it.
+cd "${{0%/*}}" || exit 1
+for box in {}; do
+  (cd "$box" && ./Allclean) && rm -f "$box/log.Allrun" "$box/log.Allrun.running"
+done
+rm -f results.json
+)SH", names), true);
+  write_text(dir / "scene.toml", scene_toml);
+  nlohmann::json j = set_json;
+  j["samples"] = samples;
+  j["flow"] = {{"directions", flow.directions.size()}, {"tolerance", flow.tolerance}};
+  write_text(dir / "case.json", j.dump(2) + "\n");
+  write_text(dir / "README.md", fmt::format(
+      "# OpenFOAM cases of {0} sample boxes, written by porepack\n\n"
+      "{0} disjoint boxes cut from one packing's bulk window, one above the other with equal gaps ([flow] samples = {0}). "
+      "Each of {1}/ to {2}/ is a complete case (its README.md says what it solves); their k are taken as independent "
+      "samples of the medium's.\n\n"
+      "    ./Allrun [-np N] [BOX ...]    # each box's Allrun in turn (serially or on N MPI ranks), or only the boxes named\n"
+      "    porepack permeability .       # each box's results.json, and here results.json: medium.k (their mean),\n"
+      "                                  # medium.k_standard_error, the 95% interval, k/D^2\n"
+      "    ./Allclean                    # back to what porepack wrote\n\n"
+      "A box that finished keeps its log.Allrun, and a second ./Allrun skips it. The boxes are independent: on a cluster "
+      "run one job per box (`./Allrun -np 16 {1}`), then `porepack permeability .` once all are done "
+      "(docs/flow.md, \"The permeability of a medium\").\n",
+      samples.size(), samples.front(), samples.back()));
 }
 
 }  // namespace porepack::foam_cases

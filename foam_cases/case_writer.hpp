@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "meshing/mesh_plan.hpp"
 
 namespace porepack::foam_cases {
@@ -36,7 +38,8 @@ std::string run_folder(const FlowSpec& flow, std::size_t k);
 /// What the case's Allrun, Allclean and `porepack permeability` make in it, relative to the case
 /// folder, as io::OutputDir::declare_derived patterns: the mesh, time and processor folders, logs,
 /// results.json. `porepack case --force` may replace these with the case; nothing else the user put there.
-std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse);
+/// With `samples` (the box folders of a sample set), each box's, and the set's own.
+std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse, const std::vector<std::string>& samples = {});
 
 /// Writes a complete case into `dir` (which must exist and be empty): system/, constant/ (with
 /// triSurface/spheres.stl), 0.orig/, Allrun, Allclean, run_functions, README.md, case.json (what
@@ -46,5 +49,11 @@ std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse);
 void write_case(const std::filesystem::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface,
                 const FlowSpec& flow, bool ascii_stl, const std::string& scene_toml, const std::string& extra_json,
                 const meshing::MeshPlan* coarse = nullptr);
+
+/// Writes the top of a set of sample boxes ([flow] samples > 1) into `dir`, whose `samples` folders
+/// write_case has filled: Allrun (each box's Allrun in turn, on N ranks, a finished box kept; or only the
+/// boxes named), Allclean, README.md, scene.toml and case.json (`set_json` with the folders under "samples").
+void write_sample_set(const std::filesystem::path& dir, const std::vector<std::string>& samples, const FlowSpec& flow,
+                      const std::string& scene_toml, const nlohmann::json& set_json);
 
 }  // namespace porepack::foam_cases

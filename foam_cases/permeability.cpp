@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "foam_cases/medium.hpp"
 #include "meshing/sample_box.hpp"
 
 namespace porepack::foam_cases {
@@ -132,6 +133,52 @@ double zick_homsy_k_over_a2(double c) {
 
 namespace {
 std::string results_of(const fs::path& case_dir);
+}  // namespace
+
+namespace {
+
+// What the medium's estimate takes from one box's results.json.
+BoxPermeability box_permeability(const json& r, const std::string& folder) {
+  BoxPermeability b;
+  b.folder = folder;
+  b.k = r.at("permeability").at("m2");
+  b.diameter = r.at("permeability").at("diameter");
+  b.spheres = r.value("spheres_in_box", 0L);
+  b.porosity_box = r.at("porosity").at("box_packed");
+  if (r.contains("extrapolation")) b.fine_minus_extrapolated = r["extrapolation"].at("fine_minus_extrapolated").get<double>();
+  b.converged = r.at("converged");
+  return b;
+}
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json medium_json(const MediumPermeability& m) {
+  json out = {{"k", m.k},
+              {"k_darcy", m.k / kDarcy},
+              {"k_standard_error", optional_number(m.k_standard_error)},
+              {"k_relative_standard_error", m.k_standard_error ? json(*m.k_standard_error / m.k) : json(nullptr)},
+              {"k_sd_between_boxes", optional_number(m.k_sd)},
+              {"k_interval_95", m.k_interval_95 ? json::array({m.k_interval_95->first, m.k_interval_95->second}) : json(nullptr)},
+              {"k_over_d2", m.k_over_d2},
+              {"diameter", m.diameter},
+              {"porosity_box_mean", m.porosity_box},
+              {"samples", m.samples},
+              {"converged", m.converged}};
+  out["mesh_error"] =
+      m.fine_minus_extrapolated
+          ? json{{"fine_minus_extrapolated", *m.fine_minus_extrapolated},
+                 {"note", "the boxes' mean of (k of the finer mesh) / (extrapolated k) - 1: the mesh error the extrapolation removed; k is "
+                          "the mean of the extrapolated k"}}
+          : json{{"fine_minus_extrapolated", nullptr},
+                 {"note", "not extrapolated: the mesh error of the [flow] accuracy preset is measured in docs/accuracy-cost.md, not here"}};
+  out["note"] = m.samples > 1
+                    ? "k is the mean of the boxes' k, taken as independent samples of the medium; k_standard_error = sd / sqrt(samples), "
+                      "the interval k -+ t(0.975, samples - 1) standard errors; the sampling error it measures is docs/sampling-error.md's"
+                    : "one box: its k is the medium's only as far as the box stands for it; the spread between boxes of this size is in "
+                      "docs/sampling-error.md, and [flow] samples = K measures it for this medium";
+  return out;
+}
+
 }  // namespace
 
 std::string permeability_results(const fs::path& case_dir) {
@@ -356,10 +403,62 @@ std::string results_of(const fs::path& case_dir) {
                              {"note", "k = d32^2 eps^3 / (180 (1 - eps)^2) with the box porosity as packed: a plausibility check"}};
   }
   out["references"] = refs;
+  if (info.contains("spheres")) out["spheres_in_box"] = info["spheres"].at("tile");
+  if (info.contains("box")) out["box"] = info["box"];
+  if (info.contains("sample")) out["sample"] = info["sample"];
+  out["medium"] = medium_json(medium_permeability({box_permeability(out, ".")}));
   if (info.contains("scene")) out["scene"] = info["scene"];
   return out.dump(2) + "\n";
 }
 
 }  // namespace
+
+std::vector<std::string> sample_folders(const fs::path& case_dir) {
+  const fs::path file = case_dir / "case.json";
+  if (!fs::exists(file)) return {};
+  json info;
+  try {
+    info = json::parse(read_file(file, "not a case porepack wrote"));
+  } catch (const json::exception& e) {
+    throw InputError(fmt::format("'{}' is not a case.json porepack wrote: {}", file.string(), e.what()));
+  }
+  std::vector<std::string> out;
+  if (info.contains("samples"))
+    for (const auto& f : info["samples"]) out.push_back(f.get<std::string>());
+  return out;
+}
+
+std::string sample_set_results(const fs::path& set_dir, const std::vector<std::string>& folders, const std::vector<std::string>& box_results) {
+  const json info = json::parse(read_file(set_dir / "case.json", "not a case porepack wrote"));
+  std::vector<BoxPermeability> boxes;
+  json samples = json::array(), warnings = json::array();
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    const json r = json::parse(box_results.at(i));
+    boxes.push_back(box_permeability(r, folders[i]));
+    const auto& b = boxes.back();
+    samples.push_back({{"folder", folders[i]},
+                       {"results", folders[i] + "/results.json"},
+                       {"k_m2", b.k},
+                       {"k_over_d2", r.at("permeability").at("k_over_d2")},
+                       {"diameter", b.diameter},
+                       {"spheres", b.spheres},
+                       {"box_lo_z", r.contains("box") && r["box"].contains("lo") ? r["box"]["lo"].at(2) : json(nullptr)},
+                       {"porosity_box_packed", b.porosity_box},
+                       {"porosity_mesh", r.at("porosity").at("mesh")},
+                       {"cells", r.at("mesh").at("cells")},
+                       {"fine_minus_extrapolated", optional_number(b.fine_minus_extrapolated)},
+                       {"converged", b.converged}});
+    for (const auto& w : r.at("warnings")) warnings.push_back(folders[i] + ": " + w.get<std::string>());
+  }
+  json out;
+  out["case"] = fs::absolute(set_dir).lexically_normal().string();
+  out["medium"] = medium_json(medium_permeability(boxes));
+  out["samples"] = samples;
+  out["converged"] = out["medium"]["converged"];
+  if (info.contains("packing_bulk_porosity")) out["porosity_packing_bulk"] = info["packing_bulk_porosity"];
+  out["warnings"] = warnings;
+  if (info.contains("scene")) out["scene"] = info["scene"];
+  return out.dump(2) + "\n";
+}
 
 }  // namespace porepack::foam_cases

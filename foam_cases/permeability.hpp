@@ -2,6 +2,7 @@
 // The permeability of a solved case: k = mu U_s / |grad p| from simpleFoam's log and function objects.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace porepack::foam_cases {
 
@@ -11,6 +12,16 @@ namespace porepack::foam_cases {
 /// lattice at a tabulated c, Kozeny-Carman for a random packing). An unsolved or failed run is an
 /// InputError that names the file that is missing or incomplete.
 std::string permeability_results(const std::filesystem::path& case_dir);
+
+/// The box folders of a case of [flow] samples > 1 (its case.json lists them), in order; empty for a
+/// case of one box.
+std::vector<std::string> sample_folders(const std::filesystem::path& case_dir);
+
+/// results.json's text for a set of sample boxes: `medium` (mean k, its standard error and 95% interval,
+/// k/D^2, the mesh error where extrapolated; foam_cases/medium.hpp), each box's k and porosity under
+/// `samples`, their warnings. `box_results` are the boxes' own results.json texts, in the order of `folders`.
+std::string sample_set_results(const std::filesystem::path& set_dir, const std::vector<std::string>& folders,
+                               const std::vector<std::string>& box_results);
 
 /// Zick & Homsy (1982) Table 2: k/a^2 of a simple cubic array at solid fraction c, if c is one of the
 /// tabulated values (to 1e-4); else a negative number.

@@ -4,9 +4,10 @@
 
 namespace porepack::foam_cases {
 
-RunCost estimate_run_cost(double cells, double coarse_cells) {
-  const double all = cells + coarse_cells;
-  return {all, std::max(cells, coarse_cells) * kSnappyBytesPerCell, all * kMeshSecondsPerCellSerial, all * kMeshSecondsPerCellTwoRanks};
+RunCost estimate_run_cost(const std::vector<double>& mesh_cells) {
+  double all = 0, largest = 0;
+  for (const double c : mesh_cells) all += c, largest = std::max(largest, c);
+  return {all, largest * kSnappyBytesPerCell, all * kMeshSecondsPerCellSerial, all * kMeshSecondsPerCellTwoRanks};
 }
 
 }  // namespace porepack::foam_cases

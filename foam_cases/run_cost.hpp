@@ -2,6 +2,7 @@
 // What an OpenFOAM case will cost to mesh, estimated from its cell count before anything runs, so that
 // `porepack case` can say it (and warn) before a user starts a run this machine cannot finish.
 #include <cstddef>
+#include <vector>
 
 namespace porepack::foam_cases {
 
@@ -14,7 +15,7 @@ inline constexpr double kSnappyBytesPerCell = 3.0e3;
 inline constexpr double kMeshSecondsPerCellSerial = 0.73e-3;
 inline constexpr double kMeshSecondsPerCellTwoRanks = 0.39e-3;
 
-/// The estimate for a case whose meshes have these cell counts (the run's, and coarse/'s), made one
+/// The estimate for a case whose meshes have these cell counts (each box's, and coarse/'s), made one
 /// after another: the memory is the largest mesh's, the time the sum.
 struct RunCost {
   double cells = 0;                ///< all meshes
@@ -22,6 +23,6 @@ struct RunCost {
   double mesh_seconds_serial = 0;  ///< wall time of snappyHexMesh serially (s)
   double mesh_seconds_two_ranks = 0;
 };
-RunCost estimate_run_cost(double cells, double coarse_cells = 0);
+RunCost estimate_run_cost(const std::vector<double>& mesh_cells);
 
 }  // namespace porepack::foam_cases

@@ -168,4 +168,13 @@ std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& sp
   return {box, c};
 }
 
+std::vector<double> stacked_floors(double z_lo, double z_hi, double height, int count) {
+  if (count < 1 || !(height > 0) || !(count * height <= z_hi - z_lo)) return {};
+  if (count == 1) return {0.5 * (z_lo + z_hi) - height / 2};  // as porepack centred its one box before samples
+  const double gap = (z_hi - z_lo - count * height) / (count + 1);
+  std::vector<double> floors;
+  for (int i = 0; i < count; ++i) floors.push_back(z_lo + gap + i * (height + gap));
+  return floors;
+}
+
 }  // namespace porepack::meshing

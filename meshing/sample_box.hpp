@@ -47,6 +47,12 @@ inline constexpr double kBoxPorosityWarning = 0.05;
 /// none measured, as for a lattice, whose box is its period).
 inline bool stands_for_packing(double box, double bulk) { return bulk < 0 || std::abs(box - bulk) <= kBoxPorosityWarning; }
 
+/// The floors (lo.z, m) of `count` boxes of `height` (m) stacked in the slab [z_lo, z_hi] with equal gaps
+/// below, between and above them: disjoint boxes, each as far from its neighbours and from the slab's
+/// ends as the slab allows, so that they sample the medium as independently as one packing can. One
+/// box is centred. Empty if they do not fit (count * height > z_hi - z_lo) or count < 1.
+std::vector<double> stacked_floors(double z_lo, double z_hi, double height, int count);
+
 /// The vector from a to b, each component wrapped to the nearest periodic image (periods = box size).
 Vec3 minimum_image(const Vec3& a, const Vec3& b, const Box& box);
 

@@ -550,7 +550,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   sc.has_flow = root.get("mesh") || root.get("flow");
   const SectionReader fl(section_table(root, "flow", loc), "flow", loc,
                          {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations",
-                          "extrapolate", "extrapolation_order"});
+                          "extrapolate", "extrapolation_order", "samples"});
   auto& f = sc.flow;
   f.accuracy = fl.choice("accuracy", {"draft", "standard", "fine"}).value_or("standard");
   const auto acc = accuracy_values(f.accuracy);
@@ -608,6 +608,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   // Measured: a lattice's error falls as h^2, two random packings' about as h (docs/accuracy-cost.md).
   f.extrapolation_order = static_cast<int>(fl.integer("extrapolation_order", 1, 2).value_or(extrapolation_order_by_default(sc)));
   if (fl.has("extrapolation_order") && !f.extrapolate) fl.fail("extrapolation_order", "applies only with extrapolate = true");
+  f.samples = static_cast<int>(fl.integer("samples", 1, kMaxSamples).value_or(1));
+  if (f.samples > 1 && lattice) fl.fail("samples", "does not apply to a lattice: every box of it is the same period; give 1");
+  if (f.samples > 1 && m.box_z)
+    fl.fail("samples", "places its boxes in the bulk window itself, one above the other; [mesh] box_z places one box: give one or the other");
   return sc;
 }
 
@@ -712,6 +716,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     const bool order_echoed = f.extrapolate && f.extrapolation_order != extrapolation_order_by_default(sc);
     if (f.extrapolate != extrapolate_default || order_echoed) out += fmt::format("extrapolate = {}\n", f.extrapolate);
     if (order_echoed) out += fmt::format("extrapolation_order = {}\n", f.extrapolation_order);
+    if (f.samples != 1) out += fmt::format("samples = {}\n", f.samples);
   }
   return out;
 }

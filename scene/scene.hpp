@@ -20,6 +20,8 @@ namespace porepack::scene {
 
 /// The largest [mesh] cells_per_diameter a scene may ask for.
 inline constexpr double kMaxCellsPerDiameter = 512;
+/// The most boxes [flow] samples may ask for.
+inline constexpr int kMaxSamples = 100;
 
 /// [domain]: the periodic box of Sec. III.A.
 struct DomainSection {
@@ -84,6 +86,7 @@ struct FlowSection {
   int max_iterations = 0;              ///< SIMPLE iterations at most; default from accuracy
   bool extrapolate = false;            ///< also solve on a mesh half as fine and Richardson-extrapolate k
   int extrapolation_order = 2;         ///< p of the error C h^p assumed: 2 for a lattice, 1 for a random packing (default)
+  int samples = 1;                     ///< K disjoint boxes of the packing, meshed and solved each: k of the medium and its standard error
 };
 
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.

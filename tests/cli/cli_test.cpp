@@ -366,6 +366,46 @@ TEST_F(Cli, ForceReplacesARunCaseButNotTheUsersFiles) {
 
 // Issue 15: a case of 7.66 M cells (the README's minimal scene at the default preset) was written without a
 // word of its cost. porepack case now says what meshing it will take, and warns beyond 8 GB or this machine.
+// Issue 20 item 5: [flow] samples = K cuts K disjoint cubes from the bulk window, each a case, and says what fits.
+TEST_F(Cli, SamplesCutDisjointBoxesOrSayWhatFits) {
+  std::ofstream(dir_ / "qs.toml") << "[domain]\nsize = [2e-3, 2e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 2.5e-4\n"
+                                     "[packing]\ncount = 300\nseed = 1\n[flow]\naccuracy = \"draft\"\n";
+  ASSERT_EQ(run("pack " + out("qs.toml") + " -o " + out("p")).code, 0);
+  auto r = run("case " + out("p") + " -o " + out("set") + " --set flow.samples=2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("box 2 of 2 (sample_2/)"));
+  EXPECT_THAT(r.output, HasSubstr("for the 2 boxes, meshed one after another"));
+  const auto set = nlohmann::json::parse(slurp(dir_ / "set/case.json"));
+  EXPECT_EQ(set["samples"], nlohmann::json({"sample_1", "sample_2"}));
+  const auto window = nlohmann::json::parse(slurp(dir_ / "p/stats.json"))["porosity_window"];
+  double below = window[0].get<double>();
+  for (int i = 1; i <= 2; ++i) {
+    const auto box = nlohmann::json::parse(slurp(dir_ / ("set/sample_" + std::to_string(i) + "/case.json")));
+    EXPECT_EQ(box["sample"]["index"], i);
+    const double lo = box["box"]["lo"][2], hi = box["box"]["hi"][2];
+    EXPECT_GE(lo, below) << "box " << i << " overlaps the one below or leaves the window";
+    EXPECT_NEAR(hi - lo, 2e-3, 1e-12) << "a cube: as tall as the lateral period";
+    below = hi;
+    EXPECT_TRUE(fs::exists(dir_ / ("set/sample_" + std::to_string(i) + "/Allrun")));
+  }
+  EXPECT_LE(below, window[1].get<double>());
+  EXPECT_THAT(slurp(dir_ / "set/scene.toml"), HasSubstr("samples = 2"));
+  // Three cubes do not fit in this window: refused, with what would.
+  r = run("case " + out("p") + " -o " + out("three") + " --set flow.samples=3");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("[flow] samples = 3 needs a bulk window 3 cubic boxes tall"));
+  EXPECT_THAT(r.output, HasSubstr("or ask for at most 2 samples"));
+  EXPECT_FALSE(fs::exists(dir_ / "three"));
+  // --force replaces the set it wrote, and a solved set too, but not one with the user's file in a box.
+  std::ofstream(dir_ / "set/sample_1/log.Allrun") << "solved\n";
+  std::ofstream(dir_ / "set/results.json") << "{}\n";
+  EXPECT_EQ(run("case " + out("p") + " -o " + out("set") + " --set flow.samples=2 --force").code, 0);
+  std::ofstream(dir_ / "set/sample_2/mine.txt") << "mine\n";
+  r = run("case " + out("p") + " -o " + out("set") + " --set flow.samples=2 --force");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "set/sample_2/mine.txt"));
+}
+
 TEST_F(Cli, CaseSaysWhatMeshingItWillCost) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
   auto r = run("case " + out("p") + " -o " + out("small") + " --set mesh.cells_per_diameter=8");

@@ -12,6 +12,7 @@
 
 #include "common/error.hpp"
 #include "foam_cases/case_writer.hpp"
+#include "foam_cases/medium.hpp"
 #include "foam_cases/permeability.hpp"
 #include "packer/lattice.hpp"
 
@@ -450,6 +451,111 @@ TEST(Permeability, WarnsOfABoxWhosePorosityIsFarFromThePackings) {
   const auto j = nlohmann::json::parse(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("0.4000, is +0.0900 off the packing's bulk porosity 0.3100"));
+}
+
+// Issue 20 item 5: the medium's k from K boxes, checked against the textbook formulas by hand.
+TEST(Medium, MeanStandardErrorAndStudentInterval) {
+  const std::vector<BoxPermeability> boxes = {{"sample_1", 1e-10, 5e-4, 70, 0.40, std::nullopt, true},
+                                              {"sample_2", 2e-10, 5e-4, 80, 0.41, std::nullopt, true},
+                                              {"sample_3", 3e-10, 6e-4, 50, 0.42, std::nullopt, false}};
+  const auto m = medium_permeability(boxes);
+  EXPECT_EQ(m.samples, 3);
+  EXPECT_NEAR(m.k, 2e-10, 1e-24);
+  EXPECT_NEAR(*m.k_sd, 1e-10, 1e-24);                    // sqrt(((-1)^2 + 0 + 1^2) / 2) 1e-10
+  EXPECT_NEAR(*m.k_standard_error, 1e-10 / std::sqrt(3.0), 1e-24);
+  const double t = 4.302652729911275;                    // t(0.975, 2), from a table
+  EXPECT_NEAR(student_t_quantile(0.975, 2), t, 1e-9);
+  EXPECT_NEAR(m.k_interval_95->first, 2e-10 - t * 1e-10 / std::sqrt(3.0), 1e-19);  // GSL: t to about 1e-10
+  EXPECT_NEAR(m.k_interval_95->second, 2e-10 + t * 1e-10 / std::sqrt(3.0), 1e-19);  // GSL: t to about 1e-10
+  EXPECT_NEAR(m.diameter, (70 * 5e-4 + 80 * 5e-4 + 50 * 6e-4) / 200, 1e-15);  // of all the boxes' spheres
+  EXPECT_NEAR(m.k_over_d2, m.k / (m.diameter * m.diameter), 1e-12);
+  EXPECT_NEAR(m.porosity_box, 0.41, 1e-12);
+  EXPECT_FALSE(m.converged);
+  EXPECT_FALSE(m.fine_minus_extrapolated);
+}
+
+TEST(Medium, OneBoxHasNoStandardErrorAndTheMeshErrorNeedsEveryBox) {
+  auto one = medium_permeability({{"", 3e-10, 5e-4, 75, 0.4, 0.05, true}});
+  EXPECT_EQ(one.samples, 1);
+  EXPECT_DOUBLE_EQ(one.k, 3e-10);
+  EXPECT_FALSE(one.k_standard_error);
+  EXPECT_FALSE(one.k_interval_95);
+  EXPECT_DOUBLE_EQ(*one.fine_minus_extrapolated, 0.05);
+  const auto two = medium_permeability({{"a", 3e-10, 5e-4, 75, 0.4, 0.04, true}, {"b", 3e-10, 5e-4, 75, 0.4, 0.06, true}});
+  EXPECT_NEAR(*two.fine_minus_extrapolated, 0.05, 1e-15);
+  EXPECT_DOUBLE_EQ(*two.k_standard_error, 0.0);  // equal boxes: no spread, and no NaN
+  EXPECT_FALSE(medium_permeability({{"a", 3e-10, 5e-4, 75, 0.4, 0.04, true}, {"b", 3e-10, 5e-4, 75, 0.4, std::nullopt, true}})
+                   .fine_minus_extrapolated);
+  EXPECT_THROW(medium_permeability({}), std::invalid_argument);
+}
+
+TEST(Permeability, ASampleSetGivesEachBoxAndTheMedium) {
+  TempDir dir;
+  for (const auto& [box, flow] : {std::pair{"sample_1", "(3.2 0 0)"}, std::pair{"sample_2", "(4.8 0 0)"}}) {
+    fake_case(dir.path / box);
+    fake_run(dir.path / box, 2.0e-6, flow, 3.0);
+  }
+  std::ofstream(dir.path / "case.json") << R"({"samples": ["sample_1", "sample_2"], "packing_bulk_porosity": 0.4})";
+  const auto folders = sample_folders(dir.path);
+  ASSERT_EQ(folders, (std::vector<std::string>{"sample_1", "sample_2"}));
+  EXPECT_TRUE(sample_folders(dir.path / "sample_1").empty());  // a box alone is a case of one box
+  std::vector<std::string> texts;
+  for (const auto& f : folders) texts.push_back(permeability_results(dir.path / f));
+  const auto j = nlohmann::json::parse(sample_set_results(dir.path, folders, texts));
+  const double k1 = 1e-6 * 0.4 / 2e-6, k2 = 1e-6 * 0.6 / 2e-6;  // nu U_s / grad, U_s = integral / volume 8
+  EXPECT_NEAR(j["samples"][0]["k_m2"].get<double>(), k1, 1e-15);
+  EXPECT_NEAR(j["samples"][1]["k_m2"].get<double>(), k2, 1e-15);
+  EXPECT_NEAR(j["medium"]["k"].get<double>(), (k1 + k2) / 2, 1e-15);
+  EXPECT_NEAR(j["medium"]["k_standard_error"].get<double>(), std::abs(k2 - k1) / 2, 1e-15);  // sd / sqrt 2 with K = 2
+  EXPECT_EQ(j["medium"]["samples"], 2);
+  EXPECT_TRUE(j["medium"]["mesh_error"]["fine_minus_extrapolated"].is_null());
+  // A case of one box has its medium too, without a standard error.
+  const auto single = nlohmann::json::parse(texts[0]);
+  EXPECT_EQ(single["medium"]["samples"], 1);
+  EXPECT_TRUE(single["medium"]["k_standard_error"].is_null());
+}
+
+// The set's Allrun with stand-ins for the boxes' Allruns: each box once with the ranks asked for, a finished box
+// kept, an unfinished one cleaned and run again, only the boxes named, and a bad name refused.
+TEST(CaseWriter, SampleSetAllrunRunsEachBoxOnceAndResumes) {
+  TempDir dir;
+  const std::vector<std::string> boxes = {"sample_1", "sample_2"};
+  for (const auto& b : boxes) {
+    fs::create_directories(dir.path / b);
+    std::ofstream(dir.path / b / "Allrun") << "#!/bin/bash\ncd \"${0%/*}\"\necho \"$*\" >>runs.txt\nif [[ -f fail ]]; then exit 1; fi\n";
+    std::ofstream(dir.path / b / "Allclean") << "#!/bin/bash\ncd \"${0%/*}\"\necho cleaned >>cleans.txt\nrm -f log.*\n";
+    fs::permissions(dir.path / b / "Allrun", fs::perms::owner_all);
+    fs::permissions(dir.path / b / "Allclean", fs::perms::owner_all);
+  }
+  FlowSpec flow;
+  write_sample_set(dir.path, boxes, flow, "# scene\n", nlohmann::json::object());
+  const auto run = [&](const std::string& args) {
+    const int status = std::system(("cd " + dir.path.string() + " && timeout 20 ./Allrun " + args + " >out.txt 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(run("-np 2"), 0) << slurp(dir.path / "out.txt");
+  EXPECT_EQ(slurp(dir.path / "sample_1/runs.txt"), "-np 2\n");
+  EXPECT_EQ(slurp(dir.path / "sample_2/runs.txt"), "-np 2\n");
+  EXPECT_TRUE(fs::exists(dir.path / "sample_2/log.Allrun"));
+  EXPECT_EQ(run(""), 0);
+  EXPECT_THAT(slurp(dir.path / "out.txt"), ::testing::HasSubstr("sample_1: solved before"));
+  EXPECT_EQ(slurp(dir.path / "sample_1/runs.txt"), "-np 2\n");  // not run again
+  // Box 2 run again, and failing: the set stops, and the box is marked unfinished.
+  fs::remove(dir.path / "sample_2/log.Allrun");
+  std::ofstream(dir.path / "sample_2/fail") << "";
+  EXPECT_EQ(run("sample_2"), 1);
+  EXPECT_TRUE(fs::exists(dir.path / "sample_2/log.Allrun.running"));
+  fs::remove(dir.path / "sample_2/fail");
+  EXPECT_EQ(run("sample_2/"), 0) << slurp(dir.path / "out.txt");
+  EXPECT_THAT(slurp(dir.path / "out.txt"), ::testing::HasSubstr("did not finish: cleaned and run again"));
+  EXPECT_EQ(slurp(dir.path / "sample_2/cleans.txt"), "cleaned\n");
+  EXPECT_EQ(slurp(dir.path / "sample_1/runs.txt"), "-np 2\n");
+  EXPECT_EQ(run("sample_3"), 2);
+  EXPECT_THAT(slurp(dir.path / "out.txt"), ::testing::HasSubstr("no box 'sample_3' here"));
+  EXPECT_EQ(run("-np"), 2);
+  EXPECT_EQ(run("--fast"), 2);
+  const auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  EXPECT_EQ(info["samples"], nlohmann::json(boxes));
 }
 
 TEST(ZickHomsy, TableValues) {

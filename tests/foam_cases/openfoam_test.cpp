@@ -53,6 +53,12 @@ class OpenFoam : public ::testing::Test {
     s << in.rdbuf();
     return nlohmann::json::parse(s.str());
   }
+  // 120 uniform spheres in a 3-diameter period: a bulk window (margin 1 D) about 9 D tall.
+  void pack_random(const std::string& name) {
+    std::ofstream(dir_ / "random.toml") << "[domain]\nsize = [1.5e-3, 1.5e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 2.5e-4\n"
+                                           "[packing]\ncount = 120\nseed = 3\n[analysis]\nmargin = 1.0\n";
+    ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "random.toml").string() + " -o " + (dir_ / name).string()), 0);
+  }
   fs::path dir_;
 };
 
@@ -87,9 +93,7 @@ TEST_F(OpenFoam, TwoRanksGiveTheSerialPermeability) {
 // 10 cells per D by 1.3% (2026-12-17), as much as two lateral origins of one medium differ at 12 to 16 cells per
 // D (docs/accuracy-cost.md, "What the tables say"). Allowed: 2%.
 TEST_F(OpenFoam, ARandomPackingMeshedOnTwoRanksGivesTheSerialPermeability) {
-  std::ofstream(dir_ / "random.toml") << "[domain]\nsize = [1.5e-3, 1.5e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 2.5e-4\n"
-                                         "[packing]\ncount = 120\nseed = 3\n[analysis]\nmargin = 1.0\n";
-  ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "random.toml").string() + " -o " + (dir_ / "rk").string()), 0);
+  pack_random("rk");
   const std::string sets = "--set mesh.cells_per_diameter=10 --set flow.extrapolate=false";
   const auto serial = solve("random_serial", sets, 1, "rk");
   const auto parallel = solve("random_parallel", sets, 2, "rk");
@@ -201,4 +205,26 @@ TEST_F(OpenFoam, BrokenCellOnThreePeriodicFacesIsCutAndTheFlowConverges) {
   EXPECT_LT(err, 0.15);
 }
 
+// Issue 20 item 5: samples = 2 meshes and solves two disjoint boxes of one packing, and results.json has both
+// boxes' k and their mean; a second Allrun keeps the boxes it solved.
+TEST_F(OpenFoam, TwoSamplesGiveBothBoxesAndTheirMean) {
+  pack_random("rk");
+  const auto r = solve("samples", "--set mesh.cells_per_diameter=10 --set flow.extrapolate=false --set flow.samples=2", 2, "rk");
+  ASSERT_EQ(r["samples"].size(), 2u);
+  const double k1 = r["samples"][0]["k_m2"], k2 = r["samples"][1]["k_m2"];
+  EXPECT_GT(k1, 0);
+  EXPECT_GT(k2, 0);
+  EXPECT_NE(k1, k2) << "two boxes of a random packing are two media";
+  EXPECT_NEAR(r["medium"]["k"].get<double>(), (k1 + k2) / 2, 1e-12 * k1);
+  EXPECT_NEAR(r["medium"]["k_standard_error"].get<double>(), std::abs(k1 - k2) / 2, 1e-12 * k1);
+  EXPECT_EQ(r["medium"]["samples"], 2);
+  EXPECT_TRUE(r["converged"].get<bool>());
+  for (const char* box : {"sample_1", "sample_2"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "samples" / box / "results.json")) << box;
+    EXPECT_TRUE(fs::exists(dir_ / "samples" / box / "log.Allrun")) << box;
+  }
+  EXPECT_EQ(sh("cd " + (dir_ / "samples").string() + " && ./Allrun -np 2 | grep -c \"solved before\" | grep -qx 2"), 0);
+}
+
 }  // namespace
+

@@ -209,6 +209,30 @@ TEST(FaceClearance, AFixedOriginIsKeptAndAGrazedFaceIsAvoided) {
   EXPECT_THROW(clearest_box(spheres, size, std::nullopt, 10), std::invalid_argument);  // no centre there
 }
 
+TEST(StackedFloors, DisjointWithEqualGapsInsideTheSlab) {
+  const auto floors = stacked_floors(1.0, 11.0, 2.0, 3);  // 6 of 10 used: gaps of 1
+  ASSERT_EQ(floors.size(), 3u);
+  EXPECT_NEAR(floors[0], 2.0, 1e-12);
+  EXPECT_NEAR(floors[1], 5.0, 1e-12);
+  EXPECT_NEAR(floors[2], 8.0, 1e-12);
+  EXPECT_NEAR(11.0 - (floors[2] + 2.0), floors[0] - 1.0, 1e-12);  // the same gap above as below
+}
+
+TEST(StackedFloors, OneBoxIsCentredAndBoxesThatFillTheSlabExactlyFit) {
+  EXPECT_EQ(stacked_floors(0.0015, 0.0069908, 0.002, 1), std::vector<double>{0.5 * (0.0015 + 0.0069908) - 0.001});
+  const auto exact = stacked_floors(0.0, 6.0, 2.0, 3);  // no gap at all: still disjoint
+  ASSERT_EQ(exact.size(), 3u);
+  EXPECT_DOUBLE_EQ(exact[1], 2.0);
+}
+
+TEST(StackedFloors, TooManyOrDegenerateBoxesGiveNone) {
+  EXPECT_TRUE(stacked_floors(0.0, 5.9, 2.0, 3).empty());
+  EXPECT_TRUE(stacked_floors(0.0, 6.0, 2.0, 0).empty());
+  EXPECT_TRUE(stacked_floors(0.0, 6.0, 0.0, 2).empty());
+  EXPECT_TRUE(stacked_floors(0.0, 6.0, std::nan(""), 2).empty());
+  EXPECT_TRUE(stacked_floors(3.0, 1.0, 1.0, 1).empty());  // an empty slab
+}
+
 TEST(Lens, KnownCases) {
   EXPECT_EQ(lens_volume(1, 1, 2), 0);
   EXPECT_NEAR(lens_volume(1, 1, 0), ball(1), 1e-12);

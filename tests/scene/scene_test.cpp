@@ -313,6 +313,19 @@ TEST(Scene, ExtrapolationOrderFollowsTheMedium) {
   EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 3\n"), HasSubstr("extrapolation_order"));
 }
 
+TEST(Scene, SamplesAreCheckedAndEchoed) {
+  EXPECT_EQ(parse_scene(kMinimal, "s.toml").flow.samples, 1);
+  const auto four = parse_scene(kMinimal + "[flow]\nsamples = 4\n", "s.toml");
+  EXPECT_EQ(four.flow.samples, 4);
+  EXPECT_EQ(parse_scene(to_toml(four), "echo").flow.samples, 4);
+  EXPECT_THAT(to_toml(parse_scene(kMinimal + "[flow]\n", "s.toml")), ::testing::Not(HasSubstr("samples")));  // the default: not echoed
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nsamples = 0\n"), HasSubstr("[flow] samples: must be an integer in [1, 100], got 0"));
+  EXPECT_THAT(error_of(kMinimal + "[flow]\nsamples = 2.5\n"), HasSubstr("expected an integer"));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nbox_z = [1e-3, 2e-3]\n[flow]\nsamples = 2\n"), HasSubstr("give one or the other"));
+  EXPECT_EQ(error_of(kMinimal + "[mesh]\nbox_z = [1e-3, 2e-3]\n[flow]\nsamples = 1\n"), "no error");
+  EXPECT_THAT(error_of(kLattice + "[flow]\nsamples = 2\n"), HasSubstr("does not apply to a lattice"));
+}
+
 TEST(Scene, MeshAndFlowKeysAreChecked) {
   EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontacts = \"glue\"\n"), HasSubstr("\"exact\", \"shrink\", \"enlarge\", \"bridge\""));
   EXPECT_THAT(error_of(kMinimal + "[mesh]\ncontact_change = 0.02\n"), HasSubstr("applies to contacts"));
