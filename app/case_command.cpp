@@ -491,7 +491,6 @@ int run_sample_set_permeability(const PermeabilityOptions& opt, const std::vecto
                100 * m["mesh_error"]["fine_minus_extrapolated"].get<double>());
   fmt::print("wrote {} and each box's results.json\n", targets[0].string());
   std::fflush(stdout);
-  if (!j["converged"].get<bool>()) fmt::print(stderr, "warning: a box's simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
   for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   return 0;
 }
@@ -545,8 +544,6 @@ int run_permeability(const PermeabilityOptions& opt) {
   if (j["simplec_diverged"].get<bool>())
     fmt::print(stderr, "note: simpleFoam diverged with SIMPLEC and was run again with under-relaxed SIMPLE (runs[].algorithm; "
                        "log.simpleFoam.simplec); on a mesh where both converge their k differ by about 0.5% (docs/flow.md)\n");
-  if (!j["converged"].get<bool>())
-    fmt::print(stderr, "warning: simpleFoam stopped at [flow] max_iterations before the residuals reached [flow] tolerance\n");
   for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   return 0;
 }

@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   pe_cmd->add_option("case", pe.case_dir, "case folder written by `porepack case` and run")->required();
   pe_cmd->add_flag("--force", pe.force, "replace an existing results.json");
 
+  // Where a user puts it: before the subcommand or after it (`porepack pack scene.toml -o p --quiet`).
+  for (auto* cmd : {pack_cmd, an_cmd, sl_cmd, me_cmd, ca_cmd, pe_cmd}) cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -48,6 +48,19 @@ class Interrupted : public Error {
   int exit_code() const noexcept override { return 130; }
 };
 
+/// `text` as a message may quote it: bytes that are not printable ASCII as \xNN, and at most `limit`
+/// characters of it, then "...", so that a binary file named as a text one does not garble the terminal.
+inline std::string quoted(const std::string& text, std::size_t limit = 80) {
+  std::string out;
+  for (const char c : text) {
+    if (out.size() >= limit) return out + "...";
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) out += c;
+    else out += fmt::format("\\x{:02x}", u);
+  }
+  return out;
+}
+
 }  // namespace porepack::common
 
 /// Always-on check of user input: throws `ErrorType` with a fmt-formatted message when `cond` fails.

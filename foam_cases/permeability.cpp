@@ -181,13 +181,18 @@ json medium_json(const MediumPermeability& m) {
 
 }  // namespace
 
+namespace {
+// A case.json edited by hand or cut short: named, rather than reported as an internal error.
+InputError corrupt_case_json(const fs::path& file, const json::exception& e) {
+  return InputError(fmt::format("'{}': {}; is it a case.json that `porepack case` wrote? (write the case again)", file.string(), e.what()));
+}
+}  // namespace
+
 std::string permeability_results(const fs::path& case_dir) {
   try {
     return results_of(case_dir);
   } catch (const json::exception& e) {
-    // A case.json edited by hand or cut short: name it rather than report an internal error.
-    throw InputError(fmt::format("'{}': {}; is it a case.json that `porepack case` wrote? (write the case again)",
-                                 (case_dir / "case.json").string(), e.what()));
+    throw corrupt_case_json(case_dir / "case.json", e);
   }
 }
 
@@ -375,6 +380,14 @@ std::string results_of(const fs::path& case_dir) {
   bool converged = true;
   int iterations = 0;
   for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;
+  for (const auto& r : runs)
+    if (!r.converged)
+      warnings.push_back(fmt::format("simpleFoam in {} stopped at [flow] max_iterations ({}) before the residuals reached [flow] tolerance: "
+                                     "k is that run's last iterate (runs[].k_change_last_tenth says how far it still moved)",
+                                     r.folder, r.iterations));
+  if (out.contains("converged_coarse"))
+    warnings.push_back("simpleFoam in coarse/ (the extrapolation's mesh) stopped at [flow] max_iterations before the residuals reached "
+                       "[flow] tolerance: the extrapolated k takes that run's last iterate");
   out["converged"] = converged;
   out["simplec_diverged"] = retried;
   out["iterations"] = iterations;
@@ -420,7 +433,7 @@ std::vector<std::string> sample_folders(const fs::path& case_dir) {
   try {
     info = json::parse(read_file(file, "not a case porepack wrote"));
   } catch (const json::exception& e) {
-    throw InputError(fmt::format("'{}' is not a case.json porepack wrote: {}", file.string(), e.what()));
+    throw corrupt_case_json(file, e);
   }
   std::vector<std::string> out;
   if (info.contains("samples"))

@@ -39,7 +39,7 @@ std::vector<packer::Sphere> read_packing_csv(const std::filesystem::path& file) 
   std::size_t number = 1;
   if (!std::getline(in, line)) throw common::InputError(fmt::format("{}: empty file, expected header x,y,z,r", file.string()));
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "x,y,z,r") throw common::InputError(fmt::format("{}:1: expected header 'x,y,z,r', got '{}'", file.string(), line));
+  if (line != "x,y,z,r") throw common::InputError(fmt::format("{}:1: expected header 'x,y,z,r', got '{}'", file.string(), common::quoted(line)));
   std::vector<packer::Sphere> spheres;
   while (std::getline(in, line)) {
     ++number;
@@ -51,7 +51,7 @@ std::vector<packer::Sphere> read_packing_csv(const std::filesystem::path& file) 
     for (int k = 0; k < 4; ++k) {
       auto [next, ec] = std::from_chars(p, end, v[k]);
       if (ec != std::errc() || !std::isfinite(v[k]) || (k < 3 && (next == end || *next != ',')) || (k == 3 && next != end))
-        throw common::InputError(fmt::format("{}:{}: expected four numbers x,y,z,r, got '{}'", file.string(), number, line));
+        throw common::InputError(fmt::format("{}:{}: expected four numbers x,y,z,r, got '{}'", file.string(), number, common::quoted(line)));
       p = next + 1;
     }
     if (!(v[3] > 0)) throw common::InputError(fmt::format("{}:{}: radius must be > 0, got {}", file.string(), number, v[3]));

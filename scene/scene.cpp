@@ -616,6 +616,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 }
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  // A folder opens as an empty stream, which parsed as a scene with no keys ("[domain] size is required").
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(fmt::format("'{}' is a folder, not a scene file: give the scene's TOML file{}", file.string(),
+                                 std::filesystem::exists(file / "scene.toml", ec) ? fmt::format(" (e.g. '{}')", (file / "scene.toml").string()) : ""));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("cannot open scene '{}': {}", file.string(), std::strerror(errno)));
   std::ostringstream text;

@@ -229,6 +229,22 @@ TEST_F(Cli, UsageErrorsAreExitTwo) {
   EXPECT_EQ(run("--help").code, 0);
 }
 
+// Issue 15 item 10: a folder as the scene, a binary file as the packing, --quiet after the subcommand.
+TEST_F(Cli, MessagesForAFolderSceneABinaryPackingAndQuietAfterTheCommand) {
+  auto r = run("pack " + dir_.string() + " -o " + out("p"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.output, HasSubstr("is a folder, not a scene file"));
+  fs::create_directories(dir_ / "bin");
+  std::ofstream(dir_ / "bin/packing.csv", std::ios::binary) << std::string("x,y,z,r\n\x01\x1b[2J\xff\xfe,1,2\n");
+  r = run("analyze " + out("bin/packing.csv") + " --scene " + scene());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("packing.csv:2: expected four numbers x,y,z,r, got '\\x01\\x1b[2J\\xff\\xfe,1,2'"));
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << "an escape sequence reached the terminal";
+  r = run("pack " + scene() + " -o " + out("q") + " --quiet");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(run("permeability " + out("q") + " -q").code, 3);  // accepted there too; no case in it
+}
+
 TEST_F(Cli, AnalyzeReproducesTheMeasurements) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
   const auto r = run("analyze " + out("p"));

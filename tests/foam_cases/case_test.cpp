@@ -300,6 +300,19 @@ TEST(Permeability, WarnsWhenKStillMovedAtTheEnd) {
   EXPECT_THAT(j2["warnings"][0].get<std::string>(), ::testing::HasSubstr("still moved by 2% over its last tenth"));
 }
 
+// Issue 15 item 10: the console said the run did not converge while results.json had "warnings": [].
+TEST(Permeability, ARunStoppedAtMaxIterationsIsAWarningInResults) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
+  std::ofstream(dir.path / "log.simpleFoam") << "Time = 1\n\nPressure gradient source: uncorrected Ubar = 1, pressure gradient = 2e-06\n"
+                                                "ExecutionTime = 1.5 s  ClockTime = 2 s\n\nEnd\n\n";  // no "SIMPLE solution converged"
+  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  EXPECT_FALSE(j["converged"].get<bool>());
+  ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("stopped at [flow] max_iterations"));
+}
+
 TEST(Permeability, UnfinishedOrMissingRunsNameTheFile) {
   TempDir dir;
   fake_case(dir.path);
