@@ -34,7 +34,11 @@ MARGIN = 3.0  # [analysis] margin, mean diameters: the bulk window's distance fr
 GAP = 1.0  # between boxes, mean diameters
 # (series name, sigma, {box width in D: boxes}). Fewer boxes where each costs more.
 SERIES = [("uniform", 0.0, {4: 8, 6: 6, 8: 4, 10: 3}),
-          ("sigma0.5", 0.5, {4: 6, 6: 4, 8: 3})]
+          ("sigma0.5", 0.5, {4: 6, 6: 4})]
+# Boxes from independent packings, against which the boxes of one column are compared: the quick start's scene
+# (300 uniform spheres, a 4 D period) with other seeds, its one centred box each.
+SEEDS = range(1, 7)
+QUICK_START = (ROOT / "tutorials" / "quick_start" / "scene.toml").read_text()
 
 
 def scene(sigma, width_d, count, seed=1):
@@ -123,8 +127,42 @@ def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
             shutil.rmtree(work, ignore_errors=True)
 
 
+def run_seeds(cache, np, rerun):
+    for seed in SEEDS:
+        key = f"seeds 4D seed {seed}"
+        if key in cache.data and not rerun:
+            continue
+        work = pathlib.Path(tempfile.mkdtemp(prefix="porepack-seeds-"))
+        try:
+            (work / "scene.toml").write_text(QUICK_START)
+            porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"), "--set", f"packing.seed={seed}")
+            case = work / "case"
+            porepack("case", str(work / "pk"), "-o", str(case))
+            start = time.perf_counter()
+            proc = subprocess.run(["/usr/bin/time", "-f", "%M", "./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
+            wall = time.perf_counter() - start
+            if proc.returncode != 0:
+                rec = {"failed": proc.stderr.strip().splitlines()[-2:], "allrun_wall": wall}
+            else:
+                porepack("permeability", str(case))
+                res = json.loads((case / "results.json").read_text())
+                rec = {"k": res["permeability"]["m2"], "k_over_d2": res["permeability"]["k_over_d2"],
+                       "porosity_box": res["porosity"]["box_packed"], "cells": res["mesh"]["cells"],
+                       "spheres": res["spheres_in_box"], "allrun_wall": wall, "peak_kB": int(proc.stderr.strip().splitlines()[-1]),
+                       "box_z": res["box"]["lo"][2:] + res["box"]["hi"][2:]}
+            rec.update({"np": np, "seed": seed,
+                        "command": f"porepack pack tutorials/quick_start/scene.toml -o PK --set packing.seed={seed}; porepack case PK -o CASE; "
+                                   f"./Allrun -np {np}; porepack permeability CASE"})
+            print(f"{key}: {rec.get('k', 'failed')}", flush=True)
+            cache.data[key] = rec
+            cache.save()
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+
+
 def summary(cache, name, width_d):
-    recs = [v for k, v in sorted(cache.data.items()) if k.startswith(f"{name} {width_d}D box ") and "k" in v]
+    prefix = f"{name} {width_d}D seed " if name == "seeds" else f"{name} {width_d}D box "
+    recs = [v for k, v in sorted(cache.data.items()) if k.startswith(prefix) and "k" in v]
     if not recs:
         return None
     ks = [r["k"] for r in recs]
@@ -132,9 +170,70 @@ def summary(cache, name, width_d):
     sd = statistics.stdev(ks) if len(ks) > 1 else float("nan")
     return {"recs": recs, "n": len(ks), "mean": mean, "sd": sd, "cv": sd / mean, "se": sd / math.sqrt(len(ks)) / mean,
             "spheres": statistics.fmean(r["spheres"] for r in recs), "cells": statistics.fmean(r["cells"] for r in recs),
-            "wall": statistics.fmean(r["allrun_wall"] for r in recs), "peak": max(r["peak_kB"] for r in recs) / 1e6,
+            "wall": statistics.fmean(r["allrun_wall"] for r in recs), "wall_min": min(r["allrun_wall"] for r in recs),
+            "peak": max(r["peak_kB"] for r in recs) / 1e6,
             "por_sd": statistics.stdev(r["porosity_box"] for r in recs) if len(recs) > 1 else float("nan"),
             "kd2": statistics.fmean(r["k_over_d2"] for r in recs)}
+
+
+def what_they_say(cache):
+    """The reading of the uniform series: spread against size, boxes and time for a 3% standard error, bias, memory."""
+    rows = [(w, summary(cache, "uniform", w)) for w in SERIES[0][2]]
+    rows = [(w, s) for w, s in rows if s and s["n"] > 1]
+    if len(rows) < 2:
+        return []
+    w0, s0 = rows[0]
+    out = ["## What the tables say (uniform spheres)", "",
+           "The cost of a standard error: at each box size, how many boxes K give the mean k a standard error of 3% (and 1%), "
+           "K = (sd / target)^2 rounded up with the sd measured here, and what they cost at the mean Allrun of one box "
+           "measured here (2 ranks, draft). The sd from K boxes is itself uncertain by about 1 / sqrt(2 (K - 1)): "
+           f"{100 / math.sqrt(2 * (rows[0][1]['n'] - 1)):.0f}% with {rows[0][1]['n']} boxes, "
+           f"{100 / math.sqrt(2 * (rows[-1][1]['n'] - 1)):.0f}% with {rows[-1][1]['n']}.", "",
+           f"| box (D) | spheres per box | sd of k | sd if it fell as (box volume)^-1/2 from {w0} D | boxes for 3% | time for 3% | boxes for 1% | time for 1% |",
+           "|---|---|---|---|---|---|---|---|"]
+    for w, s in rows:
+        expect = s0["cv"] * (w0 / w) ** 1.5
+        k3, k1 = max(1, math.ceil((s["cv"] / 0.03) ** 2)), max(1, math.ceil((s["cv"] / 0.01) ** 2))
+        out.append(f"| {w} | {s['spheres']:.0f} | {100 * s['cv']:.1f}% | {100 * expect:.1f}% | {k3} | {k3 * s['wall'] / 60:.0f} min | "
+                   f"{k1} | {k1 * s['wall'] / 3600:.1f} h |")
+    out += ["", "The mean k of each size against the largest box's, with both standard errors combined (a difference of more "
+            "than about 2 of them would be a bias of the box size, such as the z tiling's):", "",
+            "| box (D) | mean k (m^2) | against the largest | in combined standard errors |", "|---|---|---|---|"]
+    wl, sl = rows[-1]
+    for w, s in rows:
+        comb = math.hypot(s["se"] * s["mean"], sl["se"] * sl["mean"]) if sl["n"] > 1 else float("nan")
+        out.append(f"| {w} | {s['mean']:.4g} | {100 * (s['mean'] / sl['mean'] - 1):+.1f}% | "
+                   f"{(s['mean'] - sl['mean']) / comb if comb > 0 else float('nan'):+.1f} |")
+    kc = lambda e: e ** 3 / (1 - e) ** 2  # Kozeny-Carman's porosity function
+    out += ["", "Where the spread and the size dependence come from: the box's porosity. Each box's porosity as packed (its "
+            "periodic tile: the spheres centred in it, the z seam's overlapping images counted once) lies above the packing's bulk "
+            "porosity, by less the larger the box, and k follows it. Scaled to the bulk porosity by Kozeny-Carman's porosity "
+            "function, k_b = k eps_bulk^3 / (1 - eps_bulk)^2 (1 - eps_box)^2 / eps_box^3 (a correction computed here, not one "
+            "porepack applies), the boxes' spread falls and the sizes agree:", "",
+            "| box (D) | box porosity − bulk porosity | mesh porosity − box porosity | sd of k | mean k_b (m^2) | sd of k_b |",
+            "|---|---|---|---|---|---|"]
+    for w, s in rows:
+        kb = [r["k"] * kc(r["packing_porosity"]) / kc(r["porosity_box"]) for r in s["recs"]]
+        dbox = statistics.fmean(r["porosity_box"] - r["packing_porosity"] for r in s["recs"])
+        dmesh = statistics.fmean(r["porosity_mesh"] - r["porosity_box"] for r in s["recs"])
+        out.append(f"| {w} | {dbox:+.4f} | {dmesh:+.4f} | {100 * s['cv']:.1f}% | {statistics.fmean(kb):.4g} | "
+                   f"{100 * statistics.stdev(kb) / statistics.fmean(kb):.1f}% |")
+    out += ["", "Are neighbouring boxes of one column independent? The correlation of k between each box and the one above it "
+            "(lag 1, over the K - 1 neighbouring pairs; 0 for independent boxes, positive where neighbours share structure):", "",
+            "| box (D) | pairs | lag-1 correlation of k |", "|---|---|---|"]
+    for w, s in rows:
+        ks = [r["k"] for r in sorted(s["recs"], key=lambda r: r["box_z"][0])]
+        if len(ks) > 2:
+            m = statistics.fmean(ks)
+            num = sum((a - m) * (b - m) for a, b in zip(ks, ks[1:])) / (len(ks) - 1)
+            den = sum((a - m) ** 2 for a in ks) / len(ks)
+            out.append(f"| {w} | {len(ks) - 1} | {num / den:+.2f} |")
+    out += ["", "Memory: the peak resident memory of the Allrun's largest process (a snappyHexMesh rank) against the mesh's cells, "
+            "on 2 ranks:", "", "| cells | peak of one rank (GB) | bytes per cell of the rank's half |", "|---|---|---|"]
+    for w, s in rows:
+        out.append(f"| {s['cells']:.3g} | {s['peak']:.2f} | {s['peak'] * 1e9 / (s['cells'] / 2):.0f} |")
+    out.append("")
+    return out
 
 
 def report(cache):
@@ -144,11 +243,13 @@ def report(cache):
              f"(`[analysis] margin = {MARGIN:g}`), one above the other with equal gaps of about {GAP:g} D, as `[flow] samples = K` "
              "cuts them. Each box is meshed and solved at `draft` (16 cells per D) by porepack's case and `./Allrun -np 2`. "
              "`sd` is the boxes' standard deviation of k relative to their mean, `se` the standard error of the mean of the K "
-             "boxes (sd / sqrt K). Allrun is the mean wall time of one box (meshing and solving on 2 ranks) and peak the largest "
-             "process's resident memory, from `/usr/bin/time`.", ""]
+             "boxes (sd / sqrt K). Allrun is the wall time of one box (meshing and solving on 2 ranks) and peak the largest "
+             "process's resident memory, from `/usr/bin/time`. The wall times are upper bounds: some boxes shared the machine "
+             "with a compile or a test (on 2026-12-17 the uniform 4 D boxes 4 to 6 and 8, the 6 D box 1 and the 10 D box 3, the "
+             "slow ones of their size), so the fastest box of a size is the better figure of what one costs.", ""]
     for name, sigma, sizes in SERIES:
         lines += [f"## {'Uniform spheres' if sigma == 0 else f'Log-normal, sigma = {sigma}'}", "",
-                  "| box (D) | boxes | spheres per box | cells per box | mean k (m^2) | k/D^2 | sd of k | se of the mean | sd of box porosity | Allrun per box (s) | peak (GB) |",
+                  "| box (D) | boxes | spheres per box | cells per box | mean k (m^2) | k/D^2 | sd of k | se of the mean | sd of box porosity | Allrun per box, mean (fastest) (s) | peak (GB) |",
                   "|---|---|---|---|---|---|---|---|---|---|---|"]
         for width_d in sizes:
             s = summary(cache, name, width_d)
@@ -156,14 +257,56 @@ def report(cache):
                 lines.append(f"| {width_d} | not measured | | | | | | | | | |")
                 continue
             lines.append(f"| {width_d} | {s['n']} | {s['spheres']:.0f} | {s['cells']:.3g} | {s['mean']:.4g} | {s['kd2']:.4g} | "
-                         f"{100 * s['cv']:.1f}% | {100 * s['se']:.1f}% | {s['por_sd']:.4f} | {s['wall']:.0f} | {s['peak']:.2f} |")
-        lines += ["", "Each box:", "", "| box (D) | z (mm) | spheres | porosity as packed | k (m^2) |", "|---|---|---|---|---|"]
+                         f"{100 * s['cv']:.1f}% | {100 * s['se']:.1f}% | {s['por_sd']:.4f} | {s['wall']:.0f} ({s['wall_min']:.0f}) | {s['peak']:.2f} |")
+        lines += ["", "Each box:", "", "| box (D) | z (mm) | spheres | porosity as packed | k (m^2) | Allrun (s) |", "|---|---|---|---|---|---|"]
         for width_d in sizes:
             s = summary(cache, name, width_d)
             for r in (s["recs"] if s else []):
                 lines.append(f"| {width_d} | {1e3 * r['box_z'][0]:.2f} to {1e3 * r['box_z'][1]:.2f} | {r['spheres']} | "
-                             f"{r['porosity_box']:.4f} | {r['k']:.4g} |")
+                             f"{r['porosity_box']:.4f} | {r['k']:.4g} | {r['allrun_wall']:.0f} |")
         lines.append("")
+    lines += what_they_say(cache)
+    s = summary(cache, "seeds", 4)
+    if s:
+        lines += ["## Boxes of one column against boxes of independent packings", "",
+                  f"The quick start's scene (300 uniform spheres, a 4 D period) packed with seeds {SEEDS.start} to {SEEDS.stop - 1}, "
+                  "its one centred box each (`porepack case` without `samples`), against the 4 D boxes of one column above.", "",
+                  "| boxes from | boxes | mean k (m^2) | sd of k | se of the mean | sd of box porosity |", "|---|---|---|---|---|---|"]
+        c = summary(cache, "uniform", 4)
+        for label, x in (("one column, disjoint boxes", c), ("independent packings (seeds)", s)):
+            if x:
+                lines.append(f"| {label} | {x['n']} | {x['mean']:.4g} | {100 * x['cv']:.1f}% | {100 * x['se']:.1f}% | {x['por_sd']:.4f} |")
+        lines += ["", "| seed | porosity as packed | k (m^2) |", "|---|---|---|"]
+        lines += [f"| {r['seed']} | {r['porosity_box']:.4f} | {r['k']:.4g} |" for r in s["recs"]]
+        lines.append("")
+    u = {w: summary(cache, "uniform", w) for w in SERIES[0][2]}
+    seeds = summary(cache, "seeds", 4)
+    if all(u.values()) and seeds:
+        lines += ["## Reading", "",
+                  f"- One box of uniform spheres is one sample: boxes of one column spread by {100 * u[4]['cv']:.1f}% (sd) at 4 D "
+                  f"({u[4]['spheres']:.0f} spheres), {100 * u[6]['cv']:.1f}% at 6 D, {100 * u[8]['cv']:.1f}% at 8 D and "
+                  f"{100 * u[10]['cv']:.1f}% at 10 D ({u[10]['spheres']:.0f} spheres), each from a few boxes (the sd itself is "
+                  "uncertain by 27 to 50%). That is larger than the draft mesh's own noise between two meshes of one box (about 1%, "
+                  "docs/accuracy-cost.md) up to 8 D.",
+                  f"- Most of the spread is the box's porosity: scaled to the packing's bulk porosity by Kozeny-Carman's porosity "
+                  f"function, the 6 to 10 D boxes spread by 0.7 to 2.9% and their means agree within 5%. The boxes' tiles lie "
+                  "+0.005 to +0.009 above the bulk porosity, more the smaller the box: a surface effect, presumably the z seam, where "
+                  "the images of the spheres cut by the top and bottom faces meet and can overlap (the tile's union is counted once). "
+                  "So a box's k lies about 5 to 10% above what the bulk porosity gives; a larger box, not more boxes, removes that "
+                  "part. Whether porepack should report the scaled k, or cut boxes whose seams match, is open (issue 20).",
+                  f"- The time for a 3% standard error is about the same from 4 to 10 D on 2 ranks at draft (11 to 32 min, table "
+                  "above): small boxes need more of them. Larger boxes are the better buy, since their porosity bias is smaller; "
+                  "`tutorials/medium` takes six 6 D boxes.",
+                  f"- Boxes of one column are as good samples as boxes of other seeds, as far as these runs tell: the correlation of "
+                  "neighbouring boxes' k is negative or near 0, not positive. The quick start's own box packed with six seeds spread "
+                  f"more ({100 * seeds['cv']:.1f}%) and lay {100 * (seeds['mean'] / u[4]['mean'] - 1):+.0f}% higher, but those boxes "
+                  "are not like the column's: each sits 3.5 D below the top of a 300-sphere packing's bulk window, and two of the six "
+                  "tiles are 0.03 looser than their packing's bulk. `[flow] samples` therefore cuts its boxes from one column: one "
+                  "`porepack pack` of seconds instead of K.",
+                  "- Log-normal spheres (sigma = 0.5) need far wider boxes in median diameters, since their largest spheres are "
+                  "several median diameters across: the 4 D boxes hold 15 to 41 spheres, their tiles' porosity ranges over 0.29 to "
+                  "0.46 and their k over a factor 20; the 6 D boxes (76 to 116 spheres) still spread by 20%. Boxes of 8 D and more "
+                  "were not measured for sigma = 0.5.", ""]
     DOC.write_text("\n".join(lines) + "\n")
     try:
         import matplotlib
@@ -177,9 +320,22 @@ def report(cache):
         pts = [(w, summary(cache, name, w)) for w in sizes]
         pts = [(w, s) for w, s in pts if s and s["n"] > 1]
         if pts:
-            ax.plot([w for w, _ in pts], [100 * s["cv"] for _, s in pts], "o-", label=f"sd between boxes, sigma = {sigma:g}")
-    ax.set_xlabel("box width (mean diameters)")
-    ax.set_ylabel("spread of k between boxes (%)")
+            ax.plot([w for w, _ in pts], [100 * s["cv"] for _, s in pts], "o-", label=f"sigma = {sigma:g}, boxes of one column")
+    kc = lambda e: e ** 3 / (1 - e) ** 2
+    pts = [(w, summary(cache, "uniform", w)) for w in SERIES[0][2]]
+    pts = [(w, s) for w, s in pts if s and s["n"] > 1]
+    if pts:
+        scaled = []
+        for w, s in pts:
+            kb = [r["k"] * kc(r["packing_porosity"]) / kc(r["porosity_box"]) for r in s["recs"]]
+            scaled.append(100 * statistics.stdev(kb) / statistics.fmean(kb))
+        ax.plot([w for w, _ in pts], scaled, "s--", label="sigma = 0, k scaled to the bulk porosity")
+    seeds = summary(cache, "seeds", 4)
+    if seeds:
+        ax.plot([4], [100 * seeds["cv"]], "k^", label="sigma = 0, the quick start's box, 6 seeds")
+    ax.set_yscale("log")
+    ax.set_xlabel("box width (median diameters)")
+    ax.set_ylabel("sd of k between boxes (%)")
     ax.grid(True, alpha=0.3)
     ax.legend()
     FIGURE.parent.mkdir(parents=True, exist_ok=True)
@@ -191,11 +347,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--report-only", action="store_true")
-    ap.add_argument("--only", help="one series (uniform, sigma0.5), optionally with a width: uniform:6")
+    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds), optionally with a width: uniform:6")
     ap.add_argument("--np", type=int, default=2)
     args = ap.parse_args()
     cache = Cache(CACHE)
     if not args.report_only:
+        if args.only == "seeds":
+            run_seeds(cache, args.np, args.rerun)
         for name, sigma, sizes in SERIES:
             only_width = None
             if args.only:
