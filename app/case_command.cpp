@@ -64,7 +64,7 @@ namespace {
 struct BoxPlan {
   meshing::MeshPlan plan;
   std::optional<meshing::MeshPlan> coarse;  // [flow] extrapolate: the same box, cells twice as large
-  std::string extra_json;  // lattice or packing facts for case.json
+  std::string extra_json;  // case.json's facts: Planned::facts and this box's own
   const meshing::MeshPlan* coarse_or_null() const { return coarse ? &*coarse : nullptr; }
 };
 
@@ -73,6 +73,7 @@ struct Planned {
   std::vector<BoxPlan> boxes;  // one, or [flow] samples disjoint boxes from the bottom up
   std::string scene_toml;
   double bulk_porosity = -1;  // of the packing's bulk window; -1 for a lattice
+  nlohmann::json facts;  // what every box's case.json, and a sample set's, says of the lattice or packing, and the scene
 };
 
 // The folder of box i (from 0) of a case of [flow] samples > 1.
@@ -93,7 +94,7 @@ std::vector<double> sample_floors(const scene::Scene& sc, const analysis::Slab& 
 }
 
 Planned plan_for(const MeshOptions& opt) {
-  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, -1};
+  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, -1, {}};
   // The packing is made: a scene given with --scene, and --set, may change how it is meshed and
   // solved ([mesh], [flow]), not the packing itself.
   const fs::path made_with = p.loaded.csv.parent_path() / "scene.toml";
@@ -165,7 +166,17 @@ Planned plan_for(const MeshOptions& opt) {
   spec.contact_change = sc.mesh.contact_change;
   spec.contact_tolerance = sc.analysis.contact_tolerance;
   spec.facet_size = sc.mesh.facet_size;
-  const std::string scene_json = scene::to_json(sc);
+  // The scene goes into case.json, beside the lattice's facts or the packing's (each box's Sauter diameter is
+  // for the Kozeny-Carman estimate).
+  if (sc.is_lattice())
+    p.facts["lattice"] = {{"kind", sc.packing.lattice},
+                          {"solid_fraction", sc.packing.solid_fraction},
+                          {"radius", *sc.sizes.median_radius},
+                          {"spacing", sc.domain.size_x / sc.packing.lattice_cells[0]},
+                          {"cells", sc.packing.lattice_cells}};
+  else
+    p.facts = {{"packing", p.loaded.csv.string()}, {"packing_bulk_porosity", bulk_porosity}};
+  p.facts["scene"] = nlohmann::json::parse(scene::to_json(sc));
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     BoxPlan b;
     try {
@@ -182,18 +193,10 @@ Planned plan_for(const MeshOptions& opt) {
     } catch (const std::invalid_argument& e) {
       throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
     }
-    // The scene goes into case.json, beside the lattice's facts or the packing's (its Sauter diameter is
-    // for the Kozeny-Carman estimate).
-    const std::string facts =
-        sc.is_lattice()
-            ? fmt::format(R"("lattice": {{"kind": "{}", "solid_fraction": {}, "radius": {}, "spacing": {}, "cells": [{}, {}, {}]}})",
-                          sc.packing.lattice, sc.packing.solid_fraction, *sc.sizes.median_radius,
-                          sc.domain.size_x / sc.packing.lattice_cells[0], sc.packing.lattice_cells[0], sc.packing.lattice_cells[1],
-                          sc.packing.lattice_cells[2])
-            : fmt::format(R"("packing": {}, "sauter_diameter": {}, "packing_bulk_porosity": {})",
-                          nlohmann::json(p.loaded.csv.string()).dump(), b.plan.sauter_diameter, bulk_porosity);
-    const std::string sample = boxes.size() > 1 ? fmt::format(R"(, "sample": {{"index": {}, "of": {}}})", i + 1, boxes.size()) : "";
-    b.extra_json = fmt::format(R"({{{}{}, "scene": {}}})", facts, sample, scene_json);
+    nlohmann::json facts = p.facts;
+    if (!sc.is_lattice()) facts["sauter_diameter"] = b.plan.sauter_diameter;
+    if (boxes.size() > 1) facts["sample"] = {{"index", i + 1}, {"of", boxes.size()}};
+    b.extra_json = facts.dump();
     p.boxes.push_back(std::move(b));
   }
   p.scene_toml = scene::to_toml(sc, {fmt::format("meshed from {}", p.loaded.csv.string())});
@@ -351,8 +354,6 @@ foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
   return f;
 }
 
-}  // namespace
-
 // The folder of each box under the output: the output itself for one box, sample_<i>/ for [flow] samples.
 fs::path box_folder(const fs::path& root, const Planned& planned, std::size_t i) {
   return planned.boxes.size() == 1 ? root : root / sample_folder(i);
@@ -362,6 +363,8 @@ fs::path box_folder(const fs::path& root, const Planned& planned, std::size_t i)
 void print_box_heading(const Planned& planned, std::size_t i) {
   if (planned.boxes.size() > 1) fmt::print("box {} of {} ({}/):\n", i + 1, planned.boxes.size(), sample_folder(i));
 }
+
+}  // namespace
 
 int run_mesh(const MeshOptions& opt) {
   common::Stopwatch clock;
@@ -432,12 +435,7 @@ int run_case(const MeshOptions& opt) {
   }
   print_cost(planned.boxes);
   warn_plan(planned);
-  if (several) {
-    nlohmann::json set = nlohmann::json::parse(planned.boxes.front().extra_json);
-    set.erase("sample");
-    set.erase("sauter_diameter");  // each box's own
-    foam_cases::write_sample_set(out.path(), folders, flow, planned.scene_toml, set);
-  }
+  if (several) foam_cases::write_sample_set(out.path(), folders, flow, planned.scene_toml, planned.facts);
   out.declare_derived(foam_cases::allrun_products(flow, planned.boxes.front().coarse.has_value(), folders));
   out.commit();
   fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
@@ -463,12 +461,17 @@ void write_atomically(const fs::path& file, const std::string& text) {
 }
 
 // porepack permeability on a set of sample boxes: each box's results.json, then the set's with `medium`.
+// Refuses, before anything is read, results.json files an earlier call wrote, unless --force.
+void refuse_existing(const std::vector<fs::path>& files, bool force) {
+  if (force) return;
+  for (const auto& file : files)
+    if (fs::exists(file)) throw common::InputError(fmt::format("'{}' exists; give --force to replace it", file.string()));
+}
+
 int run_sample_set_permeability(const PermeabilityOptions& opt, const std::vector<std::string>& folders) {
   std::vector<fs::path> targets{opt.case_dir / "results.json"};
   for (const auto& f : folders) targets.push_back(opt.case_dir / f / "results.json");
-  if (!opt.force)
-    for (const auto& file : targets)
-      if (fs::exists(file)) throw common::InputError(fmt::format("'{}' exists; give --force to replace it", file.string()));
+  refuse_existing(targets, opt.force);
   std::vector<std::string> texts;
   for (const auto& f : folders) texts.push_back(foam_cases::permeability_results(opt.case_dir / f));  // all read before any is written
   for (std::size_t i = 0; i < folders.size(); ++i) write_atomically(targets[i + 1], texts[i]);
@@ -500,8 +503,7 @@ int run_sample_set_permeability(const PermeabilityOptions& opt, const std::vecto
 int run_permeability(const PermeabilityOptions& opt) {
   if (const auto folders = foam_cases::sample_folders(opt.case_dir); !folders.empty()) return run_sample_set_permeability(opt, folders);
   const fs::path results = opt.case_dir / "results.json";
-  if (fs::exists(results) && !opt.force)
-    throw common::InputError(fmt::format("'{}' exists; give --force to replace it", results.string()));
+  refuse_existing({results}, opt.force);
   const std::string text = foam_cases::permeability_results(opt.case_dir);
   write_atomically(results, text);
   const auto j = nlohmann::json::parse(text);

@@ -73,6 +73,32 @@ def porepack(*args):
     return proc
 
 
+def solve(case, np, key):
+    """Runs a case's Allrun on `np` ranks and porepack permeability; returns the record of k, porosities, cells, wall time
+    and the largest process's peak memory, or of the failure."""
+    start = time.perf_counter()
+    proc = subprocess.run(["/usr/bin/time", "-f", "%M", "./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if proc.returncode != 0:
+        rec = {"failed": proc.stderr.strip().splitlines()[-2:], "allrun_wall": wall}
+        print(f"{key}: Allrun failed after {wall:.0f} s: {rec['failed']}", flush=True)
+        return rec
+    porepack("permeability", str(case))
+    res = json.loads((case / "results.json").read_text())
+    rec = {
+        "k": res["permeability"]["m2"], "k_over_d2": res["permeability"]["k_over_d2"],
+        "diameter": res["permeability"]["diameter"], "porosity_mesh": res["porosity"]["mesh"],
+        "porosity_box": res["porosity"]["box_packed"], "cells": res["mesh"]["cells"],
+        "spheres": json.loads((case / "case.json").read_text())["spheres"]["tile"],
+        "box_z": [res["box"]["lo"][2], res["box"]["hi"][2]] if "box" in res else None,
+        "allrun_wall": wall, "peak_kB": int(proc.stderr.strip().splitlines()[-1]),
+        "converged": res["converged"],
+    }
+    print(f"{key}: k = {rec['k']:.5g}, porosity {rec['porosity_box']:.4f}, {rec['cells']} cells, "
+          f"{rec['spheres']} spheres, Allrun {wall:.0f} s, peak {rec['peak_kB'] / 1e6:.2f} GB", flush=True)
+    return rec
+
+
 def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
     for width_d, k in sizes.items():
         if only_width and width_d != only_width:
@@ -95,26 +121,7 @@ def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
                     continue
                 case = work / f"case{i + 1}"
                 porepack("case", str(work / "pk"), "-o", str(case), "--set", f"mesh.box_z=[{z0!r}, {z1!r}]")
-                start = time.perf_counter()
-                proc = subprocess.run(["/usr/bin/time", "-f", "%M", "./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
-                wall = time.perf_counter() - start
-                if proc.returncode != 0:
-                    rec = {"failed": proc.stderr.strip().splitlines()[-2:], "allrun_wall": wall}
-                    print(f"{key}: Allrun failed after {wall:.0f} s: {rec['failed']}", flush=True)
-                else:
-                    porepack("permeability", str(case))
-                    res = json.loads((case / "results.json").read_text())
-                    snappy = case / "log.snappyHexMesh"
-                    rec = {
-                        "k": res["permeability"]["m2"], "k_over_d2": res["permeability"]["k_over_d2"],
-                        "diameter": res["permeability"]["diameter"], "porosity_mesh": res["porosity"]["mesh"],
-                        "porosity_box": res["porosity"]["box_packed"], "cells": res["mesh"]["cells"],
-                        "spheres": json.loads((case / "case.json").read_text())["spheres"]["tile"],
-                        "allrun_wall": wall, "peak_kB": int(proc.stderr.strip().splitlines()[-1]),
-                        "converged": res["converged"],
-                    }
-                    print(f"{key}: k = {rec['k']:.5g}, porosity {rec['porosity_box']:.4f}, {rec['cells']} cells, "
-                          f"{rec['spheres']} spheres, Allrun {wall:.0f} s, peak {rec['peak_kB'] / 1e6:.2f} GB", flush=True)
+                rec = solve(case, np, key)
                 rec.update({"box_z": [z0, z1], "np": np, "pack_count": count, "pack_wall": pack_wall,
                             "packing_porosity": stats["porosity"], "window": stats["porosity_window"],
                             "command": f"porepack pack SCENE -o PK; porepack case PK -o CASE --set mesh.box_z=[{z0:.6g}, {z1:.6g}]; "
@@ -138,22 +145,10 @@ def run_seeds(cache, np, rerun):
             porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"), "--set", f"packing.seed={seed}")
             case = work / "case"
             porepack("case", str(work / "pk"), "-o", str(case))
-            start = time.perf_counter()
-            proc = subprocess.run(["/usr/bin/time", "-f", "%M", "./Allrun", "-np", str(np)], cwd=case, capture_output=True, text=True)
-            wall = time.perf_counter() - start
-            if proc.returncode != 0:
-                rec = {"failed": proc.stderr.strip().splitlines()[-2:], "allrun_wall": wall}
-            else:
-                porepack("permeability", str(case))
-                res = json.loads((case / "results.json").read_text())
-                rec = {"k": res["permeability"]["m2"], "k_over_d2": res["permeability"]["k_over_d2"],
-                       "porosity_box": res["porosity"]["box_packed"], "cells": res["mesh"]["cells"],
-                       "spheres": res["spheres_in_box"], "allrun_wall": wall, "peak_kB": int(proc.stderr.strip().splitlines()[-1]),
-                       "box_z": res["box"]["lo"][2:] + res["box"]["hi"][2:]}
+            rec = solve(case, np, key)
             rec.update({"np": np, "seed": seed,
                         "command": f"porepack pack tutorials/quick_start/scene.toml -o PK --set packing.seed={seed}; porepack case PK -o CASE; "
                                    f"./Allrun -np {np}; porepack permeability CASE"})
-            print(f"{key}: {rec.get('k', 'failed')}", flush=True)
             cache.data[key] = rec
             cache.save()
         finally:

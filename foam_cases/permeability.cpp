@@ -179,13 +179,11 @@ json medium_json(const MediumPermeability& m) {
   return out;
 }
 
-}  // namespace
-
-namespace {
 // A case.json edited by hand or cut short: named, rather than reported as an internal error.
 InputError corrupt_case_json(const fs::path& file, const json::exception& e) {
   return InputError(fmt::format("'{}': {}; is it a case.json that `porepack case` wrote? (write the case again)", file.string(), e.what()));
 }
+
 }  // namespace
 
 std::string permeability_results(const fs::path& case_dir) {
