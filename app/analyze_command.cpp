@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "common/progress.hpp"
 #include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
@@ -72,7 +73,7 @@ int run_analyze(const AnalyzeOptions& opt) {
     fmt::print("{}", io::stats_json(m, info));
     return 0;
   }
-  std::ofstream(out->path() / "scene.toml") << scene::to_toml(sc, {fmt::format("analysis of {}", csv.string())});
+  common::write_file(out->path() / "scene.toml", scene::to_toml(sc, {fmt::format("analysis of {}", csv.string())}));
   io::write_measurement_files(out->path(), m, info);
   out->commit();
   print_summary(m, info);
@@ -95,7 +96,7 @@ int run_slices(const SlicesOptions& opt) {
   io::write_slices_png(out.path(), packing, heights, opt.width, r_lo, r_hi);
   std::string index = "slice,z\n";
   for (std::size_t k = 0; k < heights.size(); ++k) index += fmt::format("slice_{:03d}.png,{}\n", k, heights[k]);
-  std::ofstream(out.path() / "slices.csv") << index;
+  common::write_file(out.path() / "slices.csv", index);
   out.commit();
   fmt::print("wrote {} slices {:.3g} m apart ({} largest diameters) into {}; colour: ln r from {:.4g} m (dark) to {:.4g} m (yellow)\n",
              heights.size(), opt.every * 2 * r_hi, opt.every, out.target().string(), r_lo, r_hi);

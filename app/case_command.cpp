@@ -13,6 +13,7 @@
 #include "analysis/porosity.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "common/machine.hpp"
 #include "common/progress.hpp"
 #include "foam_cases/case_writer.hpp"
@@ -298,16 +299,36 @@ std::string duration(double s) {
 
 // What the case will cost to mesh, from the cell estimate, before anything runs; a warning where it is more
 // than this machine has or more than an hour.
-void print_cost(const std::vector<BoxPlan>& boxes) {
+// What meshing the boxes will cost, from the cell estimate; nothing where a mesh has no estimate.
+std::optional<foam_cases::RunCost> run_cost(const std::vector<BoxPlan>& boxes) {
   std::vector<double> cells;
   for (const auto& b : boxes) {
     for (const meshing::MeshPlan* m : {&b.plan, b.coarse_or_null()}) {
       if (!m) continue;
-      if (!m->estimated_cells) return;
+      if (!m->estimated_cells) return std::nullopt;
       cells.push_back(*m->estimated_cells);
     }
   }
-  const auto cost = foam_cases::estimate_run_cost(cells);
+  return foam_cases::estimate_run_cost(cells);
+}
+
+// A case whose meshing needs more memory than this machine has is refused before anything is written, unless the
+// user says it is for a cluster (issue 15: work beyond the machine is refused with the estimate and the key).
+void refuse_beyond_this_machine(const std::vector<BoxPlan>& boxes, bool cluster) {
+  const auto cost = run_cost(boxes);
+  const double have = common::physical_memory_bytes();
+  if (cluster || !cost || have <= 0 || cost->snappy_bytes <= have) return;
+  throw common::InputError(fmt::format(
+      "meshing this case needs about {:.2g} GB (snappyHexMesh, from the estimate of {} cells; docs/meshing.md), more than this "
+      "machine's {:.2g} GB: lower [mesh] cells_per_diameter (now {:g}; the memory goes as its cube) or the box, or give --cluster "
+      "to write it for -np N ranks that have that much between them",
+      cost->snappy_bytes / 1e9, three_digits(*boxes.front().plan.estimated_cells), have / 1e9, boxes.front().plan.spec.cells_per_diameter));
+}
+
+void print_cost(const std::vector<BoxPlan>& boxes) {
+  const auto estimated = run_cost(boxes);
+  if (!estimated) return;
+  const auto& cost = *estimated;
   const double have = common::physical_memory_bytes();
   const auto& plan = boxes.front().plan;
   fmt::print("  cost, from the estimate{}: snappyHexMesh about {:.2g} GB of memory{} (N ranks share it), about {} serially or {} on "
@@ -386,7 +407,7 @@ int run_mesh(const MeshOptions& opt) {
     io::write_surface_vtp(dir / "spheres.vtp", surface);
   }
   warn_plan(planned);
-  std::ofstream(out.path() / "scene.toml") << planned.scene_toml;
+  common::write_file(out.path() / "scene.toml", planned.scene_toml);
   out.commit();
   fmt::print("wrote {}/{{{}spheres.stl, {}spheres.vtp, scene.toml}} in {:.2f} s\n", out.target().string(),
              planned.boxes.size() > 1 ? "sample_*/" : "", planned.boxes.size() > 1 ? "sample_*/" : "", clock.seconds());
@@ -402,6 +423,7 @@ int run_case(const MeshOptions& opt) {
     warn_plan(planned);  // still true of the case kept
     return 0;
   }
+  refuse_beyond_this_machine(planned.boxes, opt.cluster);
   io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const auto& sc = planned.loaded.scene;
   const auto flow = flow_spec(sc);
@@ -448,14 +470,12 @@ namespace {
 // Writes `text` to `file` through a temporary beside it, so that a failed write leaves no half file.
 void write_atomically(const fs::path& file, const std::string& text) {
   const fs::path temp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
-  {
-    std::ofstream out(temp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-      fs::remove(temp);
-      throw common::InternalError(fmt::format("cannot write '{}'", temp.string()));
-    }
+  try {
+    common::write_file(temp, text);
+  } catch (const common::Error&) {
+    std::error_code ec;
+    fs::remove(temp, ec);
+    throw;
   }
   fs::rename(temp, file);
 }

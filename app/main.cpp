@@ -4,7 +4,7 @@
 //   porepack analyze DIR|packing.csv [--scene FILE] [-o DIR] [--set ...] [--force] [--quiet]
 //   porepack slices DIR|packing.csv [--scene FILE] [-o DIR] [--every K] [--width PX] [--force]
 //   porepack mesh DIR|packing.csv -o SURF [--set mesh.key=value ...] [--force] [--reuse]
-//   porepack case DIR|packing.csv -o CASE [--set mesh.key=value --set flow.key=value ...] [--force] [--reuse]
+//   porepack case DIR|packing.csv -o CASE [--set mesh.key=value --set flow.key=value ...] [--force] [--reuse] [--cluster]
 //   porepack permeability CASE [--force]
 //
 // Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 130 interrupted.
@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
     cmd->add_flag("--force", o->force, "replace an existing output folder");
     cmd->add_flag("--reuse", o->reuse, "keep an existing output folder made from the same scene");
   }
+  ca_cmd->add_flag("--cluster", ca.cluster,
+                   "write the case even if meshing it needs more memory than this machine has (for -np N on a cluster)");
   app::PermeabilityOptions pe;
   auto* pe_cmd = cli.add_subcommand("permeability", "the permeability of a solved case (after its Allrun) -> CASE/results.json");
   pe_cmd->add_option("case", pe.case_dir, "case folder written by `porepack case` and run")->required();

@@ -12,6 +12,7 @@
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "common/machine.hpp"
 #include "common/progress.hpp"
 #include "io/output_dir.hpp"
@@ -33,12 +34,12 @@ int write_lattice(const scene::Scene& sc, const PackOptions& opt, io::OutputDir&
              sc.packing.lattice_cells[1], sc.packing.lattice_cells[2], packer::lattice_spacing(kind, a, sc.packing.solid_fraction));
   io::write_packing_csv(out.path() / "packing.csv", packing.spheres);
   io::write_packing_vtp(out.path() / "packing.vtp", packing.spheres);
-  std::ofstream(out.path() / "scene.toml") << scene::to_toml(sc, {fmt::format("a {} lattice of {} spheres", sc.packing.lattice, packing.spheres.size())});
-  std::ofstream(out.path() / "stats.json")
-      << fmt::format("{{\n  \"stage\": \"lattice\",\n  \"lattice\": \"{}\",\n  \"count\": {},\n  \"solid_fraction\": {},\n"
+  common::write_file(out.path() / "scene.toml", scene::to_toml(sc, {fmt::format("a {} lattice of {} spheres", sc.packing.lattice, packing.spheres.size())}));
+  common::write_file(out.path() / "stats.json",
+                     fmt::format("{{\n  \"stage\": \"lattice\",\n  \"lattice\": \"{}\",\n  \"count\": {},\n  \"solid_fraction\": {},\n"
                      "  \"porosity\": {},\n  \"period\": [{}, {}, {}],\n  \"scene\": {}\n}}\n",
                      sc.packing.lattice, packing.spheres.size(), sc.packing.solid_fraction, 1 - sc.packing.solid_fraction,
-                     packing.domain.size_x, packing.domain.size_y, packing.domain.height, scene::to_json(sc));
+                     packing.domain.size_x, packing.domain.size_y, packing.domain.height, scene::to_json(sc)));
   out.commit();
   fmt::print("porosity {:.6f} (exact); wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json}}\n", 1 - sc.packing.solid_fraction,
              out.target().string());
@@ -194,7 +195,7 @@ int run_pack(const PackOptions& opt) {
       fmt::format("stage: {}; {} spheres; initial height Z = {} m{}", info.stage, packing.spheres.size(), packing.domain.height,
                   sc.domain.height ? "" : " (from [packing] count by Eq. 3.3)")};
   if (info.calibration) notes.push_back(fmt::format("target_porosity chose porosity_index = {}", sc.packing.porosity_index));
-  std::ofstream(out.path() / "scene.toml") << scene::to_toml(sc, notes);
+  common::write_file(out.path() / "scene.toml", scene::to_toml(sc, notes));
   info.timings["write"] = clock.seconds();
   io::write_measurement_files(out.path(), m, info);
   out.commit();

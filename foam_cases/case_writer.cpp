@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "io/surface_files.hpp"
 
 namespace porepack::foam_cases {
@@ -27,12 +28,7 @@ constexpr int kDivergenceCheckFrom = 200;
 
 void write_text(const fs::path& file, const std::string& text, bool executable = false) {
   fs::create_directories(file.parent_path());
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
-  if (executable)
-    fs::permissions(file, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+  common::write_file(file, text, executable);
 }
 
 std::string header(const std::string& cls, const std::string& location, const std::string& object) {

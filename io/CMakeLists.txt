@@ -1,5 +1,5 @@
 # Files in and out: packing.csv, stats.json and its CSVs, packing.vtp, atomic output folders.
-add_library(porepack_io packing_csv.cpp stats_json.cpp packing_vtp.cpp output_dir.cpp slices_png.cpp surface_files.cpp)
+add_library(porepack_io packing_csv.cpp stats_json.cpp packing_vtp.cpp output_dir.cpp slices_png.cpp surface_files.cpp vtk_output.cpp)
 add_library(porepack::io ALIAS porepack_io)
 target_link_libraries(porepack_io
   PUBLIC porepack::packer porepack::analysis porepack::meshing

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 
 namespace porepack::io {
 namespace fs = std::filesystem;
@@ -162,10 +163,7 @@ void OutputDir::commit() {
   {
     const nlohmann::json marker = {{"written_by", "porepack"}, {"version", POREPACK_VERSION}, {"files", relative_paths(temp_)},
                                    {"derived", derived_}};
-    std::ofstream out(temp_ / kOutputMarker, std::ios::binary);
-    out << marker.dump(1) << "\n";
-    out.close();
-    if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", (temp_ / kOutputMarker).string(), std::strerror(errno)));
+    common::write_file(temp_ / kOutputMarker, marker.dump(1) + "\n");
   }
   check_target();
   std::error_code ec;

@@ -7,9 +7,9 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include "common/error.hpp"
+#include "io/vtk_output.hpp"
 
 namespace porepack::io {
 
@@ -38,11 +38,7 @@ void write_packing_vtp(const std::filesystem::path& file, const std::vector<pack
   poly->GetPointData()->AddArray(diameter);
   poly->GetPointData()->SetActiveScalars("radius");
 
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(file.c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToBinary();
-  if (writer->Write() != 1) throw common::InternalError(fmt::format("cannot write '{}'", file.string()));
+  write_vtp(file, poly);
 }
 
 }  // namespace porepack::io

@@ -10,8 +10,10 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 
 namespace porepack::io {
 namespace {
@@ -64,12 +66,16 @@ void write_slices_png(const std::filesystem::path& dir, const packer::Packing& p
             }
         }
     }
+    // Encoded in memory and written by write_file, so that a full disk names the file and the reason.
     vtkNew<vtkPNGWriter> writer;
     const auto file = dir / fmt::format("slice_{:03d}.png", k);
-    writer->SetFileName(file.c_str());
     writer->SetInputData(image);
+    writer->WriteToMemoryOn();
     writer->Write();
-    if (writer->GetErrorCode() != 0) throw common::InternalError(fmt::format("cannot write '{}'", file.string()));
+    vtkUnsignedCharArray* png = writer->GetResult();
+    if (writer->GetErrorCode() != 0 || !png) throw common::InternalError(fmt::format("cannot write '{}': VTK's PNG writer failed", file.string()));
+    common::write_file(file, std::string_view(reinterpret_cast<const char*>(png->GetPointer(0)),
+                                              static_cast<std::size_t>(png->GetNumberOfTuples() * png->GetNumberOfComponents())));
   }
 }
 

@@ -9,18 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 
 namespace porepack::io {
 namespace {
 
 using nlohmann::ordered_json;
 
-void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
-}
+void write_text(const std::filesystem::path& file, const std::string& text) { common::write_file(file, text); }
 
 }  // namespace
 

@@ -15,10 +15,11 @@
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "common/interrupt.hpp"
+#include "io/vtk_output.hpp"
 
 namespace porepack::io {
 namespace {
@@ -42,7 +43,7 @@ void put_float(std::ostream& out, double v) {
 
 void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface& s, const std::string& solid, bool ascii) {
   std::ofstream out(file, std::ios::binary);
-  if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
+  if (!out) throw common::InternalError(common::write_failure(file, errno));
   if (ascii) {
     out << "solid " << solid << "\n";
     for (const auto& t : s.triangles) {
@@ -71,7 +72,7 @@ void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface
     }
   }
   out.close();
-  if (!out) throw common::InternalError(fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
+  if (!out) throw common::InternalError(common::write_failure(file, errno));
 }
 
 meshing::TriangleSurface read_stl(const std::filesystem::path& file) {
@@ -142,11 +143,7 @@ void write_surface_vtp(const std::filesystem::path& file, const meshing::Triangl
   poly->SetPoints(points);
   poly->SetPolys(polys);
   poly->GetCellData()->AddArray(region);
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(file.string().c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToBinary();
-  if (writer->Write() != 1) throw common::InternalError(fmt::format("cannot write '{}'", file.string()));
+  write_vtp(file, poly);
 }
 
 }  // namespace porepack::io

@@ -45,6 +45,32 @@ std::vector<std::vector<double>> axis_terms(int n, double spacing, double period
   return terms;
 }
 
+// Seconds per covariance term (one exp and sqrt of the image sum, on one core): 12.3 s for the 2.2e9 terms of
+// the first embedding of lengths 0.04 m on tests/data/small.toml's 4 mm domain, rounded up.
+constexpr double kSecondsPerCovarianceTerm = 6e-9;
+constexpr double kMaxCovarianceSeconds = 600;
+
+// The covariance of every node pair sums the periodic images within `cut` lengths: with lengths far beyond the
+// domain that is 10^8 images a node and hours in all (issue 15: lengths of 1 m on a 2 cm domain). Its cost follows
+// from the scene, so it is estimated before each embedding is tried, and refused once all of them would pass ten minutes of one core (a field of 4e8 nodes with lengths of the domain itself
+// would take hours: it is refused too, and a larger grid_spacing is the way).
+// `m` is the embedding about to be tried, `terms` those summed for the ones tried before it (updated).
+void refuse_a_covariance_beyond_ten_minutes(const FieldSpec& s, int m, const std::vector<std::vector<double>>& tx,
+                                        const std::vector<std::vector<double>>& ty, double& terms) {
+  double sx = 0, sy = 0;
+  for (const auto& t : tx) sx += static_cast<double>(t.size());
+  for (const auto& t : ty) sy += static_cast<double>(t.size());
+  terms += m * sx * sy;
+  const double seconds = terms * kSecondsPerCovarianceTerm;
+  if (seconds <= kMaxCovarianceSeconds) return;
+  throw std::invalid_argument(fmt::format(
+      "[correlation] lengths = [{}, {}, {}] m on a {} x {} m domain: the periodic field's covariance would sum {:.3g} image terms, "
+      "about {:.3g} minutes on one core (at most 10); lengths beyond the domain add little but images (a length of {} periods sums {:.0f} images "
+      "an axis); give lengths of at most a few domain widths, or a larger [correlation] grid_spacing (now {} m)",
+      s.length_x, s.length_y, s.length_z, s.size_x, s.size_y, terms, seconds / 60, s.length_x / s.size_x,
+      static_cast<double>(tx.empty() ? 0 : tx[0].size()), s.spacing));
+}
+
 }  // namespace
 
 double GaussianField::nearest(const Vec3& p) const {
@@ -56,8 +82,15 @@ double GaussianField::nearest(const Vec3& p) const {
 }
 
 namespace {
+constexpr double kImageCut = 30;  // images within this many lengths are summed
+
+double image_terms(const FieldSpec& s) {
+  const double kx = std::ceil(kImageCut * s.length_x / s.size_x) + 1, ky = std::ceil(kImageCut * s.length_y / s.size_y) + 1;
+  return (2 * kx + 1) * (2 * ky + 1);
+}
+
 double image_sum(const FieldSpec& s, double hx, double hy, double hz) {
-  constexpr double cut = 30;
+  constexpr double cut = kImageCut;
   const int kx = static_cast<int>(std::ceil(cut * s.length_x / s.size_x)) + 1;
   const int ky = static_cast<int>(std::ceil(cut * s.length_y / s.size_y)) + 1;
   const double tz = hz / s.length_z;
@@ -98,7 +131,10 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
   const auto tx = axis_terms(f.nx, f.dx, s.size_x, s.length_x, cut);
   const auto ty = axis_terms(f.ny, f.dy, s.size_y, s.length_y, cut);
 
-  // Unit variance: the images add to the covariance at zero lag too.
+  // Unit variance: the images add to the covariance at zero lag too. Their sum is counted, and the first
+  // embedding's covariance, before either is computed.
+  double terms = image_terms(s);
+  refuse_a_covariance_beyond_ten_minutes(s, 2 * (f.nz - 1), tx, ty, terms);
   const double c0 = image_sum(s, 0, 0, 0);
   // Circulant embedding along z: m >= 2 (nz - 1), lengthened by a quarter until the eigenvalues are >= 0.
   int m = 2 * (f.nz - 1);
@@ -106,6 +142,7 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
   std::size_t total = 0;
   for (;;) {
     ++f.embeddings_tried;
+    if (f.embeddings_tried > 1) refuse_a_covariance_beyond_ten_minutes(s, m, tx, ty, terms);
     total = static_cast<std::size_t>(f.nx) * f.ny * m;
     buf.reset(fftw_alloc_complex(total));
     if (!buf) throw std::bad_alloc();
@@ -138,8 +175,11 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
     f.min_eigenvalue = lo / hi;
     if (f.min_eigenvalue >= -1e-12) break;
     if (m >= 8 * f.nz)
-      throw std::runtime_error(fmt::format("circulant embedding not non-negative up to {} nodes along z (smallest eigenvalue {:.3g} of the largest)",
-                                           m, f.min_eigenvalue));
+      throw std::invalid_argument(fmt::format(
+          "[correlation] lengths: l_cz = {} m against a field {:.3g} m deep (the packing's initial depth): no circulant embedding "
+          "along z up to {} nodes is non-negative (smallest eigenvalue {:.3g} of the largest), so the field cannot be drawn exactly; "
+          "give a shorter l_cz or a deeper packing (more spheres)",
+          s.length_z, s.size_z, m, f.min_eigenvalue));
     m += std::max(2, m / 4);
   }
   f.embedded_nz = m;

@@ -23,6 +23,13 @@ namespace {
 // then treats the pair as a contact.
 constexpr double kOverlapTol = 1e-10;
 constexpr int kMaxAttempts = 1000;
+// Overlap-removal moves one sphere may take in all its attempts before the packing stops with an error: with
+// max_moves up to 10^8 and a max_step down to 1e-12 r_o a locked-in sphere could otherwise move for hours
+// (issue 15). The defaults (N_m = 100, at most 1000 attempts) stay two orders of magnitude below it.
+constexpr std::uint64_t kMaxMovesPerSphere = 10'000'000;
+// And the whole packing: 10^6 moves, plus 10^4 a sphere and stable site (phi_0 = 0.05, the most a scene was seen
+// to need, averaged 1250). Without it many spheres each just under their own budget add up to hours.
+constexpr std::uint64_t kFreeMoves = 1'000'000, kMovesPerSphereAndSite = 10'000;
 
 class Rearranger {
  public:
@@ -107,6 +114,8 @@ class Rearranger {
   // Moves p along O_t (Eqs. 3.4-3.8) until it overlaps no registered sphere and not the floor.
   bool remove_overlaps(Vec3& p, double r) {
     for (int move = 0; move <= spec_.max_moves; ++move) {
+      if (++sphere_moves_ > kMaxMovesPerSphere) throw_stuck(p, r);
+      if (stats_.moves > packing_moves_) throw_too_many_moves();
       if ((move & 4095) == 4095) common::throw_if_interrupted();  // max_moves may be 10^8 for one sphere
       Vec3 o = Vec3::Zero();
       bool overlapping = false;
@@ -126,8 +135,27 @@ class Rearranger {
     return false;
   }
 
+  [[noreturn]] void throw_too_many_moves() const {
+    throw std::invalid_argument(fmt::format(
+        "the packing has taken {} overlap-removal moves by its sphere {} of {} (in settling order), more than the {} allowed for "
+        "{} spheres with {} stable sites each; with max_moves = {} moves before a kick and moves of at most {:.3g} m (max_step) "
+        "locked-in spheres move on for long: lower max_moves or raise max_step (defaults 100 and 1 r_o)",
+        stats_.moves, current_ + 1, work_.size(), packing_moves_, work_.size(), spec_.stable_sites, spec_.max_moves, spec_.max_step));
+  }
+
+  [[noreturn]] void throw_stuck(const Vec3& p, double r) const {
+    throw std::invalid_argument(fmt::format(
+        "sphere {} of {} in settling order (radius {:.4g} m, now at z = {:.4g} m) still overlaps its neighbours after {} overlap-removal moves and {} kicks "
+        "of its own; with max_moves = {} moves before a kick and moves of at most {:.3g} m (max_step) it may never come free: "
+        "lower max_moves or raise max_step (defaults 100 and 1 r_o)",
+        current_ + 1, work_.size(), r, p.z(), kMaxMovesPerSphere, sphere_kicks_, spec_.max_moves, spec_.max_step));
+  }
+
   // Finds N_s stable sites for sphere i (of work_), registers it at site I; false if it had to be given up.
   bool settle(std::uint32_t i, SupportKind& kind_out) {
+    current_ = i;
+    sphere_moves_ = 0;
+    sphere_kicks_ = 0;
     auto& s = work_[i];
     Vec3 p = wrapped(s.centre);
     double r = s.radius;
@@ -183,6 +211,7 @@ class Rearranger {
       }
       kick(p, 1.0);
       ++stats_.kicks;
+      ++sphere_kicks_;
       if (++kicks % spec_.kicks_before_shrink == 0) {  // locked in (Fig. 2)
         r *= 1 - spec_.shrink;
         ++stats_.shrinks;
@@ -204,6 +233,10 @@ class Rearranger {
   RearrangementStats stats_;
   std::vector<RollResult> sites_;  // settle()'s sites and their heights
   std::vector<double> heights_;
+  std::uint32_t current_ = 0;        // the sphere settle() works on (index into work_)
+  std::uint64_t sphere_moves_ = 0;   // its overlap-removal moves so far, against kMaxMovesPerSphere
+  std::uint64_t sphere_kicks_ = 0;
+  std::uint64_t packing_moves_ = kFreeMoves + kMovesPerSphereAndSite * work_.size() * static_cast<std::uint64_t>(spec_.stable_sites);
 };
 
 }  // namespace

@@ -568,7 +568,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (!lattice) {
     const double d_max = 2 * sc.size_distribution().max_radius();
     const double period = std::min(sc.domain.size_x, sc.domain.size_y);
-    if (d_max > period)
+    if (d_max > period * (1 + 1e-12))  // a sphere exactly as wide as the period touches its image: allowed
       throw InputError(fmt::format("{}: [sizes] allows spheres up to {:.4g} m across, wider than the lateral period {:.4g} m ([domain] "
                                    "size): such a sphere overlaps its own periodic image; widen [domain] size to at least {} m or "
                                    "narrow [sizes] (sigma, truncation, the table)",

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -299,12 +300,10 @@ TEST_F(Cli, ACorruptCaseJsonIsNamed) {
 // the box, many slices, a field of 10^8 images a node) and must stop within a second of the signal.
 TEST_F(Cli, CtrlCStopsMeshCaseAndSlices) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
-  std::ofstream(dir_ / "long.toml") << slurp(scene()) << "\n[correlation]\nlengths = [1.0, 1.0, 1.0]\n";  // 250 times the domain
+  std::ofstream(dir_ / "long.toml") << slurp(scene()) << "\n[correlation]\nlengths = [0.1, 0.1, 0.1]\n";  // 25 times the domain: 17 s
   for (const auto& [what, signal] : {std::pair{"pack " + out("long.toml") + " -o " + out("m"), "INT"},
-                                     // One sphere's overlap removal may take 10^8 moves (issue 15): it looks for a signal too.
-                                     std::pair{"pack " + scene() + " -o " + out("m") + " --set packing.max_moves=100000000", "TERM"},
                                      std::pair{"mesh " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160", "INT"},
-                                     std::pair{"case " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160", "TERM"},
+                                     std::pair{"case " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160 --cluster", "TERM"},
                                      std::pair{"slices " + out("p") + " -o " + out("m") + " --every 1 --width 4000", "INT"}}) {
     const std::string cmd = std::string(POREPACK_BINARY) + " --quiet " + what + " >/dev/null 2>&1 & pid=$!; sleep 1; kill -" + signal +
                             " $pid; s=$(date +%s%N); wait $pid; rc=$?; echo $(( ($(date +%s%N) - s) / 1000000 )) >" + out("ms") + "; exit $rc";
@@ -314,6 +313,86 @@ TEST_F(Cli, CtrlCStopsMeshCaseAndSlices) {
     fs::remove(dir_ / "ms");
     EXPECT_EQ(entries(), 2u) << what << ": output or temporary folder left behind";  // p and long.toml
   }
+}
+
+// A full disk (issue 15, faults): every command either finishes with all of its output or fails with exit 1 and
+// a message naming the file and the reason, leaving neither its output nor a temporary folder. A per-file size
+// limit (ulimit -f, SIGXFSZ ignored so that write() returns EFBIG) needs no privileges; a small tmpfs, where the
+// machine allows a mount namespace, gives the real ENOSPC.
+struct Limited {
+  int code;
+  std::string output, left;  // what the command printed; what it left in the disk's folder
+};
+
+Limited run_on_small_disk(const fs::path& disk, const std::string& limit, const std::string& args, bool tmpfs) {
+  const std::string porepack = std::string(POREPACK_BINARY) + " --quiet " + args;
+  const std::string body = tmpfs ? "mount -t tmpfs -o size=" + limit + " tmpfs " + disk.string() + " || exit 99; " + porepack +
+                                       "; echo \"rc=$?\"; ls -A " + disk.string()
+                                 : "trap \"\" XFSZ; ulimit -f " + limit + "; " + porepack + "; echo \"rc=$?\"; ls -A " +
+                                       disk.string();
+  const std::string cmd = (tmpfs ? "unshare -m bash -c '" : "bash -c '") + body + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  if (WEXITSTATUS(status) == 99) return {99, out, ""};
+  const auto at = out.rfind("rc=");
+  if (at == std::string::npos) return {-1, out, ""};
+  const auto eol = out.find('\n', at);
+  return {std::stoi(out.substr(at + 3, eol - at - 3)), out.substr(0, at), eol == std::string::npos ? "" : out.substr(eol + 1)};
+}
+
+TEST_F(Cli, AFullDiskLeavesNothingHalfWritten) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  fs::create_directories(dir_ / "disk");
+  const std::string to = (dir_ / "disk" / "o").string();
+  const std::vector<std::string> commands = {"pack " + scene() + " -o " + to, "analyze " + out("p") + " -o " + to,
+                                             "mesh " + out("p") + " -o " + to + " --set mesh.cells_per_diameter=8",
+                                             "case " + out("p") + " -o " + to + " --set flow.accuracy=draft --set mesh.cells_per_diameter=8",
+                                             "slices " + out("p") + " -o " + to + " --width 200"};
+  bool tmpfs = true;
+  for (const bool on_tmpfs : {false, true}) {
+    for (const auto& command : commands) {
+      int failed = 0, finished = 0;
+      // Per-file limits in KiB (ulimit -f) or tmpfs sizes: from nothing fits to everything does.
+      for (const std::string& limit : on_tmpfs ? std::vector<std::string>{"8k", "64k", "512k", "16m", "64m"}
+                                              : std::vector<std::string>{"1", "16", "64", "65536"}) {
+        const auto r = run_on_small_disk(dir_ / "disk", limit, command, on_tmpfs);
+        if (r.code == 99) {
+          tmpfs = false;
+          break;
+        }
+        if (r.code == 0) {
+          ++finished;
+          EXPECT_THAT(r.left, HasSubstr("o")) << command << " at " << limit;
+          if (!on_tmpfs) fs::remove_all(to);
+          continue;
+        }
+        ++failed;
+        EXPECT_EQ(r.code, 1) << command << " at " << limit << ": " << r.output;
+        EXPECT_THAT(r.output, ::testing::ContainsRegex("cannot write '[^']+': (File too large|No space left on device)"))
+            << command << " at " << limit;
+        EXPECT_EQ(r.left, "") << command << " at " << limit << ": left behind after a failed write";
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(dir_ / "disk", ec)) fs::remove_all(e.path());
+      }
+      if (!tmpfs && on_tmpfs) break;
+      EXPECT_GE(failed, 1) << command << (on_tmpfs ? " on tmpfs" : " under ulimit -f") << ": no limit made a write fail";
+      EXPECT_GE(finished, 1) << command << (on_tmpfs ? " on tmpfs" : " under ulimit -f") << ": it never finished";
+    }
+  }
+  if (!tmpfs) GTEST_SKIP() << "no mount namespace here (unshare -m needs root): tested under ulimit -f only";
+}
+
+// Issue 15 item 6: max_moves = 10^8 kept one locked-in sphere moving for ever; the packing's move budget (10^6 and
+// 10^4 a sphere and site) ends it with the sphere and the keys to change, and nothing written.
+TEST_F(Cli, ARunawayMoveCountEndsWithAClearError) {
+  const auto r = run("pack " + scene() + " -o " + out("m") + " --set packing.max_moves=100000000");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("small.toml: [packing] the packing has taken 7000001 overlap-removal moves"));
+  EXPECT_THAT(r.output, HasSubstr("lower max_moves or raise max_step"));
+  EXPECT_EQ(entries(), 0u);
 }
 
 TEST_F(Cli, CtrlCLeavesNothingHalfWritten) {
@@ -432,9 +511,17 @@ TEST_F(Cli, CaseSaysWhatMeshingItWillCost) {
   std::ofstream(dir_ / "sc.toml") << "[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"sc\"\n"
                                      "solid_fraction = 0.343\n";
   ASSERT_EQ(run("pack " + out("sc.toml") + " -o " + out("sc")).code, 0);
-  r = run("case " + out("sc") + " -o " + out("large") + " --set mesh.cells_per_diameter=300 --set flow.extrapolate=false");
+  // 450 cells per D: about 14.5 M cells and 44 GB, beyond this machine's memory: refused before anything is written, unless the
+  // case is for a cluster.
+  const std::string large = " --set mesh.cells_per_diameter=450 --set flow.extrapolate=false";
+  r = run("case " + out("sc") + " -o " + out("large") + large);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("lower [mesh] cells_per_diameter (now 450"));
+  EXPECT_THAT(r.output, HasSubstr("or give --cluster"));
+  EXPECT_FALSE(fs::exists(dir_ / "large"));
+  r = run("case " + out("sc") + " -o " + out("large") + large + " --cluster");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_THAT(r.output, ::testing::AnyOf(HasSubstr("warning: a large case"), HasSubstr("more than this machine's")));
+  EXPECT_THAT(r.output, HasSubstr("more than this machine's"));
 }
 
 // Issue 15 item 11: a bulk window the packing can never fill was refused only after the packing.

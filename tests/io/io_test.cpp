@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
 #include "packer/random_stream.hpp"
@@ -66,6 +67,18 @@ TEST_F(PackingCsv, MalformedInputNamesTheLine) {
   EXPECT_THAT(read_error("x,y,z,r\n1,2,nan,0.1\n"), HasSubstr("p.csv:2"));
   EXPECT_THAT(read_error("x,y,z,r\n1,2,3,-0.1\n"), HasSubstr("p.csv:2: radius must be > 0"));
   EXPECT_THAT(read_error("x,y,z,r\n"), HasSubstr("no spheres"));
+}
+
+// A full disk is an error that names the file and the reason (/dev/full: every write fails with ENOSPC), never a
+// truncated file taken for whole.
+TEST(WriteFile, AFullDiskNamesTheFileAndTheReason) {
+  try {
+    porepack::common::write_file("/dev/full", std::string(100, 'x'));
+    FAIL() << "no error";
+  } catch (const porepack::common::InternalError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("cannot write '/dev/full': No space left on device; free some space"));
+  }
+  EXPECT_THROW(porepack::common::write_file("/nonexistent-folder/f.txt", "x"), porepack::common::InternalError);
 }
 
 TEST_F(OutputFolder, AppearsOnlyOnCommit) {

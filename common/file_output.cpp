@@ -1,0 +1,40 @@
+#include "common/file_output.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+
+namespace porepack::common {
+
+std::string write_failure(const std::filesystem::path& file, int error_number) {
+  std::string why = std::strerror(error_number);
+  if (error_number == ENOSPC || error_number == EDQUOT) why += "; free some space or write elsewhere (-o)";
+  if (error_number == EFBIG) why += "; the file size limit (ulimit -f) is too small for it";
+  return fmt::format("cannot write '{}': {}", file.string(), why);
+}
+
+void write_file(const std::filesystem::path& file, std::string_view text, bool executable) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, executable ? 0777 : 0666);
+  if (fd < 0) throw InternalError(write_failure(file, errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = n < 0 ? errno : ENOSPC;  // a write of 0 bytes to a regular file means no room
+      ::close(fd);
+      throw InternalError(write_failure(file, e));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) throw InternalError(write_failure(file, errno));
+}
+
+}  // namespace porepack::common

@@ -1,0 +1,19 @@
+#pragma once
+// Whole files written so that a full disk or a file-size limit is an error naming the file, never a
+// truncated file that a later step takes for complete (issue 15, faults).
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace porepack::common {
+
+/// Writes `text` to `file`, replacing it, and checks every write and the close: a short write, ENOSPC or
+/// EFBIG throws InternalError with the file and the system's reason. `executable` adds u+x,g+x,o+x (umask
+/// applies). The parent folder must exist.
+void write_file(const std::filesystem::path& file, std::string_view text, bool executable = false);
+
+/// The text of a failed write of `file` for an error message: the path and strerror(errno), and for a
+/// full disk or a file-size limit what the user can do about it.
+std::string write_failure(const std::filesystem::path& file, int error_number);
+
+}  // namespace porepack::common
