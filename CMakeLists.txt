@@ -5,6 +5,7 @@ project(porepack VERSION 0.1.0 LANGUAGES CXX
 # ---- options ---------------------------------------------------------------------------------
 option(POREPACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(POREPACK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(POREPACK_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -32,6 +33,7 @@ add_subdirectory(scene)     # scene TOML: strict parsing, overrides, resolved ec
 add_subdirectory(io)        # packing.csv, stats.json, packing.vtp, STL, atomic output folders
 add_subdirectory(foam_cases) # OpenFOAM case directories and the permeability they give
 add_subdirectory(app)       # the `porepack` command
+add_subdirectory(fuzz)      # fuzz targets: scene parser, packing.csv reader, a packing step
 
 if(POREPACK_BUILD_TESTS)
   enable_testing()

@@ -3,13 +3,15 @@
 # builds it in Release (build/release). Safe to run again: it installs and rebuilds only what changed.
 #   scripts/setup.sh           build and test dependencies
 #   scripts/setup.sh --bench   also what the bench/ scripts need (python3-matplotlib, linux-perf)
+#   scripts/setup.sh --fuzz    also clang and its compiler-rt (libFuzzer, the sanitizers' runtime) for scripts/fuzz.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-bench=0
+bench=0 fuzz=0
 for arg in "$@"; do
   case "$arg" in
     --bench) bench=1 ;;
-    *) echo "setup.sh: unknown option '$arg'; allowed: --bench" >&2; exit 2 ;;
+    --fuzz) fuzz=1 ;;
+    *) echo "setup.sh: unknown option '$arg'; allowed: --bench, --fuzz" >&2; exit 2 ;;
   esac
 done
 
@@ -22,6 +24,7 @@ packages=(
   openfoam                                  # v1912: blockMesh, snappyHexMesh, simpleFoam, Open MPI (the flow stage)
 )
 ((bench)) && packages+=(python3-matplotlib python3-numpy time linux-perf)
+((fuzz)) && packages+=(clang libclang-rt-14-dev)  # Debian 12's clang 14; libFuzzer's runtime is in compiler-rt
 # Debian's OpenFOAM programs need WM_PROJECT_DIR; the cases porepack writes set it themselves (run_functions).
 
 missing=()

@@ -3,14 +3,17 @@ include(GoogleTest)
 
 # porepack_test(<name> <sources...> LIBS <targets...>): one test executable per module.
 function(porepack_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 1500)  # ctest's default
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE POREPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              POREPACK_BINARY="$<TARGET_FILE:porepack>")
   porepack_target(${name})
   target_compile_options(${name} PRIVATE -Wno-conversion)  # test arithmetic mixes int and double freely
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 porepack_test(packer_tests
@@ -31,3 +34,8 @@ porepack_test(meshing_tests SOURCES meshing/meshing_test.cpp LIBS porepack::mesh
 porepack_test(foam_cases_tests SOURCES foam_cases/case_test.cpp LIBS porepack::foam_cases porepack::packer nlohmann_json::nlohmann_json GTest::gmock LABELS unit)
 porepack_test(openfoam_tests SOURCES foam_cases/openfoam_test.cpp LIBS nlohmann_json::nlohmann_json LABELS openfoam)
 add_dependencies(openfoam_tests porepack)
+porepack_test(fuzz_corpus_tests SOURCES fuzz/corpus_test.cpp LIBS porepack::fuzz_targets LABELS unit)
+target_compile_definitions(fuzz_corpus_tests PRIVATE POREPACK_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+# Each hard case bounds its own time; the timeout turns a hang into a failure (under the sanitizers too).
+porepack_test(hard_tests SOURCES hard/hard_cases_test.cpp LIBS porepack::fuzz_targets porepack::packer porepack::analysis GTest::gmock
+              LABELS hard TIMEOUT 600)

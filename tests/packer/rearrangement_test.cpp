@@ -1,5 +1,5 @@
-// The rearrangement as a whole: overlap-free, every sphere stable under its rule, reproducible, and
-// the hard cases of the issue terminate with valid packings.
+// The rearrangement as a whole: overlap-free, every sphere stable under its rule, reproducible. The hard
+// cases (wide sizes, coincident centres, periodic corners) are in tests/hard.
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -11,82 +11,10 @@
 #include "packer/cell_grid.hpp"
 #include "packer/initial_placement.hpp"
 #include "packer/rearrangement.hpp"
+#include "packing_checks.hpp"
 
 namespace porepack::packer {
 namespace {
-
-RearrangementSpec spec_for(double r_o) {
-  RearrangementSpec s;
-  s.max_step = r_o;
-  s.small_radius = 0.2 * r_o;
-  return s;
-}
-
-// Overlap-free, finite, on or above the floor, every sphere's rule holds.
-void expect_valid(const Packing& p, const std::vector<SupportKind>& kinds, const RearrangementSpec& spec,
-                  const RearrangementStats& stats) {
-  ASSERT_EQ(kinds.size(), p.spheres.size());
-  for (const auto& s : p.spheres) {
-    ASSERT_TRUE(std::isfinite(s.centre.x()) && std::isfinite(s.centre.y()) && std::isfinite(s.centre.z()) && std::isfinite(s.radius));
-    ASSERT_GE(s.centre.x(), 0);
-    ASSERT_LT(s.centre.x(), p.domain.size_x);
-    ASSERT_GE(s.centre.y(), 0);
-    ASSERT_LT(s.centre.y(), p.domain.size_y);
-  }
-  const auto contacts = analysis::find_contacts(p, 0.0);
-  EXPECT_LE(contacts.max_overlap_relative, 1e-9);
-  EXPECT_LE(contacts.max_floor_penetration_relative, 1e-9);
-  EXPECT_TRUE(unstable_spheres(p, kinds, StabilityRules{spec.small_radius, spec.bridging}).empty());
-  EXPECT_EQ(stats.stability_violations, 0u);
-  EXPECT_EQ(stats.removed, 0u);
-  for (auto k : kinds) ASSERT_NE(k, SupportKind::none);
-}
-
-struct Case {
-  const char* name;
-  double sigma, phi0, width;  // width in largest diameters (0: 12 mean diameters)
-  std::uint64_t count;
-};
-
-class HardCases : public ::testing::TestWithParam<Case> {};
-
-TEST_P(HardCases, TerminateWithValidPackings) {
-  const auto c = GetParam();
-  const SizeDistribution sizes(LognormalSizes{1.0, c.sigma, 0.005});
-  const double width = c.width > 0 ? c.width * 2 * sizes.max_radius() : 12 * 2 * sizes.moment(1);
-  auto p = place_initial({width, width, std::nullopt, c.count, c.phi0, 3}, sizes);
-  auto spec = spec_for(1.0);
-  std::vector<SupportKind> kinds;
-  const auto stats = rearrange(p, spec, &kinds);
-  expect_valid(p, kinds, spec, stats);
-}
-
-INSTANTIATE_TEST_SUITE_P(Issue, HardCases,
-                         ::testing::Values(Case{"uniform", 0.0, 0.45, 0, 1500}, Case{"wide_sigma_1", 1.0, 0.45, 0, 1500},
-                                           Case{"low_phi0_0_30", 0.3, 0.30, 0, 1500},
-                                           Case{"two_diameters_wide", 0.3, 0.45, 2.0, 300},
-                                           Case{"one_diameter_wide", 0.0, 0.45, 1.0, 100}),
-                         [](const auto& param_info) { return std::string(param_info.param.name); });
-
-TEST(Rearrangement, AllSpheresStartingAtOnePoint) {
-  const SizeDistribution sizes(LognormalSizes{1.0, 0.3, 0.005});
-  auto p = place_initial({10, 10, std::nullopt, 300, 0.45, 1}, sizes);
-  for (auto& s : p.spheres) s.centre = Vec3(5, 5, 4);  // coincident centres: no overlap direction
-  auto spec = spec_for(1.0);
-  std::vector<SupportKind> kinds;
-  const auto stats = rearrange(p, spec, &kinds);
-  expect_valid(p, kinds, spec, stats);
-}
-
-TEST(Rearrangement, SpheresExactlyOnThePeriodicCorner) {
-  const SizeDistribution sizes(LognormalSizes{1.0, 0.0, 0.005});
-  auto p = place_initial({8, 8, std::nullopt, 200, 0.45, 2}, sizes);
-  for (std::size_t i = 0; i < 40; ++i) p.spheres[i].centre.head<2>() << (i % 2 ? 0.0 : 8.0), (i % 3 ? 0.0 : 8.0);
-  auto spec = spec_for(1.0);
-  std::vector<SupportKind> kinds;
-  const auto stats = rearrange(p, spec, &kinds);
-  expect_valid(p, kinds, spec, stats);
-}
 
 TEST(Rearrangement, SameSpecSamePackingBitForBit) {
   const SizeDistribution sizes(LognormalSizes{1.0, 0.5, 0.005});
