@@ -319,7 +319,7 @@ void refuse_beyond_this_machine(const std::vector<BoxPlan>& boxes, bool cluster)
   const double have = common::physical_memory_bytes();
   if (cluster || !cost || have <= 0 || cost->snappy_bytes <= have) return;
   throw common::InputError(fmt::format(
-      "meshing this case needs about {:.2g} GB (snappyHexMesh, from the estimate of {} cells; docs/meshing.md), more than this "
+      "meshing these surfaces needs about {:.2g} GB (snappyHexMesh, from the estimate of {} cells; docs/meshing.md), more than this "
       "machine's {:.2g} GB: lower [mesh] cells_per_diameter (now {:g}; the memory goes as its cube) or the box, or give --cluster "
       "to write it for -np N ranks that have that much between them",
       cost->snappy_bytes / 1e9, three_digits(*boxes.front().plan.estimated_cells), have / 1e9, boxes.front().plan.spec.cells_per_diameter));
@@ -395,6 +395,7 @@ int run_mesh(const MeshOptions& opt) {
     warn_plan(planned);  // still true of the surfaces kept
     return 0;
   }
+  refuse_beyond_this_machine(planned.boxes, opt.cluster);  // surfaces for a mesh this machine cannot make
   io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const bool ascii = planned.loaded.scene.mesh.stl == "ascii";
   for (std::size_t i = 0; i < planned.boxes.size(); ++i) {

@@ -77,7 +77,7 @@ struct MeshOptions {
   std::vector<std::string> overrides;
   bool force = false;
   bool reuse = false;            ///< an existing output made from the same scene is kept as it is
-  bool cluster = false;          ///< case: write a case whose meshing needs more memory than this machine has
+  bool cluster = false;          ///< write surfaces or a case whose meshing needs more memory than this machine has
 };
 
 /// `porepack mesh DIR -o SURF`: the sample box's sphere surfaces (STL, VTP) and their geometry.

@@ -3,7 +3,7 @@
 //   porepack pack SCENE -o DIR [--set section.key=value ...] [--force] [--quiet]
 //   porepack analyze DIR|packing.csv [--scene FILE] [-o DIR] [--set ...] [--force] [--quiet]
 //   porepack slices DIR|packing.csv [--scene FILE] [-o DIR] [--every K] [--width PX] [--force]
-//   porepack mesh DIR|packing.csv -o SURF [--set mesh.key=value ...] [--force] [--reuse]
+//   porepack mesh DIR|packing.csv -o SURF [--set mesh.key=value ...] [--force] [--reuse] [--cluster]
 //   porepack case DIR|packing.csv -o CASE [--set mesh.key=value --set flow.key=value ...] [--force] [--reuse] [--cluster]
 //   porepack permeability CASE [--force]
 //
@@ -64,9 +64,9 @@ int main(int argc, char** argv) {
     cmd->add_option("--set", o->overrides, "override a scene key, e.g. mesh.cells_per_diameter=16 (repeatable)");
     cmd->add_flag("--force", o->force, "replace an existing output folder");
     cmd->add_flag("--reuse", o->reuse, "keep an existing output folder made from the same scene");
+    cmd->add_flag("--cluster", o->cluster,
+                  "write it even if meshing it needs more memory than this machine has (for -np N on a cluster)");
   }
-  ca_cmd->add_flag("--cluster", ca.cluster,
-                   "write the case even if meshing it needs more memory than this machine has (for -np N on a cluster)");
   app::PermeabilityOptions pe;
   auto* pe_cmd = cli.add_subcommand("permeability", "the permeability of a solved case (after its Allrun) -> CASE/results.json");
   pe_cmd->add_option("case", pe.case_dir, "case folder written by `porepack case` and run")->required();

@@ -1,9 +1,12 @@
 #include "io/output_dir.hpp"
 
 #include <fnmatch.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -112,6 +115,40 @@ std::string why_not_replaceable(const fs::path& folder, const std::vector<fs::pa
                      foreign.size() > shown ? ", ..." : "");
 }
 
+namespace {
+
+std::string host_name() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) return "host";
+  std::string h(host);
+  std::replace(h.begin(), h.end(), '-', '_');  // the name's fields are separated by '-'
+  return h.empty() ? "host" : h;
+}
+
+// Removes the temporary folders that an earlier porepack on this host, killed before it could clean up (SIGKILL,
+// a crash, a power cut), left beside `target`: ".NAME.tmp-HOST-PID-XXXXXX" (and its ".old") whose process is gone.
+// Only this host's, since a process of another machine sharing the folder cannot be seen from here.
+void remove_stale_temporaries(const fs::path& parent, const std::string& name) {
+  const std::string prefix = "." + name + ".tmp-" + host_name() + "-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(prefix, 0) != 0 || !e.is_directory(ec)) continue;
+    const std::string rest = n.substr(prefix.size());  // PID-XXXXXX or PID-XXXXXX.old
+    const auto dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0 || rest.find_first_not_of("0123456789") != dash) continue;
+    const std::string suffix = rest.substr(dash + 1);
+    if (suffix.size() != 6 && !(suffix.size() == 10 && suffix.substr(6) == ".old")) continue;
+    const long pid = std::stol(rest.substr(0, dash));
+    if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to tell
+    fs::remove_all(e.path(), ec);
+    if (!ec)
+      fmt::print(stderr, "porepack: removed '{}', left by a porepack that was killed (process {} is gone)\n", e.path().string(), pid);
+  }
+}
+
+}  // namespace
+
 OutputDir::OutputDir(fs::path target, bool force, std::vector<fs::path> inputs)
     : target_(std::move(target)), force_(force), inputs_(std::move(inputs)) {
   if (target_.empty()) throw common::UsageError("output folder name is empty");
@@ -126,8 +163,9 @@ OutputDir::OutputDir(fs::path target, bool force, std::vector<fs::path> inputs)
   std::error_code ec;
   if (!fs::is_directory(parent, ec))
     throw common::InputError(fmt::format("cannot create '{}': folder '{}' does not exist", target_.string(), parent.string()));
+  remove_stale_temporaries(parent, target_.filename().string());
   std::string name(".");
-  name.append(target_.filename().string()).append(".tmp-XXXXXX");
+  name.append(target_.filename().string()).append(fmt::format(".tmp-{}-{}-XXXXXX", host_name(), ::getpid()));
   std::string templ = (parent / name).string();
   if (!mkdtemp(templ.data()))
     throw common::InputError(fmt::format("cannot create a folder in '{}': {}", parent.string(), std::strerror(errno)));

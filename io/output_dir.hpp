@@ -9,9 +9,10 @@ namespace porepack::io {
 /// The file in every output folder that records what porepack wrote there (output_dir.cpp).
 inline constexpr const char* kOutputMarker = ".porepack-output.json";
 
-/// Files are written into a hidden sibling of `target` (".NAME.tmp-XXXXXX") and renamed into place by
+/// Files are written into a hidden sibling of `target` (".NAME.tmp-HOST-PID-XXXXXX") and renamed into place by
 /// `commit()`; if the object is destroyed first (an error, Ctrl-C) the temporary folder is removed, so
-/// nothing half written is left.
+/// nothing half written is left. One that a killed porepack left (its process gone, on this host) is removed
+/// by the next OutputDir for the same target, which says so.
 ///
 /// An existing non-empty `target` is refused (InputError) unless `force`; and even with `force` it is
 /// replaced only if porepack wrote it: a folder (not a file or a link) holding porepack's marker, with

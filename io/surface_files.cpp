@@ -18,7 +18,7 @@
 
 #include "common/error.hpp"
 #include "common/file_output.hpp"
-#include "common/interrupt.hpp"
+#include "common/progress.hpp"
 #include "io/vtk_output.hpp"
 
 namespace porepack::io {
@@ -44,10 +44,11 @@ void put_float(std::ostream& out, double v) {
 void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface& s, const std::string& solid, bool ascii) {
   std::ofstream out(file, std::ios::binary);
   if (!out) throw common::InternalError(common::write_failure(file, errno));
+  common::Progress progress("stl", s.triangles.size());
   if (ascii) {
     out << "solid " << solid << "\n";
     for (const auto& t : s.triangles) {
-      if ((&t - s.triangles.data()) % 65536 == 65535) common::throw_if_interrupted();
+      progress.update(static_cast<std::size_t>(&t - s.triangles.data()) + 1);  // also stops on Ctrl-C
       const Vec3 n = unit_normal(s, t);
       out << fmt::format("  facet normal {:.9g} {:.9g} {:.9g}\n    outer loop\n", n.x(), n.y(), n.z());
       for (auto v : t) out << fmt::format("      vertex {:.12g} {:.12g} {:.12g}\n", s.points[v].x(), s.points[v].y(), s.points[v].z());
@@ -62,7 +63,7 @@ void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface
     const auto count = static_cast<std::uint32_t>(s.triangles.size());
     out.write(reinterpret_cast<const char*>(&count), 4);
     for (const auto& t : s.triangles) {
-      if ((&t - s.triangles.data()) % 65536 == 65535) common::throw_if_interrupted();
+      progress.update(static_cast<std::size_t>(&t - s.triangles.data()) + 1);
       const Vec3 n = unit_normal(s, t);
       for (int k = 0; k < 3; ++k) put_float(out, n[k]);
       for (auto v : t)
@@ -71,6 +72,7 @@ void write_stl(const std::filesystem::path& file, const meshing::TriangleSurface
       out.write(reinterpret_cast<const char*>(&attribute), 2);
     }
   }
+  progress.finish();
   out.close();
   if (!out) throw common::InternalError(common::write_failure(file, errno));
 }

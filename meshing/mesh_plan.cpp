@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/interrupt.hpp"
+#include "common/progress.hpp"
 
 namespace porepack::meshing {
 namespace {
@@ -156,11 +157,13 @@ std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
 TriangleSurface build_surface(const MeshPlan& plan) {
   const double facet = plan.spec.facet_size * plan.surface_cell;
   TriangleSurface surface;
+  common::Progress progress("surfaces", plan.spheres.size());  // a long stage says how far it is (issue 15)
   for (std::size_t k = 0; k < plan.spheres.size(); ++k) {
-    common::throw_if_interrupted();
     const auto& s = plan.spheres[k];
     surface.append(geodesic_sphere(s.centre, s.radius, geodesic_frequency(s.radius, facet)), static_cast<std::int32_t>(k));
+    progress.update(k + 1);  // also stops on Ctrl-C
   }
+  progress.finish();
   for (std::size_t k = 0; k < plan.bridges.size(); ++k) {
     const auto& b = plan.bridges[k];
     surface.append(capped_cylinder(b.a, b.b, b.radius, facet), static_cast<std::int32_t>(plan.spheres.size() + k));

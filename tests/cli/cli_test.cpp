@@ -302,7 +302,7 @@ TEST_F(Cli, CtrlCStopsMeshCaseAndSlices) {
   ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
   std::ofstream(dir_ / "long.toml") << slurp(scene()) << "\n[correlation]\nlengths = [0.1, 0.1, 0.1]\n";  // 25 times the domain: 17 s
   for (const auto& [what, signal] : {std::pair{"pack " + out("long.toml") + " -o " + out("m"), "INT"},
-                                     std::pair{"mesh " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160", "INT"},
+                                     std::pair{"mesh " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160 --cluster", "INT"},
                                      std::pair{"case " + out("p") + " -o " + out("m") + " --set mesh.cells_per_diameter=160 --cluster", "TERM"},
                                      std::pair{"slices " + out("p") + " -o " + out("m") + " --every 1 --width 4000", "INT"}}) {
     const std::string cmd = std::string(POREPACK_BINARY) + " --quiet " + what + " >/dev/null 2>&1 & pid=$!; sleep 1; kill -" + signal +
@@ -393,6 +393,26 @@ TEST_F(Cli, ARunawayMoveCountEndsWithAClearError) {
   EXPECT_THAT(r.output, HasSubstr("small.toml: [packing] the packing has taken 7000001 overlap-removal moves"));
   EXPECT_THAT(r.output, HasSubstr("lower max_moves or raise max_step"));
   EXPECT_EQ(entries(), 0u);
+}
+
+// A kill (SIGKILL) leaves the temporary folder; the next run for the same output removes it and says so, but not
+// one of a live process or of another host (a shared folder).
+TEST_F(Cli, TheNextRunRemovesWhatAKilledRunLeft) {
+  const std::string cmd = std::string(POREPACK_BINARY) + " --quiet pack " + scene() + " -o " + out("big") +
+                          " --set packing.count=3000000 >/dev/null 2>&1 & pid=$!; sleep 1; kill -KILL $pid; wait $pid";
+  EXPECT_EQ(WEXITSTATUS(std::system(("bash -c '" + cmd + "'").c_str())), 137);
+  ASSERT_EQ(entries(), 1u) << "SIGKILL left no temporary folder to test with";
+  const std::string left = fs::directory_iterator(dir_)->path().filename().string();
+  EXPECT_THAT(left, ::testing::StartsWith(".big.tmp-"));
+  const std::string live = ".big.tmp-" + left.substr(9, left.find('-', 9) - 9) + "-" + std::to_string(::getpid()) + "-abcdef";
+  fs::create_directories(dir_ / live);
+  fs::create_directories(dir_ / ".big.tmp-otherhost-1-abcdef");
+  const auto r = run("pack " + scene() + " -o " + out("big"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("removed '" + out(left) + "', left by a porepack that was killed"));
+  EXPECT_FALSE(fs::exists(dir_ / left));
+  EXPECT_TRUE(fs::exists(dir_ / live));
+  EXPECT_TRUE(fs::exists(dir_ / ".big.tmp-otherhost-1-abcdef"));
 }
 
 TEST_F(Cli, CtrlCLeavesNothingHalfWritten) {
@@ -522,6 +542,11 @@ TEST_F(Cli, CaseSaysWhatMeshingItWillCost) {
   r = run("case " + out("sc") + " -o " + out("large") + large + " --cluster");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("more than this machine's"));
+  // The surfaces alone too (issue 15: 512 cells per D on 31 spheres wrote 7 GB of STL in 351 s without a word).
+  r = run("mesh " + out("sc") + " -o " + out("surfaces") + large);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("meshing these surfaces needs about"));
+  EXPECT_FALSE(fs::exists(dir_ / "surfaces"));
 }
 
 // Issue 15 item 11: a bulk window the packing can never fill was refused only after the packing.
