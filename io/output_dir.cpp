@@ -136,7 +136,7 @@ void remove_stale_temporaries(const fs::path& parent, const std::string& name) {
     if (n.rfind(prefix, 0) != 0 || !e.is_directory(ec)) continue;
     const std::string rest = n.substr(prefix.size());  // PID-XXXXXX or PID-XXXXXX.old
     const auto dash = rest.find('-');
-    if (dash == std::string::npos || dash == 0 || rest.find_first_not_of("0123456789") != dash) continue;
+    if (dash == std::string::npos || dash == 0 || dash > 9 || rest.find_first_not_of("0123456789") != dash) continue;
     const std::string suffix = rest.substr(dash + 1);
     if (suffix.size() != 6 && !(suffix.size() == 10 && suffix.substr(6) == ".old")) continue;
     const long pid = std::stol(rest.substr(0, dash));

@@ -1,4 +1,7 @@
 // packing.csv round trip and strictness; atomic output folders.
+#include <unistd.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -97,6 +100,23 @@ TEST_F(OutputFolder, AppearsOnlyOnCommit) {
   }
   EXPECT_TRUE(fs::exists(target / "a.txt"));
   EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 1);
+}
+
+// Names like porepack's temporary folders that are not one it can tell dead are kept: another host's, a pid that
+// does not fit, a wrong suffix. (The removal of a killed run's folder is Cli.TheNextRunRemovesWhatAKilledRunLeft.)
+TEST_F(OutputFolder, KeepsWhatIsNotAStaleTemporaryOfThisHost) {
+  char host[256] = {};
+  ASSERT_EQ(gethostname(host, sizeof host - 1), 0);
+  std::string h(host);
+  std::replace(h.begin(), h.end(), '-', '_');
+  for (const std::string& name : {std::string(".out.tmp-otherhost-1-abcdef"), ".out.tmp-" + h + "-99999999999999999999-abcdef",
+                                 ".out.tmp-" + h + "-1-abc", ".out.tmp-" + h + "-x1-abcdef"})
+    fs::create_directories(root_ / name);
+  {
+    OutputDir out(root_ / "out", false);
+    out.commit();
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 5);
 }
 
 TEST_F(OutputFolder, ReplacesItsOwnFolderOnlyWhenForced) {
