@@ -8,8 +8,8 @@
 namespace porepack::common {
 
 /// Writes `text` to `file`, replacing it, and checks every write and the close: a short write, ENOSPC or
-/// EFBIG throws InternalError with the file and the system's reason. `executable` adds u+x,g+x,o+x (umask
-/// applies). The parent folder must exist.
+/// EFBIG throws InternalError with the file and the system's reason. `executable`: a new file gets mode 0777
+/// rather than 0666, less the umask. The parent folder must exist.
 void write_file(const std::filesystem::path& file, std::string_view text, bool executable = false);
 
 /// The text of a failed write of `file` for an error message: the path and strerror(errno), and for a

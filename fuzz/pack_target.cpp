@@ -161,36 +161,25 @@ PackOutcome pack_scene(const std::string& text) {
     check_packing(p, true, text, false);
     return {"", p.spheres.size()};
   }
+  // The libraries' refusals: common::Error, and std::invalid_argument, which the app names the scene for (issue 16).
+  // A Finding is neither, and goes through.
   packer::Packing packing;
   try {
     const auto correlated = sc.correlated_radii();
     packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr);
-  } catch (const common::Error& e) {
-    return refused(e);
-  } catch (const std::invalid_argument& e) {
-    return refused(e);  // the libraries' refusals, which the app names the scene for (issue 16)
-  }
-  check_packing(packing, false, text);
-  if (sc.packing.rearrange) {
-    packer::RearrangementStats stats;
-    try {
-      stats = packer::rearrange(packing, sc.rearrangement());
-    } catch (const common::Error& e) {
-      return refused(e);
-    } catch (const std::invalid_argument& e) {
-      return refused(e);
+    check_packing(packing, false, text);
+    if (sc.packing.rearrange) {
+      const auto stats = packer::rearrange(packing, sc.rearrangement());
+      check_packing(packing, true, text);
+      check(stats.stability_violations == 0, fmt::format("{} spheres break their stability rule", stats.stability_violations), text);
     }
-    check_packing(packing, true, text);
-    check(stats.stability_violations == 0, fmt::format("{} spheres break their stability rule", stats.stability_violations), text);
-  }
-  if (packing.spheres.empty()) return {"", 0};
-  try {
+    if (packing.spheres.empty()) return {"", 0};
     const auto m = analysis::measure(packing, sc.analysis, *sc.sizes.median_radius);
     check(std::isfinite(m.porosity) && std::isfinite(m.porosity_whole), "a porosity is not finite", text);
     if (sc.packing.rearrange) check(m.porosity_whole >= -1e-12 && m.porosity_whole <= 1, fmt::format("porosity {}", m.porosity_whole), text);
-  } catch (const std::invalid_argument& e) {
-    return refused(e);
   } catch (const common::Error& e) {
+    return refused(e);
+  } catch (const std::invalid_argument& e) {
     return refused(e);
   }
   if (show) fmt::print(stderr, "--- packed {} spheres\n", packing.spheres.size());

@@ -128,8 +128,8 @@ std::string host_name() {
 // Removes the temporary folders that an earlier porepack on this host, killed before it could clean up (SIGKILL,
 // a crash, a power cut), left beside `target`: ".NAME.tmp-HOST-PID-XXXXXX" (and its ".old") whose process is gone.
 // Only this host's, since a process of another machine sharing the folder cannot be seen from here.
-void remove_stale_temporaries(const fs::path& parent, const std::string& name) {
-  const std::string prefix = "." + name + ".tmp-" + host_name() + "-";
+void remove_stale_temporaries(const fs::path& parent, const std::string& name, const std::string& host) {
+  const std::string prefix = "." + name + ".tmp-" + host + "-";
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
@@ -163,9 +163,10 @@ OutputDir::OutputDir(fs::path target, bool force, std::vector<fs::path> inputs)
   std::error_code ec;
   if (!fs::is_directory(parent, ec))
     throw common::InputError(fmt::format("cannot create '{}': folder '{}' does not exist", target_.string(), parent.string()));
-  remove_stale_temporaries(parent, target_.filename().string());
+  const std::string host = host_name();
+  remove_stale_temporaries(parent, target_.filename().string(), host);
   std::string name(".");
-  name.append(target_.filename().string()).append(fmt::format(".tmp-{}-{}-XXXXXX", host_name(), ::getpid()));
+  name.append(target_.filename().string()).append(fmt::format(".tmp-{}-{}-XXXXXX", host, ::getpid()));
   std::string templ = (parent / name).string();
   if (!mkdtemp(templ.data()))
     throw common::InputError(fmt::format("cannot create a folder in '{}': {}", parent.string(), std::strerror(errno)));

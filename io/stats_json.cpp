@@ -16,8 +16,6 @@ namespace {
 
 using nlohmann::ordered_json;
 
-void write_text(const std::filesystem::path& file, const std::string& text) { common::write_file(file, text); }
-
 }  // namespace
 
 std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
@@ -109,11 +107,11 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
 }
 
 void write_measurement_files(const std::filesystem::path& dir, const analysis::Measurements& m, const RunInfo& info) {
-  write_text(dir / "stats.json", stats_json(m, info));
+  common::write_file(dir / "stats.json", stats_json(m, info));
 
   std::string profile = "z_lo,z_hi,porosity\n";
   for (const auto& b : m.profile) profile += fmt::format("{},{},{}\n", b.z_lo, b.z_hi, b.porosity);
-  write_text(dir / "porosity_profile.csv", profile);
+  common::write_file(dir / "porosity_profile.csv", profile);
 
   std::string classes = "r_lo,r_hi,spheres,mean";
   const std::size_t width = m.coordination.histogram.size();
@@ -125,7 +123,7 @@ void write_measurement_files(const std::filesystem::path& dir, const analysis::M
     classes += "\n";
   };
   for (const auto& rc : m.coordination.by_radius) row(rc.r_lo, rc.r_hi, rc.spheres, rc.mean, rc.histogram);
-  write_text(dir / "coordination_by_radius.csv", classes);
+  common::write_file(dir / "coordination_by_radius.csv", classes);
 
   if (const auto& rc = m.radius_correlation) {
     const auto* init = info.correlation && info.correlation->initial ? &*info.correlation->initial : nullptr;
@@ -137,12 +135,12 @@ void write_measurement_files(const std::filesystem::path& dir, const analysis::M
         text += fmt::format(",{},{},{},{}", init->along_x[k], init->pairs_x[k], init->along_z[k], init->pairs_z[k]);
       text += "\n";
     }
-    write_text(dir / "radius_correlation.csv", text);
+    common::write_file(dir / "radius_correlation.csv", text);
   }
   if (m.rdf) {
     std::string rdf = "r_over_mean_diameter,g,pairs\n";
     for (std::size_t k = 0; k < m.rdf->r.size(); ++k) rdf += fmt::format("{},{},{}\n", m.rdf->r[k], m.rdf->g[k], m.rdf->pairs[k]);
-    write_text(dir / "rdf.csv", rdf);
+    common::write_file(dir / "rdf.csv", rdf);
   }
 }
 

@@ -30,11 +30,17 @@ void dft(fftw_complex* data, int n0, int n1, int n2, int sign) {
   fftw_destroy_plan(plan);
 }
 
+constexpr double kImageCut = 30;  // images within this many lengths are summed
+
+// Periodic images on each side of an axis of `period` that can lie within `cut` lengths of a node (a double: the
+// estimate of image_terms must not overflow where the lengths are absurd).
+double images_within(double cut, double length, double period) { return std::ceil(cut * length / period) + 1; }
+
 // Squared (lag + image) / length along one axis for every lag of an n-node periodic axis, keeping the
 // images that lie within `cut` lengths.
 std::vector<std::vector<double>> axis_terms(int n, double spacing, double period, double length, double cut) {
   std::vector<std::vector<double>> terms(n);
-  const int images = static_cast<int>(std::ceil(cut * length / period)) + 1;
+  const int images = static_cast<int>(images_within(cut, length, period));
   for (int a = 0; a < n; ++a) {
     const double h = a * spacing;
     for (int k = -images; k <= images; ++k) {
@@ -50,11 +56,12 @@ std::vector<std::vector<double>> axis_terms(int n, double spacing, double period
 constexpr double kSecondsPerCovarianceTerm = 6e-9;
 constexpr double kMaxCovarianceSeconds = 600;
 
-// The covariance of every node pair sums the periodic images within `cut` lengths: with lengths far beyond the
+// The covariance of every node pair sums the periodic images within kImageCut lengths: with lengths far beyond the
 // domain that is 10^8 images a node and hours in all (issue 15: lengths of 1 m on a 2 cm domain). Its cost follows
-// from the scene, so it is estimated before each embedding is tried, and refused once all of them would pass ten minutes of one core (a field of 4e8 nodes with lengths of the domain itself
-// would take hours: it is refused too, and a larger grid_spacing is the way).
-// `m` is the embedding about to be tried, `terms` those summed for the ones tried before it (updated).
+// from the scene, so it is estimated before each embedding is tried, and refused once all of them would pass ten
+// minutes of one core (a field of 4e8 nodes with lengths of the domain itself would take hours: refused too, and a
+// larger grid_spacing is the way). `m` is the embedding about to be tried; `terms`, those summed for the ones tried
+// before it, is updated.
 void refuse_a_covariance_beyond_ten_minutes(const FieldSpec& s, int m, const std::vector<std::vector<double>>& tx,
                                         const std::vector<std::vector<double>>& ty, double& terms) {
   double sx = 0, sy = 0;
@@ -82,17 +89,16 @@ double GaussianField::nearest(const Vec3& p) const {
 }
 
 namespace {
-constexpr double kImageCut = 30;  // images within this many lengths are summed
-
+// The terms image_sum adds up.
 double image_terms(const FieldSpec& s) {
-  const double kx = std::ceil(kImageCut * s.length_x / s.size_x) + 1, ky = std::ceil(kImageCut * s.length_y / s.size_y) + 1;
+  const double kx = images_within(kImageCut, s.length_x, s.size_x), ky = images_within(kImageCut, s.length_y, s.size_y);
   return (2 * kx + 1) * (2 * ky + 1);
 }
 
 double image_sum(const FieldSpec& s, double hx, double hy, double hz) {
   constexpr double cut = kImageCut;
-  const int kx = static_cast<int>(std::ceil(cut * s.length_x / s.size_x)) + 1;
-  const int ky = static_cast<int>(std::ceil(cut * s.length_y / s.size_y)) + 1;
+  const int kx = static_cast<int>(images_within(cut, s.length_x, s.size_x));
+  const int ky = static_cast<int>(images_within(cut, s.length_y, s.size_y));
   const double tz = hz / s.length_z;
   double c = 0;
   for (int a = -kx; a <= kx; ++a) {
@@ -127,7 +133,7 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
   const double cells = static_cast<double>(f.nx) * f.ny * f.nz;
   if (cells > 4e8) throw std::invalid_argument(fmt::format("a field of {:.3g} nodes is too large; use a larger grid_spacing", cells));
 
-  constexpr double cut = 30;
+  constexpr double cut = kImageCut;
   const auto tx = axis_terms(f.nx, f.dx, s.size_x, s.length_x, cut);
   const auto ty = axis_terms(f.ny, f.dy, s.size_y, s.length_y, cut);
 
