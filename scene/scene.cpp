@@ -631,10 +631,13 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
 std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   std::string out = "# Resolved scene: every key porepack used, defaults filled in; `porepack pack` on this file\n"
                     "# gives the same packing.\n";
-  out += fmt::format("# From {}", sc.source);
-  if (!sc.overrides.empty()) out += fmt::format(" with --set {}", fmt::join(sc.overrides, " --set "));
+  // Comments may hold no control characters (TOML): a source, an override or a note that has one is escaped, or the
+  // echo would not parse (found by the scene fuzzer: an override with a \x06 in it).
+  const auto comment = [](const std::string& text) { return common::quoted(text, std::string::npos); };
+  out += fmt::format("# From {}", comment(sc.source));
+  for (std::size_t i = 0; i < sc.overrides.size(); ++i) out += fmt::format("{}{}", i ? " --set " : " with --set ", comment(sc.overrides[i]));
   out += "\n";
-  for (const auto& n : notes) out += fmt::format("# {}\n", n);
+  for (const auto& n : notes) out += fmt::format("# {}\n", comment(n));
   if (!sc.description.empty()) out += fmt::format("description = {}\n", toml_string(sc.description));
 
   if (!sc.is_lattice()) {
