@@ -167,6 +167,7 @@ Planned plan_for(const MeshOptions& opt) {
   spec.contact_change = sc.mesh.contact_change;
   spec.contact_tolerance = sc.analysis.contact_tolerance;
   spec.facet_size = sc.mesh.facet_size;
+  spec.snap_iterations = sc.mesh.snap_iterations;
   // The scene goes into case.json, beside the lattice's facts or the packing's (each box's Sauter diameter is
   // for the Kozeny-Carman estimate).
   if (sc.is_lattice())
@@ -238,7 +239,7 @@ void print_plan(const meshing::MeshPlan& plan, const meshing::TriangleSurface& s
   if (plan.estimated_cells)
     fmt::print("  snappyHexMesh will make about {} cells ({})\n", three_digits(*plan.estimated_cells), estimate_note(plan));
   else
-    fmt::print("  no estimate of the cells snappyHexMesh will make at refinement level {} (measured at 1 only)\n", plan.spec.refinement);
+    fmt::print("  no estimate of the cells snappyHexMesh will make at refinement level {} (measured at 0 and 1 only)\n", plan.spec.refinement);
   fmt::print("  smallest sphere d = {:.6g} m: {:.3g} surface cells across\n", plan.small.smallest_diameter,
              plan.small.smallest_diameter / plan.surface_cell);
   fmt::print("  box porosity {:.5f} as packed, {:.5f} as meshed; locationInMesh ({:.6g} {:.6g} {:.6g}), {:.2f} surface cells from a sphere\n",

@@ -31,7 +31,8 @@ import tempfile
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from porepack_runs import BINARY, Cache, ROOT  # noqa: E402
+from porepack_runs import BINARY, Cache, ROOT, as_cyclic, step_walls  # noqa: E402
+import snappy_settings  # noqa: E402
 
 CACHE = ROOT / "bench" / "results" / "accuracy_cost.json"
 CYCLIC = ROOT / "bench" / "results" / "accuracy_cost_cyclic.json"  # cyclic pairs, serial meshing (before 2026-12-17)
@@ -60,31 +61,6 @@ def clock(log):
     """Wall seconds of an OpenFOAM application from its log (last ClockTime)."""
     times = re.findall(r"ClockTime = ([0-9.eE+-]+) s", log.read_text()) if log.exists() else []
     return float(times[-1]) if times else 0.0
-
-
-def step_walls(case, start):
-    """Wall seconds of each Allrun step, from the times its log was last written: a step ends when its
-    log stops growing, and starts where the previous one ended (the first at the Allrun's start)."""
-    logs = sorted((p.stat().st_mtime_ns, str(p.relative_to(case))) for p in case.rglob("log.*"))
-    out, prev = {}, start
-    for t, name in logs:
-        out[name] = (t - prev) / 1e9
-        prev = t
-    return out
-
-
-def as_cyclic(case):
-    """Makes a case written by porepack mesh as porepack did before 2026-12-17: cyclic pairs in blockMeshDict from the
-    start and no createPatch, serial only. For comparisons in one sitting (the machine's speed drifts by tens of per
-    cent from hour to hour)."""
-    bm = case / "system" / "blockMeshDict"
-    text = bm.read_text()
-    for a in "xyz":
-        for side, other in (("min", "max"), ("max", "min")):
-            text = text.replace(f"{a}_{side}_open {{ type patch;", f"{a}_{side} {{ type cyclic; neighbourPatch {a}_{other};")
-    bm.write_text(text)
-    rf = case / "run_functions"
-    rf.write_text(rf.read_text().replace("    runApplication createPatch -overwrite\n", "    : # cyclic from blockMesh on\n"))
 
 
 def run_case(cache, key, scene, overrides, np=1, rerun=False):
@@ -166,51 +142,66 @@ LOGNORMAL_CPD = [16, 24, 32, 40]
 PRESETS = ["draft", "standard", "fine"]
 
 
+# The series were measured with porepack's meshing defaults until 2026-12-17 (triangles of one surface cell, a
+# packing at refinement level 1 with 10 snapping iterations, ascii files); these overrides keep them reproducible. The presets' rows are run as a
+# user runs them, with today's defaults (docs/accuracy-cost.md, "snappyHexMesh's settings").
+BEFORE_LATTICE = ["mesh.facet_size=1"]
+BEFORE_PACKING = ["mesh.facet_size=1", "mesh.refinement=1", "mesh.snap_iterations=10"]
+
+
 def experiments():
     """(key, scene, overrides, np) of every run, cheapest first."""
+    out = [(key, scene, overrides if preset else overrides + (BEFORE_LATTICE if key.startswith(("sc", "parallel sc", "cyclic sc"))
+                                                              else BEFORE_PACKING), np)
+           for key, scene, overrides, np, preset in _experiments()]
+    return out
+
+
+def _experiments():
+    """(key, scene, overrides, np, run as a user runs it) of every run, cheapest first."""
     out = []
     for c in ZH:
         for cpd in SC_CPD:
             out.append((f"sc c={c} cpd={cpd}", SC_SCENE.format(c=min(c, TOUCHING)),
-                        [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+                        [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1, False))
     for cpd in FEW_CPD:
         out.append((f"sc c=0.125 cpd={cpd}", SC_SCENE.format(c=0.125),
-                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1, False))
     for c in ZH:
         for preset in PRESETS:  # the product's defaults: a lattice at standard and fine is extrapolated
-            out.append((f"sc c={c} {preset}", SC_SCENE.format(c=min(c, TOUCHING)), [f"flow.accuracy={preset}"], 1))
+            out.append((f"sc c={c} {preset}", SC_SCENE.format(c=min(c, TOUCHING)), [f"flow.accuracy={preset}"], 1, True))
     for tol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
         out.append((f"sc c=0.343 cpd=24 tol={tol:g}", SC_SCENE.format(c=0.343),
-                    ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}", "flow.extrapolate=false"], 1))
+                    ["mesh.cells_per_diameter=24", f"flow.tolerance={tol:g}", "flow.extrapolate=false"], 1, False))
     for cpd in (c for c in RANDOM_CPD if c <= 24):
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"],
-                    RANDOM_NP))
+                    RANDOM_NP, False))
     for treat, change in (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2)):
         out.append((f"random cpd=16 {treat} {change}", RANDOM_SCENE,
-                    ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], RANDOM_NP))
+                    ["mesh.cells_per_diameter=16", "flow.accuracy=standard", f"mesh.contacts={treat}", f"mesh.contact_change={change}"], RANDOM_NP, False))
     # The finest random meshes last: the longest runs (standard's 32 cells per diameter and beyond, to see
     # whether the random packing's k settles).
     for cpd in (c for c in RANDOM_CPD if c > 24):
         out.append((f"random cpd={cpd}", RANDOM_SCENE, [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"],
-                    RANDOM_NP))
+                    RANDOM_NP, False))
     # The standard preset as a user runs it: 32 cells per D, extrapolated linearly with a 16-cell mesh.
-    out.append(("random standard", RANDOM_SCENE, ["flow.accuracy=standard"], RANDOM_NP))
+    out.append(("random standard", RANDOM_SCENE, ["flow.accuracy=standard"], RANDOM_NP, True))
     # A second packing at three resolutions, each mesh on its own.
     for cpd in SEED2_CPD:
         out.append((f"random seed=2 cpd={cpd}", SEED2_SCENE,
-                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP))
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP, False))
     # A log-normal packing, to see whether the uniform packings' linear convergence holds for a wide size distribution.
     for cpd in LOGNORMAL_CPD:
         out.append((f"lognormal cpd={cpd}", LOGNORMAL_SCENE,
-                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP))
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP, False))
     # Serial against 2 ranks, each pair back to back on an otherwise idle machine, and the same case meshed with
     # cyclic pairs as before 2026-12-17 (serial only) right after, in the same sitting.
     for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
         for np in (1, 2):
             out.append((f"parallel {name} cpd={cpd} np={np}", scene,
-                        [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], np))
+                        [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], np, False))
         out.append((f"cyclic {name} cpd={cpd} np=1", scene,
-                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1))
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], 1, False))
     return out
 
 
@@ -327,7 +318,13 @@ def report(cache):
            "checkMesh; with 2 ranks also decomposePar and reconstructParMesh). The lattices run serially, the random "
            f"packings on {RANDOM_NP} MPI ranks, meshing and solving. Runs measured before per-step times were recorded give "
            "simpleFoam's ClockTime, in whole seconds; `Allrun` is always exact. `cells per D` is `[mesh] cells_per_diameter`: "
-           "surface cells per mean sphere diameter (the background mesh is half as fine, refinement level 1). Since "
+           "surface cells per mean sphere diameter. The resolution series were meshed with porepack's defaults until "
+           "2026-12-17 (triangles of one surface cell; a packing at refinement level 1, the background mesh half as fine, with "
+           "10 snapping iterations; ascii files), kept by `--set mesh.facet_size=1` (and for a packing `--set "
+           "mesh.refinement=1 --set mesh.snap_iterations=10`) in each run's command; the presets' rows are run as a "
+           "user runs them, with today's defaults (triangles of two cells, a packing with 3 snapping iterations, binary "
+           "files), which "
+           "\"snappyHexMesh's settings\" below measured against the old ones. Since "
            "2026-12-17 the box's faces are plain patches while snappyHexMesh meshes and are coupled as cyclicAMI pairs "
            "afterwards (docs/meshing.md, \"Meshing on MPI ranks\"); a section not measured again since is shown from the "
            "cyclic meshing's runs (`bench/results/accuracy_cost_cyclic.json`) and says so in its title.", ""]
@@ -507,6 +504,9 @@ def report(cache):
                     r = rec["results"]
                     out.append(f"| {treat} | {change} | {k_of(rec):.5g} | {100 * (k_of(rec) / k_of(exact) - 1):+.2f}% | "
                                f"{100 * r['contacts']['solid_volume_change']:+.3f}% | {r['porosity']['mesh']:.4f} |")
+    k16, k20 = current.get("random cpd=16", {}), current.get("random cpd=20", {})
+    mesh_error_16 = abs(k_of(k16) / k_of(k20) - 1) if "results" in k16 and "results" in k20 else None
+    out += [""] + snappy_settings.section(mesh_error_16)
     FIGURES.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(FIGURES / "accuracy_cost.png", dpi=110)

@@ -80,3 +80,29 @@ def run(cache, key, scene, overrides, keep=(), rerun=False):
         return record
     finally:
         shutil.rmtree(work, ignore_errors=True)
+
+
+def as_cyclic(case):
+    """Cyclic pairs in blockMeshDict from the start and no createPatch, as porepack meshed before 2026-12-17 (serial only):
+    for comparisons in one sitting, the machine's speed drifting by tens of per cent from hour to hour."""
+    bm = case / "system" / "blockMeshDict"
+    text = bm.read_text()
+    for a in "xyz":
+        for side, other in (("min", "max"), ("max", "min")):
+            text = text.replace(f"{a}_{side}_open {{ type patch;", f"{a}_{side} {{ type cyclic; neighbourPatch {a}_{other};")
+    bm.write_text(text)
+    rf = case / "run_functions"
+    new = rf.read_text().replace("    runApplication createPatch -overwrite\n", "    : # cyclic from blockMesh on\n")
+    assert new != rf.read_text()
+    rf.write_text(new)
+
+
+def step_walls(case, start):
+    """Wall seconds of each Allrun step, from the times its log was last written: a step ends when its
+    log stops growing, and starts where the previous one ended (the first at the Allrun's start)."""
+    logs = sorted((p.stat().st_mtime_ns, str(p.relative_to(case))) for p in case.rglob("log.*"))
+    out, prev = {}, start
+    for t, name in logs:
+        out[name] = (t - prev) / 1e9
+        prev = t
+    return out

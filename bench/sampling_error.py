@@ -41,6 +41,10 @@ SEEDS = range(1, 7)
 QUICK_START = (ROOT / "tutorials" / "quick_start" / "scene.toml").read_text()
 
 
+# Measured with porepack's meshing defaults until 2026-12-17 (one-cell triangles, level 1, 10 snapping iterations); these
+# keep the runs reproducible (docs/accuracy-cost.md, "snappyHexMesh's settings", for what changed).
+BEFORE = ["--set", "mesh.facet_size=1", "--set", "mesh.refinement=1", "--set", "mesh.snap_iterations=10"]
+
 def scene(sigma, width_d, count, seed=1):
     width = width_d * 2 * RADIUS
     dist = 'distribution = "uniform"' if sigma == 0 else f'distribution = "lognormal"\nsigma = {sigma}'
@@ -120,11 +124,11 @@ def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
                 if key in cache.data and not rerun:
                     continue
                 case = work / f"case{i + 1}"
-                porepack("case", str(work / "pk"), "-o", str(case), "--set", f"mesh.box_z=[{z0!r}, {z1!r}]")
+                porepack("case", str(work / "pk"), "-o", str(case), "--set", f"mesh.box_z=[{z0!r}, {z1!r}]", *BEFORE)
                 rec = solve(case, np, key)
                 rec.update({"box_z": [z0, z1], "np": np, "pack_count": count, "pack_wall": pack_wall,
                             "packing_porosity": stats["porosity"], "window": stats["porosity_window"],
-                            "command": f"porepack pack SCENE -o PK; porepack case PK -o CASE --set mesh.box_z=[{z0:.6g}, {z1:.6g}]; "
+                            "command": f"porepack pack SCENE -o PK; porepack case PK -o CASE --set mesh.box_z=[{z0:.6g}, {z1:.6g}] {' '.join(BEFORE)}; "
                                        f"./Allrun -np {np}; porepack permeability CASE",
                             "scene": scene(sigma, width_d, count)})
                 cache.data[key] = rec
@@ -144,10 +148,10 @@ def run_seeds(cache, np, rerun):
             (work / "scene.toml").write_text(QUICK_START)
             porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"), "--set", f"packing.seed={seed}")
             case = work / "case"
-            porepack("case", str(work / "pk"), "-o", str(case))
+            porepack("case", str(work / "pk"), "-o", str(case), *BEFORE)
             rec = solve(case, np, key)
             rec.update({"np": np, "seed": seed,
-                        "command": f"porepack pack tutorials/quick_start/scene.toml -o PK --set packing.seed={seed}; porepack case PK -o CASE; "
+                        "command": f"porepack pack tutorials/quick_start/scene.toml -o PK --set packing.seed={seed}; porepack case PK -o CASE {' '.join(BEFORE)}; "
                                    f"./Allrun -np {np}; porepack permeability CASE"})
             cache.data[key] = rec
             cache.save()
@@ -236,7 +240,10 @@ def report(cache):
              "Made by `/usr/bin/python3 bench/sampling_error.py` (cache `bench/results/sampling_error.json`). For each box width "
              "one tall packing (rcp, d = 0.5 mm median) is packed and K disjoint cubic boxes are cut from its bulk window "
              f"(`[analysis] margin = {MARGIN:g}`), one above the other with equal gaps of about {GAP:g} D, as `[flow] samples = K` "
-             "cuts them. Each box is meshed and solved at `draft` (16 cells per D) by porepack's case and `./Allrun -np 2`. "
+             "cuts them. Each box is meshed and solved at `draft` (16 cells per D) by porepack's case and `./Allrun -np 2`, with "
+             "the meshing settings porepack used until 2026-12-17's evening (triangles of one surface cell, 10 snapping "
+             "iterations; a packing's defaults since mesh faster and give a k a few per cent lower at 16 cells per D: "
+             "docs/accuracy-cost.md, \"snappyHexMesh's settings\"). "
              "`sd` is the boxes' standard deviation of k relative to their mean, `se` the standard error of the mean of the K "
              "boxes (sd / sqrt K). Allrun is the wall time of one box (meshing and solving on 2 ranks) and peak the largest "
              "process's resident memory, from `/usr/bin/time`. The wall times are upper bounds: some boxes shared the machine "

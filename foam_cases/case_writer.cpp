@@ -103,7 +103,8 @@ std::string snappy_dict(const meshing::MeshPlan& plan) {
       "    // A point in the pore space {1:.4g} m ({2:.3g} surface cells) from the nearest sphere; only the\n"
       "    // pore space connected to it is kept.\n"
       "    locationInMesh {3};\n    allowFreeStandingZoneFaces true;\n}}\n\n"
-      "snapControls\n{{\n    nSmoothPatch 3;\n    tolerance 2.0;\n    nSolveIter 30;\n    nRelaxIter 5;\n    nFeatureSnapIter 10;\n"
+      "// nFeatureSnapIter: with no features, the snapping iterations ([mesh] snap_iterations).\n"
+      "snapControls\n{{\n    nSmoothPatch 3;\n    tolerance 2.0;\n    nSolveIter 30;\n    nRelaxIter 5;\n    nFeatureSnapIter {5};\n"
       "    implicitFeatureSnap false;\n    explicitFeatureSnap false;\n    multiRegionFeatureSnap false;\n}}\n\n"
       "addLayersControls\n{{\n    relativeSizes true;\n    layers {{}}\n    expansionRatio 1.0;\n    finalLayerThickness 0.3;\n"
       "    minThickness 0.1;\n    nGrow 0;\n    featureAngle 60;\n    nRelaxIter 3;\n    nSmoothSurfaceNormals 1;\n"
@@ -115,7 +116,7 @@ std::string snappy_dict(const meshing::MeshPlan& plan) {
       "    minVol {4:.6g};\n    minTetQuality 1e-15;\n    minArea -1;\n    minTwist 0.02;\n    minDeterminant 0.001;\n"
       "    minFaceWeight 0.05;\n    minVolRatio 0.01;\n    minTriangleTwist -1;\n    nSmoothScale 4;\n    errorReduction 0.75;\n"
       "    relaxed {{ maxNonOrtho 75; }}\n}}\n\nmergeTolerance 1e-6;\n",
-      plan.spec.refinement, plan.clearance, plan.clearance / h, vec(plan.location), 1e-8 * h * h * h);
+      plan.spec.refinement, plan.clearance, plan.clearance / h, vec(plan.location), 1e-8 * h * h * h, plan.spec.snap_iterations);
   return s;
 }
 
@@ -124,7 +125,7 @@ std::string control_dict(const FlowSpec& flow) {
   s += fmt::format(
       "application     simpleFoam;\nstartFrom       startTime;\nstartTime       0;\nstopAt          endTime;\n"
       "endTime         {0};          // [flow] max_iterations; SIMPLE residualControl stops it sooner\n"
-      "deltaT          1;\nwriteControl    timeStep;\nwriteInterval   {0};\npurgeWrite      0;\nwriteFormat     ascii;\n"
+      "deltaT          1;\nwriteControl    timeStep;\nwriteInterval   {0};\npurgeWrite      0;\nwriteFormat     binary;       // meshes and fields: ascii took seconds per step to write and read again\n"
       "writePrecision  12;\nwriteCompression off;\ntimeFormat      general;\ntimePrecision   8;\nrunTimeModifiable false;\n\n"
       "functions\n{{\n    // The integral of U over the fluid: U_superficial = it / V_box (porepack permeability).\n"
       "    flowRate\n    {{\n        type            volFieldValue;\n        libs            (\"libfieldFunctionObjects.so\");\n"
@@ -554,6 +555,8 @@ nlohmann::json mesh_json(const meshing::MeshPlan& plan) {
           {"surface_cell", plan.surface_cell},
           {"cells_per_diameter", plan.spec.cells_per_diameter},
           {"refinement", plan.spec.refinement},
+          {"facet_size", plan.spec.facet_size},
+          {"snap_iterations", plan.spec.snap_iterations},
           {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
           {"clearance", plan.clearance},
           {"estimated_cells", plan.estimated_cells ? nlohmann::json(std::llround(*plan.estimated_cells)) : nlohmann::json(nullptr)},

@@ -9,11 +9,11 @@ namespace porepack::foam_cases {
 /// Peak resident memory of snappyHexMesh per cell of the mesh it makes (bytes): 849 MB for 286 k cells of
 /// a 40-sphere packing, serially (../shared/notes/openfoam-v1912.md). N ranks share the cells.
 inline constexpr double kSnappyBytesPerCell = 3.0e3;
-/// Wall seconds of snappyHexMesh per cell of a random packing's mesh, serially and on 2 ranks: the quick
-/// start's packing at 24 cells per D (docs/accuracy-cost.md, "Two MPI ranks": 229 s for 313 426 cells, 123 s
-/// for 313 322). Lattices mesh faster per cell.
-inline constexpr double kMeshSecondsPerCellSerial = 0.73e-3;
-inline constexpr double kMeshSecondsPerCellTwoRanks = 0.39e-3;
+/// Wall seconds of snappyHexMesh per cell of a random packing's mesh with the default settings, serially and
+/// on 2 ranks: the quick start's packing, 76.2 s for 313 390 cells at 24 cells per D serially and 93.4 s for
+/// 657 695 at 32 on 2 ranks (docs/accuracy-cost.md, "Today's defaults"). Lattices mesh faster per cell.
+inline constexpr double kMeshSecondsPerCellSerial = 0.24e-3;
+inline constexpr double kMeshSecondsPerCellTwoRanks = 0.14e-3;
 
 /// The estimate for a case whose meshes have these cell counts (each box's, and coarse/'s), made one
 /// after another: the memory is the largest mesh's, the time the sum.

@@ -71,8 +71,8 @@ std::pair<Vec3, double> pore_point(const std::vector<PlacedSphere>& spheres, con
 }
 
 MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, const MeshSpec& spec) {
-  if (!(spec.cells_per_diameter > 0) || spec.refinement < 0 || spec.refinement > 6 || !(spec.facet_size > 0))
-    throw std::invalid_argument("plan_mesh: cells_per_diameter and facet_size must be > 0, refinement in [0, 6]");
+  if (!(spec.cells_per_diameter > 0) || spec.refinement < 0 || spec.refinement > 6 || !(spec.facet_size > 0) || spec.snap_iterations < 1)
+    throw std::invalid_argument("plan_mesh: cells_per_diameter and facet_size must be > 0, refinement in [0, 6], snap_iterations >= 1");
   MeshPlan plan;
   plan.box = box;
   plan.spec = spec;
@@ -101,10 +101,11 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
 
 std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples) {
   if (!(max_samples >= 1)) throw std::invalid_argument(fmt::format("estimate_cells: max_samples must be >= 1, got {}", max_samples));
-  if (plan.spec.refinement != 1) return std::nullopt;
+  if (plan.spec.refinement > 1) return std::nullopt;
   const auto& n = plan.cells;
   const Vec3 h = plan.background_cell;
-  const double band = kRefinedBand * h.maxCoeff();
+  // At level 0 the background cells are the surface cells: none is split.
+  const double band = plan.spec.refinement == 1 ? kRefinedBand * h.maxCoeff() : 0.0;
   // The images within reach of a cell in the box, those just outside it included (a cell near a face
   // is refined for a sphere across it).
   const auto images = images_meeting_box(plan.tile.spheres, plan.box, std::min(band + h.maxCoeff(), plan.box.size().minCoeff() / 2));

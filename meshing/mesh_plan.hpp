@@ -19,6 +19,7 @@ struct MeshSpec {
   double contact_change = 0.01;    ///< see treat_contacts
   double contact_tolerance = 1e-6; ///< relative gap that counts as contact
   double facet_size = 1.0;         ///< triangle edge length in surface cells
+  int snap_iterations = 10;        ///< snappyHexMesh's snapping iterations (nFeatureSnapIter)
 };
 
 /// Spheres of the tile that the mesh barely resolves. snappyHexMesh meshes a sphere under
@@ -63,7 +64,9 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
 /// per diameter); of every mesh measured, the estimate met the random packings' within -1.1% to +5.4%
 /// and the lattices' within -4.0% to +8.3% from 16 cells per diameter on, and lay far above below
 /// (docs/cell-estimate.md). Evaluated on about `max_samples` (>= 1) background cells, a regular
-/// subset, if there are more. Bridges are left out. Only for refinement level 1, the one measured.
+/// subset, if there are more. Bridges are left out. At refinement level 0 (the background cells are
+/// the surface cells) it counts the cells whose centre is in the pore space. Levels 0 and 1 only, the
+/// ones measured.
 inline constexpr double kRefinedBand = 1.75;
 std::optional<double> estimate_cells(const MeshPlan& plan, double max_samples = 2e5);
 

@@ -577,7 +577,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [mesh]
   const SectionReader me(section_table(root, "mesh", loc), "mesh", loc,
-                         {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "stl"});
+                         {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "snap_iterations", "stl"});
   auto& m = sc.mesh;
   if (auto z = me.numbers("box_z", 2)) {
     if (lattice) me.fail("box_z", "does not apply to a lattice: the box is its period");
@@ -596,7 +596,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   m.contacts = me.choice("contacts", {"exact", "shrink", "enlarge", "bridge"}).value_or("exact");
   m.contact_change = me.number("contact_change", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(m.contacts == "bridge" ? 0.1 : 0.01);
   if (me.has("contact_change") && m.contacts == "exact") me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
-  m.facet_size = me.number("facet_size", [](double v) { return v >= 0.1 && v <= 4; }, "in [0.1, 4] surface cells").value_or(1.0);
+  m.facet_size = me.number("facet_size", [](double v) { return v >= 0.1 && v <= 4; }, "in [0.1, 4] surface cells").value_or(kDefaultFacetSize);
+  // Measured (docs/accuracy-cost.md, "Snapping iterations"): in a packing 3 instead of 10 halve the snapping and
+  // move k by 0.04-0.35% at 32 cells per D; a lattice's presets were measured with 10.
+  m.snap_iterations = static_cast<int>(me.integer("snap_iterations", 1, 50).value_or(lattice ? 10 : 3));
   m.stl = me.choice("stl", {"binary", "ascii"}).value_or("binary");
 
   // Measured (docs/accuracy-cost.md): a lattice's k converges as h^2 from 16 cells per diameter, so the
@@ -710,7 +713,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
     out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(m.contacts));
     if (m.contacts != "exact") out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));
-    out += fmt::format("facet_size = {}\nstl = {}\n", toml_number(m.facet_size), toml_string(m.stl));
+    out += fmt::format("facet_size = {}\nsnap_iterations = {}\nstl = {}\n", toml_number(m.facet_size), m.snap_iterations, toml_string(m.stl));
     out += fmt::format("\n[flow]\naccuracy = {}  # cells_per_diameter = {}, tolerance = {}, max_iterations = {}, extrapolate = {}\n",
                        toml_string(f.accuracy), toml_number(m.cells_per_diameter), toml_number(f.tolerance), f.max_iterations, f.extrapolate);
     if (f.tensor) out += "tensor = true\n";

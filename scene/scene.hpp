@@ -62,6 +62,10 @@ struct PackingSection {
   std::array<int, 3> lattice_cells{1, 1, 1};  ///< unit cells along x, y, z
 };
 
+/// Default [mesh] facet_size: triangle edges of two surface cells. Measured (docs/accuracy-cost.md,
+/// "snappyHexMesh's settings"): k within 0.4% of one cell's triangles, snappyHexMesh faster.
+inline constexpr double kDefaultFacetSize = 2.0;
+
 /// [mesh]: the sample box and the surfaces snappyHexMesh meshes (docs/meshing.md).
 struct MeshSection {
   std::optional<std::pair<double, double>> box_z;  ///< [z0, z1] (m); default: centred in the bulk window
@@ -70,7 +74,8 @@ struct MeshSection {
   int refinement = 1;                  ///< snappy surface refinement level
   std::string contacts = "exact";      ///< "exact", "shrink", "enlarge", "bridge"
   double contact_change = 0.01;        ///< radius fraction (shrink, enlarge) or bridge radius / smaller radius
-  double facet_size = 1.0;             ///< triangle edges in surface cells
+  double facet_size = kDefaultFacetSize;  ///< triangle edges in surface cells
+  int snap_iterations = 3;             ///< snappyHexMesh's snapping iterations (nFeatureSnapIter); default 3, a lattice's 10
   std::string stl = "binary";          ///< "binary" or "ascii"
 };
 

@@ -335,13 +335,18 @@ TEST(MeshPlan, CountsTheSpheresUnderFourCellsAcross) {
 
 TEST(MeshPlan, CellEstimateMeetsAMeshSnappyMade) {
   // The simple cubic array at c = 0.343 and 16 cells per D: snappyHexMesh made 3075 cells
-  // (docs/accuracy-cost.md); below refinement level 1's measurements there is no estimate.
+  // (docs/accuracy-cost.md); beyond the levels measured (0 and 1) there is no estimate.
   const auto [spheres, box] = simple_cubic_cell();
   MeshSpec spec;
   spec.cells_per_diameter = 16;
   const auto plan = plan_mesh(spheres, box, spec);
   ASSERT_TRUE(plan.estimated_cells);
   EXPECT_NEAR(*plan.estimated_cells / 3075, 1.0, 0.05);
+  // Level 0, the background cells the surface cells: 3832 cells (docs/accuracy-cost.md, "snappyHexMesh's settings").
+  spec.refinement = 0;
+  const auto level0 = plan_mesh(spheres, box, spec);
+  ASSERT_TRUE(level0.estimated_cells);
+  EXPECT_NEAR(*level0.estimated_cells / 3832, 1.0, 0.05);
   spec.refinement = 2;
   EXPECT_FALSE(plan_mesh(spheres, box, spec).estimated_cells);
 }

@@ -313,6 +313,26 @@ TEST(Scene, ExtrapolationOrderFollowsTheMedium) {
   EXPECT_THAT(error_of(kMinimal + "[flow]\nextrapolate = true\nextrapolation_order = 3\n"), HasSubstr("extrapolation_order"));
 }
 
+TEST(Scene, MeshingDefaultsFollowTheMedium) {
+  // docs/accuracy-cost.md, "snappyHexMesh's settings": a packing with 3 snapping iterations, a lattice with
+  // 10; refinement level 1 and triangles of two surface cells for both.
+  const auto packing = parse_scene(kMinimal, "s.toml");
+  EXPECT_EQ(packing.mesh.refinement, 1);
+  EXPECT_EQ(packing.mesh.snap_iterations, 3);
+  EXPECT_EQ(packing.mesh.facet_size, 2.0);
+  const auto lattice = parse_scene(kLattice, "s.toml");
+  EXPECT_EQ(lattice.mesh.refinement, 1);
+  EXPECT_EQ(lattice.mesh.snap_iterations, 10);
+  EXPECT_EQ(lattice.mesh.facet_size, 2.0);
+  const auto asked = parse_scene(kMinimal + "[mesh]\nrefinement = 0\nsnap_iterations = 10\nfacet_size = 1\n", "s.toml");
+  const auto echo = parse_scene(to_toml(asked), "echo");
+  EXPECT_EQ(echo.mesh.refinement, 0);
+  EXPECT_EQ(echo.mesh.snap_iterations, 10);
+  EXPECT_EQ(echo.mesh.facet_size, 1.0);
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nsnap_iterations = 0\n"), HasSubstr("snap_iterations"));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nsnap_iterations = 2.5\n"), HasSubstr("snap_iterations"));
+}
+
 TEST(Scene, SamplesAreCheckedAndEchoed) {
   EXPECT_EQ(parse_scene(kMinimal, "s.toml").flow.samples, 1);
   const auto four = parse_scene(kMinimal + "[flow]\nsamples = 4\n", "s.toml");
