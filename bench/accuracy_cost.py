@@ -32,6 +32,7 @@ import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from porepack_runs import BINARY, Cache, ROOT, as_cyclic, step_walls  # noqa: E402
+import gmsh_route  # noqa: E402
 import snappy_settings  # noqa: E402
 
 CACHE = ROOT / "bench" / "results" / "accuracy_cost.json"
@@ -507,6 +508,7 @@ def report(cache):
     k16, k20 = current.get("random cpd=16", {}), current.get("random cpd=20", {})
     mesh_error_16 = abs(k_of(k16) / k_of(k20) - 1) if "results" in k16 and "results" in k20 else None
     out += [""] + snappy_settings.section(mesh_error_16)
+    out += [""] + gmsh_route.section()
     FIGURES.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(FIGURES / "accuracy_cost.png", dpi=110)

@@ -48,6 +48,8 @@ SETTINGS = {
     "refinement 1": (["mesh.refinement=1"], {}),
     "facet_size 1": (["mesh.facet_size=1"], {}),
     "nFeatureSnapIter 10": ([], {"nFeatureSnapIter": "10"}),
+    # The contact treatment bench/gmsh_route.py needs (an exact contact is no valid OpenCASCADE solid).
+    "enlarge 0.01": (["mesh.contacts=enlarge", "mesh.contact_change=0.01"], {}),
     # The meshing when issue 20 was filed: cyclic pairs from blockMesh on (serial only), level 1, one-cell
     # triangles, ascii files (accuracy_cost.as_cyclic).
     "cyclic pairs, as before 2026-12-17": (["mesh.refinement=1", "mesh.facet_size=1"], {"writeFormat": "ascii", "cyclic": True}),

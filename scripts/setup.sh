@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages porepack builds with (skipping those already installed) and
 # builds it in Release (build/release). Safe to run again: it installs and rebuilds only what changed.
 #   scripts/setup.sh           build and test dependencies
-#   scripts/setup.sh --bench   also what the bench/ scripts need (python3-matplotlib, linux-perf)
+#   scripts/setup.sh --bench   also what the bench/ scripts need (python3-matplotlib, linux-perf, python3-gmsh)
 #   scripts/setup.sh --fuzz    also clang and its compiler-rt (libFuzzer, the sanitizers' runtime) for scripts/fuzz.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -23,7 +23,7 @@ packages=(
   libgtest-dev libgmock-dev                 # tests
   openfoam                                  # v1912: blockMesh, snappyHexMesh, simpleFoam, Open MPI (the flow stage)
 )
-((bench)) && packages+=(python3-matplotlib python3-numpy time linux-perf)
+((bench)) && packages+=(python3-matplotlib python3-numpy time linux-perf python3-gmsh)  # gmsh: bench/gmsh_route.py
 ((fuzz)) && packages+=(clang libclang-rt-14-dev)  # Debian 12's clang 14; libFuzzer's runtime is in compiler-rt
 # Debian's OpenFOAM programs need WM_PROJECT_DIR; the cases porepack writes set it themselves (run_functions).
 
