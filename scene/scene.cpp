@@ -597,9 +597,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   m.contact_change = me.number("contact_change", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(m.contacts == "bridge" ? 0.1 : 0.01);
   if (me.has("contact_change") && m.contacts == "exact") me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
   m.facet_size = me.number("facet_size", [](double v) { return v >= 0.1 && v <= 4; }, "in [0.1, 4] surface cells").value_or(kDefaultFacetSize);
-  // Measured (docs/accuracy-cost.md, "Snapping iterations"): in a packing 3 instead of 10 halve the snapping and
-  // move k by 0.04-0.35% at 32 cells per D; a lattice's presets were measured with 10.
-  m.snap_iterations = static_cast<int>(me.integer("snap_iterations", 1, 50).value_or(lattice ? 10 : 3));
+  m.snap_iterations = static_cast<int>(me.integer("snap_iterations", 1, 50).value_or(lattice ? kLatticeSnapIterations : kPackingSnapIterations));
   m.stl = me.choice("stl", {"binary", "ascii"}).value_or("binary");
 
   // Measured (docs/accuracy-cost.md): a lattice's k converges as h^2 from 16 cells per diameter, so the

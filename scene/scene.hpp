@@ -65,6 +65,10 @@ struct PackingSection {
 /// Default [mesh] facet_size: triangle edges of two surface cells. Measured (docs/accuracy-cost.md,
 /// "snappyHexMesh's settings"): k within 0.4% of one cell's triangles, snappyHexMesh faster.
 inline constexpr double kDefaultFacetSize = 2.0;
+/// Default [mesh] snap_iterations (snappyHexMesh's nFeatureSnapIter): 3 for a packing, 10 for a lattice, whose
+/// presets were measured against Zick & Homsy with 10 (docs/accuracy-cost.md, "Snapping iterations").
+inline constexpr int kPackingSnapIterations = 3;
+inline constexpr int kLatticeSnapIterations = 10;
 
 /// [mesh]: the sample box and the surfaces snappyHexMesh meshes (docs/meshing.md).
 struct MeshSection {
@@ -75,7 +79,7 @@ struct MeshSection {
   std::string contacts = "exact";      ///< "exact", "shrink", "enlarge", "bridge"
   double contact_change = 0.01;        ///< radius fraction (shrink, enlarge) or bridge radius / smaller radius
   double facet_size = kDefaultFacetSize;  ///< triangle edges in surface cells
-  int snap_iterations = 3;             ///< snappyHexMesh's snapping iterations (nFeatureSnapIter); default 3, a lattice's 10
+  int snap_iterations = kPackingSnapIterations;  ///< snappyHexMesh's snapping iterations (nFeatureSnapIter)
   std::string stl = "binary";          ///< "binary" or "ascii"
 };
 
