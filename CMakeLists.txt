@@ -32,6 +32,7 @@ add_subdirectory(meshing)   # sphere surfaces for snappyHexMesh: sample box, ima
 add_subdirectory(scene)     # scene TOML: strict parsing, overrides, resolved echo
 add_subdirectory(io)        # packing.csv, stats.json, packing.vtp, STL, atomic output folders
 add_subdirectory(foam_cases) # OpenFOAM case directories and the permeability they give
+add_subdirectory(pipeline)  # porepack run: stages, their inputs, what a rerun redoes
 add_subdirectory(app)       # the `porepack` command
 add_subdirectory(fuzz)      # fuzz targets: scene parser, packing.csv reader, a packing step
 

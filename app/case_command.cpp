@@ -77,9 +77,6 @@ struct Planned {
   nlohmann::json facts;  // what every box's case.json, and a sample set's, says of the lattice or packing, and the scene
 };
 
-// The folder of box i (from 0) of a case of [flow] samples > 1.
-std::string sample_folder(std::size_t i) { return fmt::format("sample_{}", i + 1); }
-
 // The floors of the boxes [flow] samples asks for in the bulk window, or a refusal that says what fits.
 std::vector<double> sample_floors(const scene::Scene& sc, const analysis::Slab& bulk, double h, std::size_t spheres, double top, double D) {
   const int k = sc.flow.samples;
@@ -378,15 +375,27 @@ foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
 
 // The folder of each box under the output: the output itself for one box, sample_<i>/ for [flow] samples.
 fs::path box_folder(const fs::path& root, const Planned& planned, std::size_t i) {
-  return planned.boxes.size() == 1 ? root : root / sample_folder(i);
+  return planned.boxes.size() == 1 ? root : root / foam_cases::sample_folder(i);
 }
 
 // The heading of box i's summary where there are several.
 void print_box_heading(const Planned& planned, std::size_t i) {
-  if (planned.boxes.size() > 1) fmt::print("box {} of {} ({}/):\n", i + 1, planned.boxes.size(), sample_folder(i));
+  if (planned.boxes.size() > 1) fmt::print("box {} of {} ({}/):\n", i + 1, planned.boxes.size(), foam_cases::sample_folder(i));
 }
 
 }  // namespace
+
+CaseEstimate estimate_case(const MeshOptions& opt) {
+  const auto planned = plan_for(opt);
+  CaseEstimate out;
+  for (const auto& b : planned.boxes) {
+    std::optional<double> cells = b.plan.estimated_cells;
+    if (cells && b.coarse) cells = b.coarse->estimated_cells ? std::optional<double>(*cells + *b.coarse->estimated_cells) : std::nullopt;
+    out.box_cells.push_back(cells);
+  }
+  out.cost = run_cost(planned.boxes);
+  return out;
+}
 
 int run_mesh(const MeshOptions& opt) {
   common::Stopwatch clock;
@@ -455,7 +464,7 @@ int run_case(const MeshOptions& opt) {
     const fs::path dir = box_folder(out.path(), planned, i);
     fs::create_directories(dir);
     foam_cases::write_case(dir, b.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, b.extra_json, b.coarse_or_null());
-    if (several) folders.push_back(sample_folder(i));
+    if (several) folders.push_back(foam_cases::sample_folder(i));
   }
   print_cost(planned.boxes);
   warn_plan(planned);

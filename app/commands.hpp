@@ -2,10 +2,12 @@
 // The subcommands of `porepack`. Each returns the process exit code; errors are thrown as
 // common::Error subclasses and turned into exit codes by main.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/measurements.hpp"
+#include "foam_cases/run_cost.hpp"
 #include "io/stats_json.hpp"
 #include "scene/scene.hpp"
 
@@ -85,6 +87,14 @@ int run_mesh(const MeshOptions& options);
 /// `porepack case DIR -o CASE`: a complete OpenFOAM case for the permeability.
 int run_case(const MeshOptions& options);
 
+/// What meshing a case will make and cost, from the estimate (docs/cell-estimate.md), before anything is written.
+struct CaseEstimate {
+  std::vector<std::optional<double>> box_cells;  ///< each box's cells, with coarse/'s; none where a mesh has no estimate
+  std::optional<foam_cases::RunCost> cost;       ///< all boxes, meshed one after another
+};
+/// The estimate for `porepack case` with these options (the packing must exist).
+CaseEstimate estimate_case(const MeshOptions& options);
+
 struct PermeabilityOptions {
   std::filesystem::path case_dir;
   bool force = false;  ///< replace an existing results.json
@@ -98,5 +108,22 @@ std::string scene_fingerprint(const std::string& resolved_toml, const std::vecto
 /// True (and a line printed) when `reuse` is set and `dir` holds an output whose scene.toml has the
 /// same fingerprint as `resolved_toml`.
 bool can_reuse(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, bool packing_only = false);
+
+}  // namespace porepack::app
+
+namespace porepack::app {
+
+struct RunOptions {
+  std::filesystem::path scene;
+  std::filesystem::path output;        ///< the run folder: packing/, surfaces/ or case/, and run.json
+  std::vector<std::string> overrides;
+  int np = 1;                          ///< MPI ranks of meshing and solving
+  bool dry_run = false;                ///< print the plan, run nothing
+  bool force = false;                  ///< run every stage, even one whose output is up to date
+  bool cluster = false;                ///< write a case whose meshing needs more memory than this machine has
+};
+/// `porepack run SCENE -o DIR`: every stage the scene asks for (pack; surfaces or case, mesh, solve,
+/// permeability), each only if what it depends on changed since the last run into DIR (pipeline/stages.hpp).
+int run_scene(const RunOptions& options);
 
 }  // namespace porepack::app

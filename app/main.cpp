@@ -1,5 +1,6 @@
 // porepack: random packings of random-size spheres, measured.
 //
+//   porepack run SCENE -o DIR [--np N] [--set section.key=value ...] [--dry-run] [--force] [--cluster]
 //   porepack pack SCENE -o DIR [--set section.key=value ...] [--force] [--quiet]
 //   porepack analyze DIR|packing.csv [--scene FILE] [-o DIR] [--set ...] [--force] [--quiet]
 //   porepack slices DIR|packing.csv [--scene FILE] [-o DIR] [--every K] [--width PX] [--force]
@@ -7,7 +8,8 @@
 //   porepack case DIR|packing.csv -o CASE [--set mesh.key=value --set flow.key=value ...] [--force] [--reuse] [--cluster]
 //   porepack permeability CASE [--force]
 //
-// Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 130 interrupted.
+// Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 4 a program run for the user (OpenFOAM)
+// failed, 130 interrupted.
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -25,6 +27,17 @@ int main(int argc, char** argv) {
   cli.require_subcommand(1);
   bool quiet = false;
   cli.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+
+  app::RunOptions run;
+  auto* run_cmd = cli.add_subcommand("run", "every stage the scene asks for, from packing to permeability; a second run redoes only "
+                                            "what changed (run.json records why)");
+  run_cmd->add_option("scene", run.scene, "scene file (TOML)")->required();
+  run_cmd->add_option("-o,--output", run.output, "run folder: packing/, and surfaces/ ([mesh]) or case/ ([flow]), run.json")->required();
+  run_cmd->add_option("--np", run.np, "MPI ranks for snappyHexMesh and simpleFoam (default 1)")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--set", run.overrides, "override a scene key: section.key=value (repeatable)");
+  run_cmd->add_flag("--dry-run", run.dry_run, "print each stage, whether it runs or is reused and why, and the estimated cells; run nothing");
+  run_cmd->add_flag("--force", run.force, "run every stage again, even those whose output is up to date");
+  run_cmd->add_flag("--cluster", run.cluster, "write a case even if meshing it needs more memory than this machine has");
 
   app::PackOptions pack;
   auto* pack_cmd = cli.add_subcommand("pack", "place the spheres of a scene and measure them");
@@ -73,7 +86,7 @@ int main(int argc, char** argv) {
   pe_cmd->add_flag("--force", pe.force, "replace an existing results.json");
 
   // Where a user puts it: before the subcommand or after it (`porepack pack scene.toml -o p --quiet`).
-  for (auto* cmd : {pack_cmd, an_cmd, sl_cmd, me_cmd, ca_cmd, pe_cmd}) cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+  for (auto* cmd : {run_cmd, pack_cmd, an_cmd, sl_cmd, me_cmd, ca_cmd, pe_cmd}) cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -83,6 +96,7 @@ int main(int argc, char** argv) {
   common::Progress::set_globally_enabled(!quiet);
   common::install_interrupt_handlers();
   try {
+    if (*run_cmd) return app::run_scene(run);
     if (*pack_cmd) return app::run_pack(pack);
     if (*sl_cmd) return app::run_slices(sl);
     if (*me_cmd) return app::run_mesh(me);

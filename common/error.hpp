@@ -41,6 +41,13 @@ class InternalError : public Error {
   int exit_code() const noexcept override { return 1; }
 };
 
+/// A program porepack ran for the user failed (OpenFOAM, through a case's Allrun); its logs say why: exit code 4.
+class ProgramFailed : public Error {
+ public:
+  using Error::Error;
+  int exit_code() const noexcept override { return 4; }
+};
+
 /// The user pressed Ctrl-C (SIGINT) or sent SIGTERM: exit code 130.
 class Interrupted : public Error {
  public:

@@ -1,6 +1,7 @@
 #include "foam_cases/case_writer.hpp"
 
 #include <cerrno>
+#include <fnmatch.h>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -241,6 +242,7 @@ const char* kRunFunctions = R"SH(# Sourced by Allrun: the runApplication idiom o
 #   runParallel [-s SUFFIX] APP [ARGS...]     the same on $NP MPI ranks (mpirun -np $NP APP -parallel)
 #   meshPore                                  blockMesh, snappyHexMesh, createPatch, checkPoreMesh, serial or
 #                                             on $NP ranks (then the mesh stays decomposed: processor*/)
+#   requireMesh                               stops unless the mesh is here (for Allrun -solve)
 #   linkMesh DIR                              uses DIR's mesh here (serial or decomposed), by links
 #   runFlow                                   0.orig -> 0, simpleFoam serial or on $NP ranks; if
 #                                             it diverges, once more with system/fvSolution.simple
@@ -399,6 +401,21 @@ runParallel() {
   _run "log.$app$suffix" mpirun -np "$NP" "$app" -parallel "$@"
 }
 
+# requireMesh: stops Allrun -solve unless an earlier Allrun -mesh left the mesh here (serial or on $NP ranks).
+requireMesh() {
+  if _decomposed; then
+    local ranks
+    ranks=$(compgen -G "processor[0-9]*" | wc -l)
+    if (( ranks != NP )); then
+      echo "Allrun -solve -np $NP: the mesh here is decomposed on $ranks ranks; give -np $ranks, or mesh again (./Allclean; ./Allrun -np $NP)" >&2
+      exit 1
+    fi
+  elif [[ ! -f constant/polyMesh/owner && ! -f constant/polyMesh/owner.gz ]]; then
+    echo "Allrun -solve: no mesh in $PWD (constant/polyMesh); run ./Allrun -mesh first" >&2
+    exit 1
+  fi
+}
+
 linkMesh() {  # DIR: the mesh of the run folder DIR, serial or decomposed, linked into this one
   mkdir -p constant
   if [[ -e $1/processor0/constant/polyMesh ]]; then
@@ -453,38 +470,54 @@ std::string allrun(const FlowSpec& flow, bool coarse) {
 # Meshes the pore space and runs the Stokes flow through it; `porepack permeability .` then reports k.
 #   ./Allrun          serial
 #   ./Allrun -np N    snappyHexMesh and simpleFoam on N MPI ranks
+#   ./Allrun -mesh    only the mesh (porepack run's mesh stage)
+#   ./Allrun -solve   only the flow, on the mesh an earlier ./Allrun -mesh made on as many ranks
+#                     (./Allclean -flow first removes an earlier flow)
 # ./Allclean starts again. Each step logs to log.<application>.
 cd "${0%/*}" || exit 1
 NP=1
+PHASE=all
 while (( $# )); do
   case "$1" in
     -np)
       if (( $# < 2 )); then echo "Allrun: -np needs a number of MPI ranks, e.g. -np 2" >&2; exit 2; fi
       NP=$2; shift 2 ;;
-    *) echo "Allrun: unknown option '$1'; allowed: -np N" >&2; exit 2 ;;
+    -mesh) PHASE=mesh; shift ;;
+    -solve) PHASE=solve; shift ;;
+    *) echo "Allrun: unknown option '$1'; allowed: -np N, -mesh, -solve" >&2; exit 2 ;;
   esac
 done
 if ! [[ "$NP" =~ ^[1-9][0-9]*$ ]]; then echo "Allrun: -np needs a positive integer, got '$NP'" >&2; exit 2; fi
-export NP
+export NP PHASE
 . ./run_functions
 requireOpenFOAM
 
-runApplication surfaceCheck -outputThreshold 0 constant/triSurface/spheres.stl
-requireInLog log.surfaceCheck "Surface is closed." "the sphere surface has open edges"
-requireInLog log.surfaceCheck "Surface has no illegal triangles." "the sphere surface has illegal triangles"
-meshPore
+if [[ $PHASE != solve ]]; then
+  runApplication surfaceCheck -outputThreshold 0 constant/triSurface/spheres.stl
+  requireInLog log.surfaceCheck "Surface is closed." "the sphere surface has open edges"
+  requireInLog log.surfaceCheck "Surface has no illegal triangles." "the sphere surface has illegal triangles"
+  meshPore
+else
+  requireMesh
+fi
 )SH";
-  s += fmt::format("\n# Flow along {}.\nrunFlow\n", kAxes[flow.directions[0]]);
+  s += fmt::format("\nif [[ $PHASE != mesh ]]; then\n  # Flow along {}.\n  runFlow\n", kAxes[flow.directions[0]]);
   for (std::size_t k = 1; k < flow.directions.size(); ++k) {
     s += fmt::format(
-        "\n# Flow along {0}, on the same mesh.\n"
-        "(cd {1} && . ../run_functions && linkMesh .. && runFlow) || exit $?\n",
+        "\n  # Flow along {0}, on the same mesh.\n"
+        "  (cd {1} && . ../run_functions && linkMesh .. && runFlow) || exit $?\n",
         kAxes[flow.directions[k]], run_folder(flow, k));
   }
+  s += "fi\n";
   if (coarse) {
     s += "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
-         "(cd coarse && mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && . ../run_functions &&\n"
-         " meshPore && runFlow) || exit $?\n";
+         "(cd coarse && . ../run_functions &&\n"
+         " if [[ $PHASE != solve ]]; then\n"
+         "   mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && meshPore\n"
+         " else\n"
+         "   requireMesh\n"
+         " fi &&\n"
+         " if [[ $PHASE != mesh ]]; then runFlow; fi) || exit $?\n";
   }
   return s;
 }
@@ -492,18 +525,67 @@ meshPore
 std::string allclean(const FlowSpec& flow, bool coarse) {
   std::string s = R"SH(#!/usr/bin/env bash
 # Removes what Allrun made (mesh, time folders, logs, results.json); keeps the case as porepack wrote it.
+#   ./Allclean         everything Allrun made
+#   ./Allclean -flow   only the flow (fields, flow rates, the solver's logs, results.json): the mesh stays
 cd "${0%/*}" || exit 1
 clean() {
   rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json constant/triSurface/spheres.vtp system/fvSolution.retry
 }
-clean
+cleanFlow() {
+  rm -rf 0 [1-9]* processor*/0 processor*/[1-9]* postProcessing log.simpleFoam* results.json system/fvSolution.retry
+  # A serial mesh decomposed for the flow (log.decomposePar, not log.decomposePar.mesh): its ranks are the flow's.
+  if compgen -G "log.decomposePar" >/dev/null || compgen -G "log.decomposePar.simplec" >/dev/null; then
+    rm -rf processor* log.decomposePar log.decomposePar.simplec
+  fi
+}
+case "${1:-}" in
+  "") ONLY=all ;;
+  -flow) ONLY=flow ;;
+  *) echo "Allclean: unknown option '$1'; allowed: -flow" >&2; exit 2 ;;
+esac
+if [[ $ONLY == all ]]; then clean; else cleanFlow; fi
 )SH";
+  // The runs along y and z only link the mesh: all they hold is flow.
   for (std::size_t k = 1; k < flow.directions.size(); ++k) s += fmt::format("(cd {} && clean)\n", run_folder(flow, k));
-  if (coarse) s += "(cd coarse && clean && rm -f constant/triSurface)\n";
+  if (coarse) s += "if [[ $ONLY == all ]]; then (cd coarse && clean && rm -f constant/triSurface); else (cd coarse && cleanFlow); fi\n";
   return s;
 }
 
 }  // namespace
+
+std::string sample_folder(std::size_t i) { return fmt::format("sample_{}", i + 1); }
+
+std::vector<std::string> mesh_products(bool coarse) {
+  std::vector<std::string> out;
+  for (const std::string f : {"", "coarse/"}) {
+    if (!f.empty() && !coarse) continue;
+    // processor*/ as a whole: the flow's fields in it are removed by runFlow before it runs again.
+    for (const char* p : {"processor[0-9]*", "constant/polyMesh", "log.surfaceCheck", "log.blockMesh", "log.decomposePar.mesh",
+                          "log.snappyHexMesh", "log.createPatch", "log.checkMesh", "log.checkMesh.cut", "log.topoSet", "log.subsetMesh"})
+      out.push_back(f + p);
+  }
+  if (coarse) out.push_back("coarse/constant/triSurface");  // the link to the root's surface
+  return out;
+}
+
+void move_mesh(const fs::path& from, const fs::path& to, bool coarse) {
+  for (const auto& pattern : mesh_products(coarse)) {
+    const fs::path rel(pattern);
+    const fs::path dir = from / rel.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    const std::string name = rel.filename().string();
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string found = entry.path().filename().string();
+      if (fnmatch(name.c_str(), found.c_str(), 0) != 0) continue;
+      const fs::path target = to / rel.parent_path() / found;
+      if (fs::exists(fs::symlink_status(target)))
+        throw common::InternalError(fmt::format("cannot keep the mesh of '{}': '{}' exists", from.string(), target.string()));
+      fs::create_directories(target.parent_path());
+      fs::rename(entry.path(), target);
+    }
+  }
+}
 
 std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse, const std::vector<std::string>& samples) {
   if (!samples.empty()) {

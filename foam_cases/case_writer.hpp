@@ -41,6 +41,18 @@ std::string run_folder(const FlowSpec& flow, std::size_t k);
 /// With `samples` (the box folders of a sample set), each box's, and the set's own.
 std::vector<std::string> allrun_products(const FlowSpec& flow, bool coarse, const std::vector<std::string>& samples = {});
 
+/// The folder of box i (from 0) of a case of [flow] samples > 1: "sample_1", "sample_2", ...
+std::string sample_folder(std::size_t i);
+
+/// What `./Allrun -mesh` makes in a case (or a box of a sample set), relative to it, as glob patterns like
+/// allrun_products': the mesh (constant/polyMesh, processor*/), its logs, and coarse/'s with `coarse`.
+std::vector<std::string> mesh_products(bool coarse);
+
+/// Moves every path of mesh_products(coarse) that `from` holds into `to`, a case written for the same mesh
+/// (the same [mesh] keys, packing and ranks): `porepack run` rewrites a case whose flow changed and keeps its
+/// mesh. A path `to` already holds is an InternalError (write_case writes none of them).
+void move_mesh(const std::filesystem::path& from, const std::filesystem::path& to, bool coarse);
+
 /// Writes a complete case into `dir` (which must exist and be empty): system/, constant/ (with
 /// triSurface/spheres.stl), 0.orig/, Allrun, Allclean, run_functions, README.md, case.json (what
 /// `porepack permeability` needs) and scene.toml. `case_json` is merged into case.json.

@@ -548,6 +548,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [flow] first: its accuracy preset gives [mesh] cells_per_diameter its default.
   sc.has_flow = root.get("mesh") || root.get("flow");
+  sc.flow_section = root.get("flow") != nullptr;
   const SectionReader fl(section_table(root, "flow", loc), "flow", loc,
                          {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations",
                           "extrapolate", "extrapolation_order", "samples"});

@@ -119,6 +119,7 @@ struct Scene {
   MeshSection mesh;
   FlowSection flow;
   bool has_flow = false;               ///< the scene has a [mesh] or [flow] section: it asks for permeability
+  bool flow_section = false;           ///< the scene has a [flow] section: porepack run solves (else [mesh] alone: surfaces)
 
   /// True for a regular lattice ([packing] lattice): no random packing is made.
   bool is_lattice() const { return !packing.lattice.empty(); }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -625,6 +626,146 @@ TEST_F(Cli, PermeabilityOfAnUnsolvedCaseNamesWhatIsMissing) {
   EXPECT_EQ(r.code, 3);
   EXPECT_THAT(r.output, HasSubstr("run ./Allrun in the case first"));
   EXPECT_FALSE(fs::exists(dir_ / "c/results.json"));
+}
+
+}  // namespace
+
+namespace {
+
+// Every file under `dir` with its bytes, by relative path.
+std::map<std::string, std::string> tree(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = slurp(e.path());
+  return out;
+}
+
+TEST_F(Cli, RunPacksAndASecondRunReusesTheSameBytes) {
+  const auto first = run("run " + scene() + " -o " + out("r"));
+  ASSERT_EQ(first.code, 0) << first.output;
+  EXPECT_TRUE(fs::exists(dir_ / "r/packing/packing.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "r/run.json"));
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "r/packing/stats.json"));
+  EXPECT_EQ(stats["count"], 600);
+  const auto before = tree(dir_ / "r");
+  const auto second = run("run " + scene() + " -o " + out("r"));
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_THAT(second.output, HasSubstr("0 of 1 stages ran, 1 reused"));
+  EXPECT_THAT(second.output, HasSubstr("pack               reuse: unchanged since"));
+  EXPECT_EQ(tree(dir_ / "r"), before) << "a reused stage's output is left as it was";
+  // The packing porepack pack makes from the same scene, byte for byte.
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  EXPECT_EQ(slurp(dir_ / "p/packing.csv"), slurp(dir_ / "r/packing/packing.csv"));
+}
+
+TEST_F(Cli, RunSaysWhichKeyMakesAStageRunAgain) {
+  ASSERT_EQ(run("run " + scene() + " -o " + out("r")).code, 0);
+  const auto r = run("run " + scene() + " -o " + out("r") + " --set packing.seed=6 --dry-run");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("pack               run: packing.seed: 5 -> 6"));
+  EXPECT_THAT(r.output, HasSubstr("dry run: 1 of 1 stages would run"));
+  const auto again = run("run " + scene() + " -o " + out("r") + " --set packing.seed=6");
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "r/packing/stats.json"))["seed"], 6);
+}
+
+TEST_F(Cli, RunDryRunPlansEveryStageAndWritesNothing) {
+  std::ofstream(dir_ / "flow.toml") << slurp(scene()) << "\n[flow]\naccuracy = \"draft\"\nsamples = 2\n";
+  const auto r = run("run " + out("flow.toml") + " -o " + out("r") + " --dry-run --np 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* stage : {"pack ", "case ", "mesh sample_1 ", "mesh sample_2 ", "solve sample_1 ", "solve sample_2 ", "permeability "})
+    EXPECT_THAT(r.output, HasSubstr(std::string("  ") + stage)) << stage;
+  EXPECT_THAT(r.output, HasSubstr("cells estimated once packed"));
+  EXPECT_THAT(r.output, HasSubstr("on 2 MPI ranks"));
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+}
+
+TEST_F(Cli, RunWithMeshAndNoFlowWritesSurfacesAndEstimatesTheCells) {
+  std::ofstream(dir_ / "mesh.toml") << slurp(scene()) << "\n[mesh]\ncells_per_diameter = 6\n";
+  const auto r = run("run " + out("mesh.toml") + " -o " + out("r"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "r/surfaces/spheres.stl"));
+  EXPECT_FALSE(fs::exists(dir_ / "r/case"));
+  std::ofstream(dir_ / "flow.toml") << slurp(out("mesh.toml")) << "\n[flow]\naccuracy = \"draft\"\n";
+  const auto d = run("run " + out("flow.toml") + " -o " + out("r") + " --dry-run");
+  ASSERT_EQ(d.code, 0) << d.output;
+  EXPECT_THAT(d.output, HasSubstr("pack               reuse"));
+  EXPECT_THAT(d.output, ::testing::ContainsRegex("mesh +run \\(about [0-9]+ cells\\)"));
+}
+
+TEST_F(Cli, RunReplacesNoFolderItDidNotWrite) {
+  fs::create_directories(dir_ / "r/packing");
+  std::ofstream(dir_ / "r/packing/my_notes.txt") << "mine\n";
+  const auto r = run("run " + scene() + " -o " + out("r"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("r/packing"));
+  EXPECT_EQ(slurp(dir_ / "r/packing/my_notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(dir_ / "r/run.json"));
+  // --force runs every stage again; it does not make the folder porepack's.
+  EXPECT_EQ(run("run " + scene() + " -o " + out("r") + " --force").code, 3);
+  EXPECT_EQ(slurp(dir_ / "r/packing/my_notes.txt"), "mine\n");
+}
+
+TEST_F(Cli, RunRefusesBadRanksAndAFileAsItsFolder) {
+  EXPECT_EQ(run("run " + scene() + " -o " + out("r") + " --np 0").code, 2);
+  std::ofstream(dir_ / "file") << "x";
+  const auto r = run("run " + scene() + " -o " + out("file"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("not a folder"));
+}
+
+TEST_F(Cli, RunStoppedInAStageResumesThere) {
+  ASSERT_EQ(run("run " + scene() + " -o " + out("r")).code, 0);
+  const std::string cmd = std::string(POREPACK_BINARY) + " --quiet run " + scene() + " -o " + out("r") +
+                          " --set packing.count=3000000 >/dev/null 2>&1 & pid=$!; sleep 1; kill -INT $pid; wait $pid";
+  const int status = std::system(("bash -c '" + cmd + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(nlohmann::json::parse(slurp(dir_ / "r/run.json"))["stages"].size() > 0) << "the stopped stage keeps no record";
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "r/packing/stats.json"))["count"], 600) << "the earlier packing is still whole";
+  const auto r = run("run " + scene() + " -o " + out("r") + " --dry-run");
+  EXPECT_THAT(r.output, HasSubstr("pack               run: not run yet here (or an earlier run stopped in it)"));
+}
+
+}  // namespace
+
+namespace {
+
+// porepack run keeps a case's mesh when only keys outside [mesh] (and flow.samples, flow.extrapolate) change
+// (pipeline::flow_key_changes_mesh): every file that meshing reads must then be written byte for byte alike.
+TEST_F(Cli, FlowKeysThatKeepTheMeshLeaveEveryMeshingFileAlike) {
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p")).code, 0);
+  const std::string base = " --set flow.accuracy=\"draft\" --set mesh.cells_per_diameter=8 --set analysis.margin=1";
+  ASSERT_EQ(run("case " + out("p") + " -o " + out("c0") + base).code, 0);
+  const std::vector<std::string> meshing_files = {"system/blockMeshDict", "system/snappyHexMeshDict", "system/createPatchDict",
+                                                  "system/topoSetDict.cut", "system/decomposeParDict", "constant/triSurface/spheres.stl",
+                                                  "run_functions"};
+  // controlDict is read by every application; only its solver entries may change.
+  auto controls_of_meshing = [](const std::string& text) {
+    std::string out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+      for (const char* key : {"startTime ", "writeFormat", "writePrecision", "writeCompression", "timeFormat", "timePrecision"})
+        if (line.rfind(key, 0) == 0) out += line + "\n";
+    return out;
+  };
+  int k = 0;
+  for (const std::string set : {"flow.tolerance=1e-5", "flow.max_iterations=50", "flow.direction=\"y\"", "flow.tensor=true",
+                                "flow.viscosity=2e-3", "flow.density=900", "flow.reynolds=1"}) {
+    const std::string name = "c" + std::to_string(++k);
+    const auto r = run("case " + out("p") + " -o " + out(name) + base + " --set " + set);
+    ASSERT_EQ(r.code, 0) << set << "\n" << r.output;
+    for (const auto& f : meshing_files) EXPECT_EQ(slurp(dir_ / name / f), slurp(dir_ / "c0" / f)) << set << ": " << f;
+    EXPECT_EQ(controls_of_meshing(slurp(dir_ / name / "system/controlDict")), controls_of_meshing(slurp(dir_ / "c0/system/controlDict")))
+        << set;
+  }
+  // And the keys that change the mesh do change a meshing file.
+  for (const std::string set : {"mesh.cells_per_diameter=10", "mesh.snap_iterations=5", "mesh.facet_size=1"}) {
+    const std::string name = "c" + std::to_string(++k);
+    ASSERT_EQ(run("case " + out("p") + " -o " + out(name) + base + " --set " + set).code, 0) << set;
+    bool differs = false;
+    for (const auto& f : meshing_files) differs = differs || slurp(dir_ / name / f) != slurp(dir_ / "c0" / f);
+    EXPECT_TRUE(differs) << set;
+  }
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ TEST(CaseWriter, WritesACompleteCase) {
   EXPECT_THAT(create, ::testing::HasSubstr("type cyclicAMI;\n            neighbourPatch z_max;"));
   EXPECT_THAT(create, ::testing::HasSubstr(fmt::format("separationVector (0 0 {:.12g});", plan.box.size().z())));
   EXPECT_THAT(create, ::testing::HasSubstr("patches (z_max_open);"));
-  EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("\nmeshPore\n"));
+  EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("\n  meshPore\n"));
   EXPECT_THAT(slurp(dir.path / "system/fvSchemes"), ::testing::HasSubstr("div(phi,U) bounded Gauss linear;"));  // creeping
   EXPECT_THAT(slurp(dir.path / "constant/transportProperties"), ::testing::HasSubstr("nu              1e-06;"));
   const auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
@@ -203,6 +203,84 @@ TEST(CaseWriter, AllrunRefusesAMissingOrBadRankCount) {
     EXPECT_THAT(slurp(dir.path / "out.txt"), ::testing::HasSubstr(message)) << args;
     EXPECT_FALSE(fs::exists(dir.path / "log.blockMesh")) << args;
   }
+}
+
+// porepack run meshes (./Allrun -mesh) and solves (./Allrun -solve) as two stages, and before solving again removes
+// only the flow (./Allclean -flow). OpenFOAM replaced by stubs that leave what each step leaves.
+TEST(CaseWriter, AllrunMeshesAndSolvesAsTwoPhasesAndAllcleanFlowKeepsTheMesh) {
+  TempDir dir;
+  const auto plan = sc_plan();
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}", &plan);
+  const fs::path bin = dir.path / "stub-bin";
+  fs::create_directories(bin);
+  auto stub = [&](const std::string& name, const std::string& body) {
+    std::ofstream(bin / name) << "#!/usr/bin/env bash\n" << body << "\n";
+    fs::permissions(bin / name, fs::perms::owner_all);
+  };
+  stub("blockMesh", "mkdir -p constant/polyMesh && touch constant/polyMesh/owner");
+  stub("surfaceCheck", "echo 'Surface is closed.'; echo 'Surface has no illegal triangles.'");
+  stub("checkMesh", "echo 'Number of regions: 1 (OK)'");
+  stub("simpleFoam", "mkdir -p 53 && echo 'SIMPLE solution converged in 53 iterations'");
+  for (const char* app : {"snappyHexMesh", "createPatch", "foamDictionary", "topoSet", "subsetMesh", "decomposePar"}) stub(app, "true");
+  auto run = [&](const std::string& script) {
+    const std::string cmd = fmt::format("cd '{}' && PATH='{}':$PATH {} >stub.out 2>&1", dir.path.string(), bin.string(), script);
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const fs::path& c = dir.path;
+  EXPECT_EQ(run("./Allrun -solve"), 1);
+  EXPECT_THAT(slurp(c / "stub.out"), ::testing::HasSubstr("no mesh in"));
+  EXPECT_EQ(run("./Allrun -mesh"), 0) << slurp(c / "stub.out");
+  for (const auto* d : {"", "coarse/"}) {
+    EXPECT_TRUE(fs::exists(c / d / "log.snappyHexMesh")) << d;
+    EXPECT_TRUE(fs::exists(c / d / "constant/polyMesh/owner")) << d;
+    EXPECT_FALSE(fs::exists(c / d / "log.simpleFoam")) << d;
+  }
+  EXPECT_EQ(run("./Allrun -solve"), 0) << slurp(c / "stub.out");
+  for (const auto* d : {"", "coarse/"}) EXPECT_TRUE(fs::exists(c / d / "log.simpleFoam")) << d;
+  EXPECT_EQ(run("./Allclean -flow"), 0) << slurp(c / "stub.out");
+  for (const auto* d : {"", "coarse/"}) {
+    EXPECT_FALSE(fs::exists(c / d / "log.simpleFoam")) << d;
+    EXPECT_FALSE(fs::exists(c / d / "53")) << d;
+    EXPECT_TRUE(fs::exists(c / d / "log.snappyHexMesh")) << d << ": the mesh's log stays";
+    EXPECT_TRUE(fs::exists(c / d / "constant/polyMesh/owner")) << d;
+  }
+  EXPECT_EQ(run("./Allrun -solve"), 0) << slurp(c / "stub.out");
+  EXPECT_EQ(run("./Allclean -all"), 2);
+  EXPECT_EQ(run("./Allclean"), 0);
+  EXPECT_FALSE(fs::exists(c / "constant/polyMesh"));
+  EXPECT_FALSE(fs::exists(c / "coarse/log.snappyHexMesh"));
+}
+
+// porepack run keeps a mesh when it writes a case again for another flow: move_mesh takes every mesh product.
+TEST(CaseWriter, MoveMeshTakesTheMeshAndItsLogsOnly) {
+  TempDir dir;
+  const struct {
+    fs::path path;
+  } from{dir.path / "old"}, to{dir.path / "new"};
+  const auto plan = sc_plan();
+  for (const auto* d : {&from.path, &to.path}) {
+    fs::create_directories(*d);
+    write_case(*d, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}", &plan);
+  }
+  for (const char* f : {"constant/polyMesh/owner", "processor0/constant/polyMesh/owner", "log.snappyHexMesh", "log.checkMesh.cut",
+                        "coarse/constant/polyMesh/owner", "coarse/log.blockMesh", "log.simpleFoam", "results.json"}) {
+    fs::create_directories((from.path / f).parent_path());
+    std::ofstream(from.path / f) << f;
+  }
+  move_mesh(from.path, to.path, true);
+  for (const char* f : {"constant/polyMesh/owner", "processor0/constant/polyMesh/owner", "log.snappyHexMesh", "log.checkMesh.cut",
+                        "coarse/constant/polyMesh/owner", "coarse/log.blockMesh"}) {
+    EXPECT_EQ(slurp(to.path / f), f);
+    EXPECT_FALSE(fs::exists(from.path / f)) << f;
+  }
+  for (const char* f : {"log.simpleFoam", "results.json"}) {
+    EXPECT_FALSE(fs::exists(to.path / f)) << f << ": the flow is not the mesh";
+    EXPECT_TRUE(fs::exists(from.path / f)) << f;
+  }
+  std::ofstream(from.path / "log.blockMesh") << "again";
+  std::ofstream(to.path / "log.blockMesh") << "there";
+  EXPECT_THROW(move_mesh(from.path, to.path, false), common::InternalError);
 }
 
 TEST(CaseWriter, InertiaOnlyWhenReynoldsMatters) {

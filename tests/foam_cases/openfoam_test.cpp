@@ -2,6 +2,7 @@
 // (1982). Label "openfoam"; about a minute on this machine. POREPACK_KEEP_OPENFOAM_TESTS=1 keeps the cases.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -227,5 +228,41 @@ TEST_F(OpenFoam, TwoSamplesGiveBothBoxesAndTheirMean) {
   EXPECT_EQ(sh("cd " + (dir_ / "samples").string() + " && ./Allrun -np 2 | grep -c \"solved before\" | grep -qx 2"), 0);
 }
 
-}  // namespace
+// Issue 16: porepack run takes a scene to k; a second run reuses every stage, and a change of the solver's
+// tolerance solves again on the mesh it made (snappyHexMesh does not run again).
+TEST_F(OpenFoam, RunSolvesAgainWithoutMeshingWhenOnlyTheFlowChanges) {
+  std::ofstream(dir_ / "run.toml") << "[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n"
+                                      "[packing]\nlattice = \"sc\"\nsolid_fraction = 0.343\n[flow]\naccuracy = \"draft\"\n";
+  const std::string run = std::string(POREPACK_BINARY) + " -q run " + (dir_ / "run.toml").string() + " -o " + (dir_ / "r").string();
+  auto seconds = [](const std::string& cmd) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(sh(cmd), 0) << cmd;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto k = [&] {
+    std::ifstream in(dir_ / "r/case/results.json");
+    return nlohmann::json::parse(in)["permeability"]["m2"].get<double>();
+  };
+  auto slurp = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const double first = seconds(run);
+  const double k_first = k();
+  EXPECT_GT(k_first, 0);
+  const std::string snappy_log = slurp(dir_ / "r/case/log.snappyHexMesh");
+  const std::string results = slurp(dir_ / "r/case/results.json");
+  const double again = seconds(run);
+  EXPECT_LT(again, first / 5) << "an unchanged scene is reused";
+  EXPECT_EQ(slurp(dir_ / "r/case/results.json"), results);
+  EXPECT_EQ(sh(run + " --set flow.tolerance=1e-5 >" + (dir_ / "log.run").string()), 0);
+  EXPECT_NE(slurp(dir_ / "log.run").find("kept the mesh of"), std::string::npos);
+  EXPECT_EQ(slurp(dir_ / "r/case/log.snappyHexMesh"), snappy_log) << "meshed again";
+  EXPECT_NE(slurp(dir_ / "r/case/results.json"), results) << "not solved again";
+  EXPECT_NEAR(k(), k_first, 0.01 * k_first);
+  EXPECT_NE(slurp(dir_ / "r/case/system/fvSolution").find("1e-05"), std::string::npos);
+}
 
+}  // namespace

@@ -1,0 +1,209 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "app/commands.hpp"
+#include "common/error.hpp"
+#include "common/interrupt.hpp"
+#include "common/progress.hpp"
+#include "common/subprocess.hpp"
+#include "foam_cases/case_writer.hpp"
+#include "io/output_dir.hpp"
+#include "pipeline/stages.hpp"
+
+namespace porepack::app {
+namespace fs = std::filesystem;
+using pipeline::StageKind;
+
+namespace {
+
+// Where a killed case stage left the case it was replacing (the mesh moved out of it first).
+constexpr const char* kPreviousCase = ".case.previous";
+
+// A folder as the user reads it: "run/case/".
+std::string folder_text(const fs::path& p) {
+  std::string s = p.lexically_normal().string();
+  return s.empty() || s.back() == '/' ? s : s + "/";
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+// One `porepack run` at a time in a run folder: a second would write the same stages.
+class RunLock {
+ public:
+  explicit RunLock(const fs::path& dir) {
+    const fs::path file = dir / ".porepack-run.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw common::InputError(fmt::format("cannot write '{}'; is {} writable?", file.string(), dir.string()));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
+      throw common::InputError(fmt::format("another porepack run is writing into {} (it holds {}); wait for it, or give another -o",
+                                           dir.string(), file.string()));
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The case's Allrun or Allclean in `dir`, with porepack's output; a failure is a ProgramFailed naming the logs.
+void run_script(const fs::path& dir, const std::vector<std::string>& argv, const std::string& stage) {
+  const int code = common::run_program(dir, argv);
+  if (code != 0)
+    throw common::ProgramFailed(fmt::format("the {} stage: {} in {} failed with exit code {}; its steps' logs are {}/log.*", stage,
+                                            fmt::join(argv, " "), dir.string(), code, dir.string()));
+}
+
+std::string cells_text(const std::optional<double>& cells) {
+  if (!cells) return "no estimate";
+  const double unit = *cells >= 1000 ? std::pow(10.0, std::floor(std::log10(*cells)) - 2) : 1;
+  return fmt::format("about {:.0f} cells", std::round(*cells / unit) * unit);
+}
+
+void print_plan(const std::vector<pipeline::StagePlan>& plan, const std::optional<CaseEstimate>& estimate) {
+  std::size_t box = 0;
+  for (const auto& p : plan) {
+    std::string extra;
+    if (p.stage.kind == StageKind::mesh) {
+      if (estimate && box < estimate->box_cells.size()) extra = fmt::format(" ({})", cells_text(estimate->box_cells[box]));
+      else if (!estimate) extra = " (cells estimated once packed)";
+      ++box;
+    }
+    fmt::print("  {:<18} {}{}: {}\n", p.stage.name, p.run ? "run" : "reuse", extra, fmt::join(p.reasons, "; "));
+  }
+}
+
+// The reused meshes of a case that is written again (its flow changed): moved into the new case.
+void write_case_keeping_meshes(const RunOptions& opt, const fs::path& root, const std::vector<pipeline::StagePlan>& plan) {
+  const fs::path case_dir = root / pipeline::kCaseFolder, previous = root / kPreviousCase;
+  std::vector<const pipeline::Stage*> kept;
+  for (const auto& p : plan)
+    if (p.stage.kind == StageKind::mesh && !p.run) kept.push_back(&p.stage);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(previous, ec))) {
+    // A case stage that was stopped: its old case is of no more use than any other earlier output.
+    if (const auto why = io::why_not_replaceable(previous, {opt.scene}); !why.empty())
+      throw common::InputError(fmt::format("{} is in the way: {}; move it away", previous.string(), why));
+    fs::remove_all(previous);
+  }
+  const bool keep = !kept.empty() && fs::exists(case_dir, ec);
+  if (keep) {
+    if (const auto why = io::why_not_replaceable(case_dir, {opt.scene}); !why.empty())
+      throw common::InputError(fmt::format("porepack may not replace {}: {}", case_dir.string(), why));
+    fs::rename(case_dir, previous);
+  }
+  MeshOptions m{root / pipeline::kPackingFolder, opt.scene, case_dir, opt.overrides, true, false, opt.cluster};
+  run_case(m);
+  if (!keep) return;
+  for (const auto* stage : kept) {
+    const fs::path rel = stage->folder.lexically_relative(pipeline::kCaseFolder);
+    const bool coarse = stage->inputs.at("flow.extrapolate") == "true";
+    foam_cases::move_mesh(previous / rel, case_dir / rel, coarse);
+    fmt::print("  kept the mesh of {} (the {} stage is unchanged)\n", folder_text(case_dir / rel), stage->name);
+  }
+  if (io::why_not_replaceable(previous, {opt.scene}).empty()) fs::remove_all(previous);
+  else fmt::print(stderr, "warning: the case replaced is left in {}: it holds files porepack did not write\n", previous.string());
+}
+
+void run_stage(const RunOptions& opt, const fs::path& root, const pipeline::StagePlan& p, const std::vector<pipeline::StagePlan>& plan) {
+  const auto& stage = p.stage;
+  const fs::path dir = root / stage.folder;
+  const std::string np = std::to_string(opt.np);
+  switch (stage.kind) {
+    case StageKind::pack: run_pack({opt.scene, dir, opt.overrides, true, false}); return;
+    case StageKind::surfaces: run_mesh({root / pipeline::kPackingFolder, opt.scene, dir, opt.overrides, true, false, opt.cluster}); return;
+    case StageKind::case_files: write_case_keeping_meshes(opt, root, plan); return;
+    case StageKind::mesh:
+      run_script(dir, {"./Allclean"}, stage.name);  // what an earlier, stopped Allrun left
+      run_script(dir, {"./Allrun", "-np", np, "-mesh"}, stage.name);
+      return;
+    case StageKind::solve:
+      run_script(dir, {"./Allclean", "-flow"}, stage.name);
+      run_script(dir, {"./Allrun", "-np", np, "-solve"}, stage.name);
+      return;
+    case StageKind::permeability: run_permeability({dir, true}); return;
+  }
+}
+
+}  // namespace
+
+int run_scene(const RunOptions& opt) {
+  common::Stopwatch clock;
+  POREPACK_CHECK(opt.np >= 1, common::UsageError, "--np must be at least 1, got {}", opt.np);
+  const auto sc = scene::load_scene(opt.scene, opt.overrides);
+  const fs::path root = opt.output;
+  std::error_code ec;
+  if (fs::exists(root, ec) && !fs::is_directory(root, ec))
+    throw common::InputError(fmt::format("-o {}: exists and is not a folder", root.string()));
+  const auto stages = pipeline::stages_for(sc, sc.flow_section, opt.np, POREPACK_VERSION);
+  const fs::path record_file = root / pipeline::kRunRecordFile;
+  auto record = pipeline::read_run_record(record_file);
+  for (auto it = record.stages.begin(); it != record.stages.end();)  // stages this scene no longer has
+    it = std::any_of(stages.begin(), stages.end(), [&](const pipeline::Stage& s) { return s.name == it->name; }) ? it + 1
+                                                                                                                : record.stages.erase(it);
+  const auto plan =
+      pipeline::plan_run(stages, record, [&](const pipeline::Stage& s) { return pipeline::stage_complete_on_disk(root, s); }, opt.force);
+
+  fmt::print("porepack run {} -> {}{}\n", opt.scene.string(), root.string(), opt.np > 1 ? fmt::format(" on {} MPI ranks", opt.np) : "");
+  if (!opt.overrides.empty()) fmt::print("  overrides: --set {}\n", fmt::join(opt.overrides, " --set "));
+  std::optional<CaseEstimate> estimate;
+  const bool packed = !plan.front().run;
+  if (packed && sc.flow_section)
+    estimate = estimate_case({root / pipeline::kPackingFolder, opt.scene, root / pipeline::kCaseFolder, opt.overrides, false, false, opt.cluster});
+  print_plan(plan, estimate);
+  if (estimate && estimate->cost)
+    fmt::print("  meshing, from the estimate: about {:.2g} GB of memory, {:.0f} s serially or {:.0f} s on 2 ranks (docs/meshing.md)\n",
+               estimate->cost->snappy_bytes / 1e9, estimate->cost->mesh_seconds_serial, estimate->cost->mesh_seconds_two_ranks);
+  std::size_t to_run = 0;
+  for (const auto& p : plan) to_run += p.run ? 1 : 0;
+  if (opt.dry_run) {
+    fmt::print("dry run: {} of {} stages would run\n", to_run, plan.size());
+    return 0;
+  }
+  // Every stage folder that will be replaced is checked before any work: porepack replaces only what it wrote.
+  for (const auto& p : plan) {
+    if (!p.run || (p.stage.kind != StageKind::pack && p.stage.kind != StageKind::surfaces && p.stage.kind != StageKind::case_files)) continue;
+    const fs::path dir = root / p.stage.folder;
+    if (fs::exists(fs::symlink_status(dir, ec)))
+      if (const auto why = io::why_not_replaceable(dir, {opt.scene}); !why.empty())
+        throw common::InputError(fmt::format("the {} stage would replace {}, which porepack may not: {}", p.stage.name, dir.string(), why));
+  }
+  fs::create_directories(root);
+  RunLock lock(root);
+  std::size_t done = 0;
+  for (const auto& p : plan) {
+    if (!p.run) continue;
+    common::throw_if_interrupted();
+    ++done;
+    fmt::print("\n[{}/{}] {} ({}): {}\n", done, to_run, p.stage.name, folder_text(root / p.stage.folder),
+               fmt::join(p.reasons, "; "));
+    record.erase(p.stage.name);  // a stage stopped half-way has no record: the next run redoes it
+    pipeline::write_run_record(record_file, record);
+    common::Stopwatch stage_clock;
+    run_stage(opt, root, p, plan);
+    record.set({p.stage.name, p.stage.fingerprint(), p.stage.inputs, stage_clock.seconds(), utc_now()});
+    pipeline::write_run_record(record_file, record);
+  }
+  fmt::print("\nporepack run: {} of {} stages ran, {} reused, in {:.1f} s; {} records them\n", to_run, plan.size(), plan.size() - to_run,
+             clock.seconds(), record_file.string());
+  return 0;
+}
+
+}  // namespace porepack::app

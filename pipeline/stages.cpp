@@ -1,0 +1,267 @@
+#include "pipeline/stages.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "common/error.hpp"
+#include "common/file_output.hpp"
+#include "foam_cases/case_writer.hpp"
+#include "io/output_dir.hpp"
+
+namespace porepack::pipeline {
+namespace fs = std::filesystem;
+
+std::string to_string(StageKind kind) {
+  switch (kind) {
+    case StageKind::pack: return "pack";
+    case StageKind::surfaces: return "surfaces";
+    case StageKind::case_files: return "case";
+    case StageKind::mesh: return "mesh";
+    case StageKind::solve: return "solve";
+    case StageKind::permeability: return "permeability";
+  }
+  return "?";
+}
+
+std::string Stage::fingerprint() const {
+  // FNV-1a: short, stable across compilers and runs (std::hash is neither promised).
+  std::uint64_t h = 14695981039346656037ull;
+  auto add = [&h](const std::string& s) {
+    for (const unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xffu) * 1099511628211ull;  // a separator no text holds
+  };
+  for (const auto& [k, v] : inputs) add(k), add(v);
+  return fmt::format("{:016x}", h);
+}
+
+namespace {
+// A value as a person reads it: numbers in their shortest exact form, strings in quotes, arrays in brackets.
+std::string toml_text(const toml::node& node) {
+  if (const auto* a = node.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + toml_text(*a->get(i));
+    return out + "]";
+  }
+  if (node.is_boolean()) return node.value_or(false) ? "true" : "false";
+  if (node.is_integer()) return fmt::format("{}", node.value_or(std::int64_t{0}));
+  if (node.is_floating_point()) return fmt::format("{}", node.value_or(0.0));
+  if (node.is_string()) return fmt::format("'{}'", node.value_or(std::string()));
+  std::ostringstream s;  // tables in arrays, dates: as toml++ writes them
+  node.visit([&s](const auto& x) { s << x; });
+  return s.str();
+}
+}  // namespace
+
+Inputs scene_keys(const scene::Scene& sc) {
+  Inputs out;
+  const toml::table table = toml::parse(scene::to_toml(sc), std::string_view("resolved scene"));
+  for (const auto& [key, node] : table) {
+    if (const auto* section = node.as_table()) {
+      for (const auto& [k, v] : *section) out[fmt::format("{}.{}", key.str(), k.str())] = toml_text(v);
+      continue;
+    }
+    out[std::string(key.str())] = toml_text(node);
+  }
+  if (sc.has_flow) {
+    // What [flow] accuracy sets, written out: the echo leaves out the values equal to the preset's.
+    out["mesh.cells_per_diameter"] = fmt::format("{}", sc.mesh.cells_per_diameter);
+    out["flow.tolerance"] = fmt::format("{}", sc.flow.tolerance);
+    out["flow.max_iterations"] = fmt::format("{}", sc.flow.max_iterations);
+    out["flow.extrapolate"] = sc.flow.extrapolate ? "true" : "false";
+    if (!sc.flow.tensor) out["flow.direction"] = fmt::format("'{}'", sc.flow.direction);  // the echo leaves out x
+  }
+  return out;
+}
+
+bool flow_key_changes_mesh(const std::string& key) { return key == "flow.samples" || key == "flow.extrapolate"; }
+
+namespace {
+
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+Inputs select(const Inputs& all, const std::function<bool(const std::string&)>& keep) {
+  Inputs out;
+  for (const auto& [k, v] : all)
+    if (keep(k)) out[k] = v;
+  return out;
+}
+
+}  // namespace
+
+std::vector<Stage> stages_for(const scene::Scene& sc, bool flow_asked, int np, const std::string& version) {
+  const Inputs keys = scene_keys(sc);
+  std::vector<Stage> out;
+  Stage pack{StageKind::pack, "pack", kPackingFolder,
+             select(keys, [](const std::string& k) { return !starts_with(k, "mesh.") && !starts_with(k, "flow."); }), {}};
+  pack.inputs["porepack"] = version;
+  out.push_back(pack);
+  const std::string after_pack = pack.fingerprint();
+  if (!sc.has_flow) return out;
+  auto mesh_keys = select(keys, [](const std::string& k) { return starts_with(k, "mesh."); });
+  mesh_keys["stage pack"] = after_pack;
+  mesh_keys["porepack"] = version;
+  if (!flow_asked) {
+    out.push_back({StageKind::surfaces, "surfaces", kSurfacesFolder, mesh_keys, {"pack"}});
+    return out;
+  }
+  Stage case_files{StageKind::case_files, "case", kCaseFolder, mesh_keys, {"pack"}};
+  for (const auto& [k, v] : keys)
+    if (starts_with(k, "flow.")) case_files.inputs[k] = v;
+  out.push_back(case_files);
+
+  const int boxes = std::max(1, sc.flow.samples);
+  Stage permeability{StageKind::permeability, "permeability", kCaseFolder, {{"porepack", version}}, {"case"}};
+  std::vector<Stage> solves;
+  for (int i = 0; i < boxes; ++i) {
+    const std::string box = boxes == 1 ? std::string() : foam_cases::sample_folder(static_cast<std::size_t>(i));
+    const std::string suffix = box.empty() ? std::string() : " " + box;
+    const fs::path folder = box.empty() ? fs::path(kCaseFolder) : fs::path(kCaseFolder) / box;
+    Stage mesh{StageKind::mesh, "mesh" + suffix, folder, mesh_keys, {"pack"}};
+    for (const auto& [k, v] : keys)
+      if (flow_key_changes_mesh(k)) mesh.inputs[k] = v;
+    mesh.inputs["np"] = std::to_string(np);
+    Stage solve{StageKind::solve, "solve" + suffix, folder, {}, {mesh.name, "case"}};
+    solve.inputs = select(keys, [](const std::string& k) { return starts_with(k, "flow."); });
+    solve.inputs["stage " + mesh.name] = mesh.fingerprint();
+    solve.inputs["np"] = std::to_string(np);
+    solve.inputs["porepack"] = version;
+    permeability.inputs["stage " + solve.name] = solve.fingerprint();
+    permeability.after.push_back(solve.name);
+    out.push_back(mesh);
+    solves.push_back(solve);
+  }
+  // Every box meshed before any is solved: a mesh that fails stops the run before the flows' hours.
+  out.insert(out.end(), solves.begin(), solves.end());
+  out.push_back(permeability);
+  return out;
+}
+
+const StageRecord* RunRecord::find(const std::string& name) const {
+  for (const auto& s : stages)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+void RunRecord::set(StageRecord r) {
+  erase(r.name);
+  stages.push_back(std::move(r));
+}
+
+void RunRecord::erase(const std::string& name) {
+  stages.erase(std::remove_if(stages.begin(), stages.end(), [&](const StageRecord& s) { return s.name == name; }), stages.end());
+}
+
+RunRecord read_run_record(const fs::path& file) {
+  RunRecord out;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return out;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    for (const auto& s : j.at("stages")) {
+      StageRecord r;
+      r.name = s.at("name").get<std::string>();
+      r.fingerprint = s.at("fingerprint").get<std::string>();
+      r.inputs = s.at("inputs").get<Inputs>();
+      r.seconds = s.at("seconds").get<double>();
+      r.finished = s.at("finished").get<std::string>();
+      out.stages.push_back(std::move(r));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw common::InputError(fmt::format("'{}' is not a run record porepack wrote ({}); remove it to run every stage again",
+                                         file.string(), e.what()));
+  }
+  return out;
+}
+
+void write_run_record(const fs::path& file, const RunRecord& record) {
+  nlohmann::json j;
+  j["about"] = "the stages porepack run finished here, each with what it depended on; a stage whose inputs change runs again";
+  j["stages"] = nlohmann::json::array();
+  for (const auto& s : record.stages)
+    j["stages"].push_back(
+        {{"name", s.name}, {"fingerprint", s.fingerprint}, {"inputs", s.inputs}, {"seconds", s.seconds}, {"finished", s.finished}});
+  const fs::path temp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
+  common::write_file(temp, j.dump(2) + "\n");
+  fs::rename(temp, file);
+}
+
+bool stage_complete_on_disk(const fs::path& root, const Stage& stage) {
+  std::error_code ec;
+  const fs::path dir = root / stage.folder;
+  auto has = [&](const fs::path& p) { return fs::exists(p, ec); };
+  const auto extrapolate = stage.inputs.find("flow.extrapolate");
+  const bool coarse = extrapolate != stage.inputs.end() && extrapolate->second == "true";
+  switch (stage.kind) {
+    case StageKind::pack: return has(dir / io::kOutputMarker) && has(dir / "packing.csv");
+    case StageKind::surfaces:
+    case StageKind::case_files: return has(dir / io::kOutputMarker);
+    case StageKind::mesh: {
+      auto meshed = [&](const fs::path& d) {
+        return has(d / "log.checkMesh") && (has(d / "constant/polyMesh/owner") || has(d / "processor0/constant/polyMesh/owner"));
+      };
+      return meshed(dir) && (!coarse || meshed(dir / "coarse"));
+    }
+    case StageKind::solve: return has(dir / "log.simpleFoam") && (!coarse || has(dir / "coarse/log.simpleFoam"));
+    case StageKind::permeability: return has(dir / "results.json");
+  }
+  return false;
+}
+
+namespace {
+
+// How `now` differs from `before`, one line per input.
+std::vector<std::string> differences(const Inputs& before, const Inputs& now) {
+  std::vector<std::string> out;
+  std::set<std::string> names;
+  for (const auto& [k, v] : before) names.insert(k);
+  for (const auto& [k, v] : now) names.insert(k);
+  for (const auto& k : names) {
+    const auto b = before.find(k), n = now.find(k);
+    const std::string old_value = b == before.end() ? "(none)" : b->second;
+    const std::string new_value = n == now.end() ? "(none)" : n->second;
+    if (old_value == new_value) continue;
+    if (starts_with(k, "stage ")) out.push_back(fmt::format("the {} stage's output changed", k.substr(6)));
+    else out.push_back(fmt::format("{}: {} -> {}", k, old_value, new_value));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<StagePlan> plan_run(const std::vector<Stage>& stages, const RunRecord& record, const OutputCheck& complete, bool force) {
+  std::vector<StagePlan> out;
+  std::set<std::string> running;
+  for (const auto& stage : stages) {
+    StagePlan p{stage, false, {}};
+    const StageRecord* rec = record.find(stage.name);
+    if (force) p.reasons.push_back("--force");
+    if (!rec) {
+      p.reasons.push_back("not run yet here (or an earlier run stopped in it)");
+    } else {
+      if (rec->fingerprint != stage.fingerprint()) {
+        // An input that is a stage's fingerprint is said as that stage running, where it runs.
+        for (auto& d : differences(rec->inputs, stage.inputs))
+          if (!(d.rfind("the ", 0) == 0 && running.count(d.substr(4, d.find(" stage's") - 4)))) p.reasons.push_back(std::move(d));
+      } else if (!complete(stage)) {
+        p.reasons.push_back(fmt::format("its output in {}/ is not all there", stage.folder.string()));
+      }
+      for (const auto& a : stage.after)
+        if (running.count(a)) p.reasons.push_back(fmt::format("the {} stage runs", a));
+      if (p.reasons.empty() && rec->fingerprint != stage.fingerprint()) p.reasons.push_back("its inputs changed");
+    }
+    p.run = !p.reasons.empty();
+    if (p.run) running.insert(stage.name);
+    else p.reasons.push_back(fmt::format("unchanged since {}", rec->finished));
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace porepack::pipeline
