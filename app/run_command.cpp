@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -10,10 +11,12 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "common/interrupt.hpp"
+#include "common/machine.hpp"
 #include "common/progress.hpp"
 #include "common/subprocess.hpp"
 #include "foam_cases/case_writer.hpp"
@@ -142,6 +145,52 @@ void run_stage(const RunOptions& opt, const fs::path& root, const pipeline::Stag
   }
 }
 
+std::optional<nlohmann::json> read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+// What the run found, whether its stages ran now or before: the packing's porosity and the permeability.
+void print_results(const fs::path& root, bool flow) {
+  if (const auto s = read_json(root / pipeline::kPackingFolder / "stats.json")) {
+    const auto& j = *s;
+    fmt::print("packing: {} spheres, porosity {:.5f}{}{} ({})\n", j.value("count", 0), j.value("porosity", -1.0),
+               j.contains("porosity_window") ? " in the bulk window" : "",
+               j.contains("coordination_mean") ? fmt::format(", coordination {:.4g}", j["coordination_mean"].get<double>()) : "",
+               (root / pipeline::kPackingFolder / "stats.json").lexically_normal().string());
+  }
+  if (!flow) return;
+  const fs::path file = (root / pipeline::kCaseFolder / "results.json").lexically_normal();
+  const auto r = read_json(file);
+  if (!r) return;
+  const auto& j = *r;
+  if (j.contains("samples")) {  // a set of boxes (one box's results.json has a medium of one sample too)
+    const auto& m = j["medium"];
+    fmt::print("permeability of the medium, from {} boxes: k = {:.6g} m^2 = {:.6g} darcy, standard error {:.2f}% ({})\n",
+               m["samples"].get<int>(), m["k"].get<double>(), m["k_darcy"].get<double>(), 100 * m["k_relative_standard_error"].get<double>(),
+               file.string());
+  } else {
+    const auto& k = j["permeability"];
+    fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} ({})\n", k["direction"].get<std::string>(),
+               k["m2"].get<double>(), k["darcy"].get<double>(), k["k_over_d2"].get<double>(), file.string());
+    if (j.contains("tensor_m2"))
+      for (const auto& row : j["tensor_m2"])
+        fmt::print("  {:12.5g} {:12.5g} {:12.5g}  (tensor, m^2)\n", row[0].get<double>(), row[1].get<double>(), row[2].get<double>());
+  }
+}
+
+// With --cluster: a case whose meshing needs more memory than this machine has is written, not meshed here.
+bool beyond_this_machine(const RunOptions& opt, const fs::path& root) {
+  const auto e = estimate_case({root / pipeline::kPackingFolder, opt.scene, root / pipeline::kCaseFolder, opt.overrides, false, false, true});
+  const double have = common::physical_memory_bytes();
+  return e.cost && have > 0 && e.cost->snappy_bytes > have;
+}
+
 }  // namespace
 
 int run_scene(const RunOptions& opt) {
@@ -191,6 +240,13 @@ int run_scene(const RunOptions& opt) {
   for (const auto& p : plan) {
     if (!p.run) continue;
     common::throw_if_interrupted();
+    if (p.stage.kind == StageKind::mesh && opt.cluster && beyond_this_machine(opt, root)) {
+      fmt::print("\nporepack run: meshing {} needs more memory than this machine has (--cluster): the case is written; run its "
+                 "Allrun with -np N on machines that have it, then porepack permeability {}\n",
+                 folder_text(root / pipeline::kCaseFolder), folder_text(root / pipeline::kCaseFolder));
+      pipeline::write_run_record(record_file, record);
+      return 0;
+    }
     ++done;
     fmt::print("\n[{}/{}] {} ({}): {}\n", done, to_run, p.stage.name, folder_text(root / p.stage.folder),
                fmt::join(p.reasons, "; "));
@@ -202,7 +258,8 @@ int run_scene(const RunOptions& opt) {
     pipeline::write_run_record(record_file, record);
   }
   fmt::print("\nporepack run: {} of {} stages ran, {} reused, in {:.1f} s; {} records them\n", to_run, plan.size(), plan.size() - to_run,
-             clock.seconds(), record_file.string());
+             clock.seconds(), record_file.lexically_normal().string());
+  print_results(root, sc.flow_section);
   return 0;
 }
 
