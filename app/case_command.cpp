@@ -16,6 +16,7 @@
 #include "common/file_output.hpp"
 #include "common/machine.hpp"
 #include "common/progress.hpp"
+#include "foam_cases/case_plan.hpp"
 #include "foam_cases/case_writer.hpp"
 #include "foam_cases/permeability.hpp"
 #include "foam_cases/run_cost.hpp"
@@ -61,38 +62,16 @@ bool can_reuse(const fs::path& dir, const std::string& resolved_toml, bool reuse
 
 namespace {
 
-// One sample box: its mesh, the coarse one of an extrapolation, and its facts for case.json.
-struct BoxPlan {
-  meshing::MeshPlan plan;
-  std::optional<meshing::MeshPlan> coarse;  // [flow] extrapolate: the same box, cells twice as large
-  std::string extra_json;  // case.json's facts: Planned::facts and this box's own
-  const meshing::MeshPlan* coarse_or_null() const { return coarse ? &*coarse : nullptr; }
-};
+using foam_cases::BoxPlan;
 
 struct Planned {
   LoadedPacking loaded;
-  std::vector<BoxPlan> boxes;  // one, or [flow] samples disjoint boxes from the bottom up
-  std::string scene_toml;
-  double bulk_porosity = -1;  // of the packing's bulk window; -1 for a lattice
-  nlohmann::json facts;  // what every box's case.json, and a sample set's, says of the lattice or packing, and the scene
+  foam_cases::CasePlan plan;
+  std::string scene_toml;  // the resolved scene, as the case's scene.toml echoes it
 };
 
-// The floors of the boxes [flow] samples asks for in the bulk window, or a refusal that says what fits.
-std::vector<double> sample_floors(const scene::Scene& sc, const analysis::Slab& bulk, double h, std::size_t spheres, double top, double D) {
-  const int k = sc.flow.samples;
-  auto floors = meshing::stacked_floors(bulk.z_lo, bulk.z_hi, h, k);
-  if (!floors.empty()) return floors;
-  const double needed_top = k * h + 2 * sc.analysis.margin * D;
-  throw common::InputError(fmt::format(
-      "{}: [flow] samples = {} needs a bulk window {} cubic boxes tall, {:.4g} m (each as tall as the lateral period, {:.4g} m); "
-      "the packing's is {:.4g} m ({} spheres, top {:.4g} m, [analysis] margin = {} mean diameters). Pack about {:.0f} spheres "
-      "([packing] count, the same [domain] size), or ask for at most {} samples",
-      sc.source, k, k, k * h, h, std::max(0.0, bulk.thickness()), spheres, top, sc.analysis.margin,
-      std::ceil(1.05 * static_cast<double>(spheres) * needed_top / top), std::max(1, static_cast<int>(bulk.thickness() / h))));
-}
-
 Planned plan_for(const MeshOptions& opt) {
-  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}, -1, {}};
+  Planned p{load_packing(opt.input, opt.scene, opt.overrides), {}, {}};
   // The packing is made: a scene given with --scene, and --set, may change how it is meshed and
   // solved ([mesh], [flow]), not the packing itself.
   const fs::path made_with = p.loaded.csv.parent_path() / "scene.toml";
@@ -105,99 +84,10 @@ Planned plan_for(const MeshOptions& opt) {
           opt.scene.empty() ? made_with.string() : opt.scene.string(), opt.overrides.empty() ? "" : " with --set ",
           fmt::join(opt.overrides, " --set "), p.loaded.csv.parent_path().string(), made_with.string()));
   }
-  auto& sc = p.loaded.scene;
+  p.plan = foam_cases::plan_case(p.loaded.scene, p.loaded.packing, p.loaded.csv);
+  for (const auto& w : p.plan.warnings) fmt::print(stderr, "warning: {}\n", w);
+  auto sc = p.loaded.scene;
   sc.has_flow = true;  // a case's scene says how it was meshed and solved
-  const auto& spheres = p.loaded.packing.spheres;
-  std::vector<meshing::Box> boxes;
-  std::vector<std::optional<meshing::FaceClearance>> clearances;  // packings only: a lattice's box is its period
-  double& bulk_porosity = p.bulk_porosity;
-  if (sc.is_lattice()) {
-    meshing::Box box;
-    box.hi = {sc.domain.size_x, sc.domain.size_y, *sc.domain.height};  // the lattice's period
-    boxes.push_back(box);
-    clearances.emplace_back();
-  } else {
-    double top = 0, sum_d = 0;
-    for (const auto& s : spheres) top = std::max(top, s.centre.z() + s.radius), sum_d += 2 * s.radius;
-    const double D = sum_d / static_cast<double>(std::max<std::size_t>(1, spheres.size()));
-    const analysis::Slab bulk{sc.analysis.margin * D, top - sc.analysis.margin * D};
-    const double period = std::max(sc.domain.size_x, sc.domain.size_y);
-    std::vector<double> floors;  // the boxes' lo.z
-    double h;  // their height
-    if (sc.mesh.box_z) {
-      const auto [lo_z, z1] = *sc.mesh.box_z;
-      if (z1 > top)
-        throw common::InputError(fmt::format("{}: [mesh] box_z = [{}, {}] reaches above the packing's top {} m", sc.source, lo_z, z1, top));
-      if (lo_z < bulk.z_lo || z1 > bulk.z_hi)
-        fmt::print(stderr, "warning: [mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m ([analysis] margin = {} D): "
-                           "the box holds floor or top layers\n", lo_z, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin);
-      floors = {lo_z}, h = z1 - lo_z;
-    } else {
-      if (!(bulk.thickness() > 0))
-        throw common::InputError(fmt::format("{}: the packing ({} spheres, top {:.6g} m) has no bulk window with [analysis] margin = {} "
-                                             "mean diameters; pack more spheres, lower the margin or give [mesh] box_z",
-                                             sc.source, spheres.size(), top, sc.analysis.margin));
-      // In the middle of the bulk window, or K cubes stacked in it. Not chosen for clear faces: the height
-      // decides which spheres the tile holds and how the z tiling joins them, and the clearest heights are
-      // where few spheres cross the faces, i.e. loose seams (measured: docs/meshing.md).
-      h = sc.flow.samples > 1 ? period : std::min(bulk.thickness(), period);
-      floors = sample_floors(sc, bulk, h, spheres.size(), top, D);
-    }
-    // Where the lateral faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp), and the
-    // packing is periodic laterally, so every lateral origin samples the same medium: the origin is
-    // chosen where the faces are clearest.
-    for (const double z0 : floors) {
-      try {
-        const auto [box, clearance] = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0);
-        boxes.push_back(box);
-        clearances.emplace_back(clearance);
-      } catch (const std::invalid_argument& e) {
-        throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
-      }
-    }
-    if (bulk.thickness() > 0) bulk_porosity = analysis::slab_porosity(p.loaded.packing, bulk);
-  }
-  meshing::MeshSpec spec;
-  spec.cells_per_diameter = sc.mesh.cells_per_diameter;
-  spec.refinement = sc.mesh.refinement;
-  spec.contacts = meshing::contact_treatment_from(sc.mesh.contacts);
-  spec.contact_change = sc.mesh.contact_change;
-  spec.contact_tolerance = sc.analysis.contact_tolerance;
-  spec.facet_size = sc.mesh.facet_size;
-  spec.snap_iterations = sc.mesh.snap_iterations;
-  // The scene goes into case.json, beside the lattice's facts or the packing's (each box's Sauter diameter is
-  // for the Kozeny-Carman estimate).
-  if (sc.is_lattice())
-    p.facts["lattice"] = {{"kind", sc.packing.lattice},
-                          {"solid_fraction", sc.packing.solid_fraction},
-                          {"radius", *sc.sizes.median_radius},
-                          {"spacing", sc.domain.size_x / sc.packing.lattice_cells[0]},
-                          {"cells", sc.packing.lattice_cells}};
-  else
-    p.facts = {{"packing", p.loaded.csv.string()}, {"packing_bulk_porosity", bulk_porosity}};
-  p.facts["scene"] = nlohmann::json::parse(scene::to_json(sc));
-  for (std::size_t i = 0; i < boxes.size(); ++i) {
-    BoxPlan b;
-    try {
-      b.plan = meshing::plan_mesh(spheres, boxes[i], spec);
-      b.plan.face_clearance = clearances[i];
-      if (sc.flow.extrapolate) {
-        auto half = spec;
-        half.cells_per_diameter /= 2;
-        if (half.cells_per_diameter < 16 && i == 0)
-          fmt::print(stderr, "warning: [flow] extrapolate with {} cells per diameter: the coarse mesh ({}) is below the 16 from which "
-                             "k was measured to converge regularly (docs/accuracy-cost.md)\n", spec.cells_per_diameter, half.cells_per_diameter);
-        b.coarse = meshing::plan_mesh(spheres, boxes[i], half);
-      }
-    } catch (const std::invalid_argument& e) {
-      throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
-    }
-    nlohmann::json facts = p.facts;
-    if (!sc.is_lattice()) facts["sauter_diameter"] = b.plan.sauter_diameter;
-    if (boxes.size() > 1) facts["sample"] = {{"index", i + 1}, {"of", boxes.size()}};
-    b.extra_json = facts.dump();
-    p.boxes.push_back(std::move(b));
-  }
   p.scene_toml = scene::to_toml(sc, {fmt::format("meshed from {}", p.loaded.csv.string())});
   return p;
 }
@@ -353,34 +243,20 @@ void print_cost(const std::vector<BoxPlan>& boxes) {
 
 // What porepack can tell before meshing about how far the case's k will be from the packing's.
 void warn_plan(const Planned& planned) {
-  for (const auto& b : planned.boxes) {
-    warn_unrepresentative(b.plan, planned.bulk_porosity, planned.loaded.scene.mesh.box_z.has_value());
+  for (const auto& b : planned.plan.boxes) {
+    warn_unrepresentative(b.plan, planned.plan.bulk_porosity, planned.loaded.scene.mesh.box_z.has_value());
     warn_small_spheres(b.plan, b.coarse_or_null());
   }
 }
 
-foam_cases::FlowSpec flow_spec(const scene::Scene& sc) {
-  foam_cases::FlowSpec f;
-  const auto& fl = sc.flow;
-  if (fl.tensor) f.directions = {0, 1, 2};
-  else f.directions = {fl.direction == "x" ? 0 : fl.direction == "y" ? 1 : 2};
-  f.viscosity = fl.viscosity;
-  f.density = fl.density;
-  f.reynolds = fl.reynolds;
-  f.tolerance = f.creeping() ? fl.tolerance : fl.tolerance * 0.1;  // inertia: the nonlinear term converges slower
-  f.max_iterations = fl.max_iterations;
-  f.extrapolation_order = fl.extrapolation_order;
-  return f;
-}
-
 // The folder of each box under the output: the output itself for one box, sample_<i>/ for [flow] samples.
 fs::path box_folder(const fs::path& root, const Planned& planned, std::size_t i) {
-  return planned.boxes.size() == 1 ? root : root / foam_cases::sample_folder(i);
+  return planned.plan.boxes.size() == 1 ? root : root / foam_cases::sample_folder(i);
 }
 
 // The heading of box i's summary where there are several.
 void print_box_heading(const Planned& planned, std::size_t i) {
-  if (planned.boxes.size() > 1) fmt::print("box {} of {} ({}/):\n", i + 1, planned.boxes.size(), foam_cases::sample_folder(i));
+  if (planned.plan.boxes.size() > 1) fmt::print("box {} of {} ({}/):\n", i + 1, planned.plan.boxes.size(), foam_cases::sample_folder(i));
 }
 
 }  // namespace
@@ -388,12 +264,12 @@ void print_box_heading(const Planned& planned, std::size_t i) {
 CaseEstimate estimate_case(const MeshOptions& opt) {
   const auto planned = plan_for(opt);
   CaseEstimate out;
-  for (const auto& b : planned.boxes) {
+  for (const auto& b : planned.plan.boxes) {
     std::optional<double> cells = b.plan.estimated_cells;
     if (cells && b.coarse) cells = b.coarse->estimated_cells ? std::optional<double>(*cells + *b.coarse->estimated_cells) : std::nullopt;
     out.box_cells.push_back(cells);
   }
-  out.cost = run_cost(planned.boxes);
+  out.cost = run_cost(planned.plan.boxes);
   return out;
 }
 
@@ -405,13 +281,13 @@ int run_mesh(const MeshOptions& opt) {
     warn_plan(planned);  // still true of the surfaces kept
     return 0;
   }
-  refuse_beyond_this_machine(planned.boxes, opt.cluster);  // surfaces for a mesh this machine cannot make
+  refuse_beyond_this_machine(planned.plan.boxes, opt.cluster);  // surfaces for a mesh this machine cannot make
   io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const bool ascii = planned.loaded.scene.mesh.stl == "ascii";
-  for (std::size_t i = 0; i < planned.boxes.size(); ++i) {
-    const auto surface = meshing::build_surface(planned.boxes[i].plan);
+  for (std::size_t i = 0; i < planned.plan.boxes.size(); ++i) {
+    const auto surface = meshing::build_surface(planned.plan.boxes[i].plan);
     print_box_heading(planned, i);
-    print_plan(planned.boxes[i].plan, surface);
+    print_plan(planned.plan.boxes[i].plan, surface);
     const fs::path dir = box_folder(out.path(), planned, i);
     fs::create_directories(dir);
     io::write_stl(dir / "spheres.stl", surface, "spheres", ascii);
@@ -421,7 +297,7 @@ int run_mesh(const MeshOptions& opt) {
   common::write_file(out.path() / "scene.toml", planned.scene_toml);
   out.commit();
   fmt::print("wrote {}/{{{}spheres.stl, {}spheres.vtp, scene.toml}} in {:.2f} s\n", out.target().string(),
-             planned.boxes.size() > 1 ? "sample_*/" : "", planned.boxes.size() > 1 ? "sample_*/" : "", clock.seconds());
+             planned.plan.boxes.size() > 1 ? "sample_*/" : "", planned.plan.boxes.size() > 1 ? "sample_*/" : "", clock.seconds());
   return 0;
 }
 
@@ -434,18 +310,18 @@ int run_case(const MeshOptions& opt) {
     warn_plan(planned);  // still true of the case kept
     return 0;
   }
-  refuse_beyond_this_machine(planned.boxes, opt.cluster);
+  refuse_beyond_this_machine(planned.plan.boxes, opt.cluster);
   io::OutputDir out(opt.output, opt.force, {opt.input, opt.scene});
   const auto& sc = planned.loaded.scene;
-  const auto flow = flow_spec(sc);
-  const bool several = planned.boxes.size() > 1;
+  const auto& flow = planned.plan.flow;
+  const bool several = planned.plan.boxes.size() > 1;
   if (several)
     fmt::print("  {} disjoint boxes of the packing's bulk window, one above the other ([flow] samples): each is a case of its own, and "
                "porepack permeability gives their mean k and its standard error\n",
-               planned.boxes.size());
+               planned.plan.boxes.size());
   std::vector<std::string> folders;
-  for (std::size_t i = 0; i < planned.boxes.size(); ++i) {
-    const auto& b = planned.boxes[i];
+  for (std::size_t i = 0; i < planned.plan.boxes.size(); ++i) {
+    const auto& b = planned.plan.boxes[i];
     const auto surface = meshing::build_surface(b.plan);
     print_box_heading(planned, i);
     print_plan(b.plan, surface);
@@ -463,13 +339,13 @@ int run_case(const MeshOptions& opt) {
                  flow.extrapolation_order == 1 ? "linearly in h" : "as h^2");
     const fs::path dir = box_folder(out.path(), planned, i);
     fs::create_directories(dir);
-    foam_cases::write_case(dir, b.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, b.extra_json, b.coarse_or_null());
+    foam_cases::write_case(dir, b.plan, surface, flow, sc.mesh.stl == "ascii", planned.scene_toml, b.facts.dump(), b.coarse_or_null());
     if (several) folders.push_back(foam_cases::sample_folder(i));
   }
-  print_cost(planned.boxes);
+  print_cost(planned.plan.boxes);
   warn_plan(planned);
-  if (several) foam_cases::write_sample_set(out.path(), folders, flow, planned.scene_toml, planned.facts);
-  out.declare_derived(foam_cases::allrun_products(flow, planned.boxes.front().coarse.has_value(), folders));
+  if (several) foam_cases::write_sample_set(out.path(), folders, flow, planned.scene_toml, planned.plan.facts);
+  out.declare_derived(foam_cases::allrun_products(flow, planned.plan.boxes.front().coarse.has_value(), folders));
   out.commit();
   fmt::print("wrote the OpenFOAM case {} in {:.2f} s; run it with\n  (cd {} && ./Allrun [-np N]) && porepack permeability {}\n",
              out.target().string(), clock.seconds(), out.target().string(), out.target().string());

@@ -8,6 +8,7 @@
 
 #include "analysis/measurements.hpp"
 #include "foam_cases/run_cost.hpp"
+#include "io/packing_csv.hpp"
 #include "io/stats_json.hpp"
 #include "scene/scene.hpp"
 
@@ -38,16 +39,8 @@ struct SlicesOptions {
   bool force = false;
 };
 
-/// A packing read back from disk with the scene beside it.
-struct LoadedPacking {
-  scene::Scene scene;
-  packer::Packing packing;
-  std::filesystem::path csv;
-  double solid_volume = 0;  ///< sum of sphere volumes (m^3)
-};
-/// Reads `input` (a pack output folder or a packing.csv) and its scene; centres wrapped into the period.
-LoadedPacking load_packing(const std::filesystem::path& input, const std::filesystem::path& scene,
-                           const std::vector<std::string>& overrides);
+using io::LoadedPacking;
+using io::load_packing;
 
 /// `porepack pack SCENE -o DIR`: place the spheres of a scene and measure them.
 int run_pack(const PackOptions& options);

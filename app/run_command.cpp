@@ -113,7 +113,12 @@ void write_case_keeping_meshes(const RunOptions& opt, const fs::path& root, cons
     fs::rename(case_dir, previous);
   }
   MeshOptions m{root / pipeline::kPackingFolder, opt.scene, case_dir, opt.overrides, true, false, opt.cluster};
-  run_case(m);
+  try {
+    run_case(m);
+  } catch (...) {
+    if (keep && !fs::exists(fs::symlink_status(case_dir, ec))) fs::rename(previous, case_dir);  // the case and its mesh, as they were
+    throw;
+  }
   if (!keep) return;
   for (const auto* stage : kept) {
     const fs::path rel = stage->folder.lexically_relative(pipeline::kCaseFolder);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include <fmt/format.h>
@@ -63,6 +64,35 @@ std::vector<packer::Sphere> parse_packing_csv(std::istream& in, const std::strin
   }
   if (spheres.empty()) throw common::InputError(fmt::format("{}: no spheres after the header", source));
   return spheres;
+}
+
+LoadedPacking load_packing(const std::filesystem::path& input, const std::filesystem::path& scene_file_given,
+                           const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool is_dir = fs::is_directory(input, ec);
+  LoadedPacking out{scene::Scene{}, packer::Packing{}, is_dir ? input / "packing.csv" : input, 0};
+  if (!fs::exists(out.csv, ec))
+    throw common::InputError(fmt::format("'{}' does not exist; give a `porepack pack` output folder or a packing.csv", out.csv.string()));
+  const fs::path scene_file = !scene_file_given.empty() ? scene_file_given : out.csv.parent_path() / "scene.toml";
+  if (!fs::exists(scene_file, ec))
+    throw common::InputError(fmt::format("no scene for '{}': '{}' does not exist; give --scene FILE (it sets the lateral period)",
+                                         out.csv.string(), scene_file.string()));
+  out.scene = scene::load_scene(scene_file, overrides);
+  const auto& sc = out.scene;
+  auto& packing = out.packing;
+  packing.domain.size_x = sc.domain.size_x;
+  packing.domain.size_y = sc.domain.size_y;
+  packing.spheres = io::read_packing_csv(out.csv);
+  // A periodic packing's centres are defined modulo the period; the cell grid wants them in [0, X).
+  for (auto& s : packing.spheres) {
+    s.centre.x() = packer::wrap_periodic(s.centre.x(), packing.domain.size_x);
+    s.centre.y() = packer::wrap_periodic(s.centre.y(), packing.domain.size_y);
+    out.solid_volume += 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+  }
+  packing.domain.height =
+      sc.domain.height.value_or(out.solid_volume / (sc.domain.size_x * sc.domain.size_y * (1 - sc.packing.initial_porosity)));
+  return out;
 }
 
 }  // namespace porepack::io

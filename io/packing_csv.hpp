@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "packer/packing.hpp"
+#include "scene/scene.hpp"
 
 namespace porepack::io {
 
@@ -18,5 +19,20 @@ std::vector<packer::Sphere> read_packing_csv(const std::filesystem::path& file);
 
 /// The same from a stream; `source` names it in the errors (the file, or what the fuzzer fed in).
 std::vector<packer::Sphere> parse_packing_csv(std::istream& in, const std::string& source);
+
+/// A packing read back from disk with the scene that made it.
+struct LoadedPacking {
+  scene::Scene scene;
+  packer::Packing packing;
+  std::filesystem::path csv;
+  double solid_volume = 0;  ///< sum of sphere volumes (m^3)
+};
+
+/// Reads `input` (a `porepack pack` output folder or a packing.csv) and its scene (`scene`, or the scene.toml beside
+/// the packing.csv) with `overrides` applied: centres wrapped into the lateral period, the height the scene gives or,
+/// for a packing of [packing] count, the initial height Z of Eq. 3.3. A missing packing or scene is an InputError
+/// that says what to give.
+LoadedPacking load_packing(const std::filesystem::path& input, const std::filesystem::path& scene,
+                           const std::vector<std::string>& overrides);
 
 }  // namespace porepack::io

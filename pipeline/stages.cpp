@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -86,6 +87,9 @@ namespace {
 
 bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
+// The input that holds the fingerprint of stage NAME is "stage NAME".
+constexpr const char* kStageInput = "stage ";
+
 Inputs select(const Inputs& all, const std::function<bool(const std::string&)>& keep) {
   Inputs out;
   for (const auto& [k, v] : all)
@@ -105,7 +109,7 @@ std::vector<Stage> stages_for(const scene::Scene& sc, bool flow_asked, int np, c
   const std::string after_pack = pack.fingerprint();
   if (!sc.has_flow) return out;
   auto mesh_keys = select(keys, [](const std::string& k) { return starts_with(k, "mesh."); });
-  mesh_keys["stage pack"] = after_pack;
+  mesh_keys[std::string(kStageInput) + "pack"] = after_pack;
   mesh_keys["porepack"] = version;
   if (!flow_asked) {
     out.push_back({StageKind::surfaces, "surfaces", kSurfacesFolder, mesh_keys, {"pack"}});
@@ -129,10 +133,10 @@ std::vector<Stage> stages_for(const scene::Scene& sc, bool flow_asked, int np, c
     mesh.inputs["np"] = std::to_string(np);
     Stage solve{StageKind::solve, "solve" + suffix, folder, {}, {mesh.name, "case"}};
     solve.inputs = select(keys, [](const std::string& k) { return starts_with(k, "flow."); });
-    solve.inputs["stage " + mesh.name] = mesh.fingerprint();
+    solve.inputs[kStageInput + mesh.name] = mesh.fingerprint();
     solve.inputs["np"] = std::to_string(np);
     solve.inputs["porepack"] = version;
-    permeability.inputs["stage " + solve.name] = solve.fingerprint();
+    permeability.inputs[kStageInput + solve.name] = solve.fingerprint();
     permeability.after.push_back(solve.name);
     out.push_back(mesh);
     solves.push_back(solve);
@@ -216,9 +220,9 @@ bool stage_complete_on_disk(const fs::path& root, const Stage& stage) {
 
 namespace {
 
-// How `now` differs from `before`, one line per input.
-std::vector<std::string> differences(const Inputs& before, const Inputs& now) {
-  std::vector<std::string> out;
+// How `now` differs from `before`: (input, what changed), one per input that differs.
+std::vector<std::pair<std::string, std::string>> differences(const Inputs& before, const Inputs& now) {
+  std::vector<std::pair<std::string, std::string>> out;
   std::set<std::string> names;
   for (const auto& [k, v] : before) names.insert(k);
   for (const auto& [k, v] : now) names.insert(k);
@@ -227,8 +231,8 @@ std::vector<std::string> differences(const Inputs& before, const Inputs& now) {
     const std::string old_value = b == before.end() ? "(none)" : b->second;
     const std::string new_value = n == now.end() ? "(none)" : n->second;
     if (old_value == new_value) continue;
-    if (starts_with(k, "stage ")) out.push_back(fmt::format("the {} stage's output changed", k.substr(6)));
-    else out.push_back(fmt::format("{}: {} -> {}", k, old_value, new_value));
+    if (starts_with(k, kStageInput)) out.emplace_back(k, fmt::format("the {} stage's output changed", k.substr(std::strlen(kStageInput))));
+    else out.emplace_back(k, fmt::format("{}: {} -> {}", k, old_value, new_value));
   }
   return out;
 }
@@ -247,8 +251,8 @@ std::vector<StagePlan> plan_run(const std::vector<Stage>& stages, const RunRecor
     } else {
       if (rec->fingerprint != stage.fingerprint()) {
         // An input that is a stage's fingerprint is said as that stage running, where it runs.
-        for (auto& d : differences(rec->inputs, stage.inputs))
-          if (!(d.rfind("the ", 0) == 0 && running.count(d.substr(4, d.find(" stage's") - 4)))) p.reasons.push_back(std::move(d));
+        for (auto& [key, text] : differences(rec->inputs, stage.inputs))
+          if (!(starts_with(key, kStageInput) && running.count(key.substr(std::strlen(kStageInput))))) p.reasons.push_back(std::move(text));
       } else if (!complete(stage)) {
         p.reasons.push_back(fmt::format("its output in {}/ is not all there", stage.folder.string()));
       }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -74,6 +75,40 @@ TEST_F(PackingCsv, MalformedInputNamesTheLine) {
 
 // A full disk is an error that names the file and the reason (/dev/full: every write fails with ENOSPC), never a
 // truncated file taken for whole.
+// load_packing, which mesh, case, analyze, slices and run read a packing with: its scene, the period, the height.
+TEST_F(PackingCsv, LoadsAPackingWithItsSceneWrappedIntoThePeriod) {
+  fs::create_directories(root_ / "p");
+  write(root_ / "p/packing.csv", "x,y,z,r\n-0.0005,0.0025,0.001,0.0005\n0.001,0.001,0.002,0.0005\n");
+  write(root_ / "p/scene.toml", "[domain]\nsize = [2e-3, 2e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 5e-4\n[packing]\ncount = 2\n");
+  for (const fs::path& input : {root_ / "p", root_ / "p/packing.csv"}) {
+    const auto l = load_packing(input, "", {});
+    EXPECT_EQ(l.csv, root_ / "p/packing.csv");
+    ASSERT_EQ(l.packing.spheres.size(), 2u);
+    EXPECT_DOUBLE_EQ(l.packing.spheres[0].centre.x(), 0.0015) << "wrapped into [0, X)";
+    EXPECT_DOUBLE_EQ(l.packing.spheres[0].centre.y(), 0.0005);
+    const double v = 2 * 4.0 / 3.0 * std::numbers::pi * 1.25e-10;
+    EXPECT_DOUBLE_EQ(l.solid_volume, v);
+    EXPECT_DOUBLE_EQ(l.packing.domain.height, v / (4e-6 * (1 - l.scene.packing.initial_porosity))) << "Z of Eq. 3.3";
+  }
+  write(root_ / "tall.toml", "[domain]\nsize = [2e-3, 2e-3]\nheight = 0.01\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 5e-4\n");
+  const auto other = load_packing(root_ / "p", root_ / "tall.toml", {});
+  EXPECT_DOUBLE_EQ(other.packing.domain.height, 0.01) << "the height of the scene given";
+}
+
+TEST_F(PackingCsv, LoadingSaysWhatToGiveWhenAFileIsMissing) {
+  auto error = [&](const fs::path& input, const fs::path& scene) {
+    try {
+      load_packing(input, scene, {});
+    } catch (const common::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error(root_ / "none", ""), HasSubstr("give a `porepack pack` output folder or a packing.csv"));
+  write(root_ / "p.csv", "x,y,z,r\n0,0,0,1\n");
+  EXPECT_THAT(error(root_ / "p.csv", ""), HasSubstr("give --scene FILE"));
+}
+
 TEST(WriteFile, AFullDiskNamesTheFileAndTheReason) {
   try {
     porepack::common::write_file("/dev/full", std::string(100, 'x'));

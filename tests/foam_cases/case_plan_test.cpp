@@ -1,0 +1,111 @@
+// The case planned from a scene and a packing (foam_cases/case_plan.hpp): boxes, meshes, flow, refusals.
+#include "foam_cases/case_plan.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "packer/lattice.hpp"
+
+namespace {
+using namespace porepack;
+using ::testing::HasSubstr;
+
+// A column of 4 x 4 x 16 touching spheres (d = 0.5 mm) taken as a packing: its bulk window, with margin 2 D,
+// is 12 D tall and its lateral period 4 D, so that one box, a stack of samples and the refusals are exact.
+constexpr double kRadius = 2.5e-4;
+packer::Packing column() { return packer::lattice_packing(packer::LatticeKind::sc, kRadius, 0.5235987755982988, {4, 4, 16}); }
+
+scene::Scene scene_with(const std::vector<std::string>& sets = {}) {
+  return scene::parse_scene("[domain]\nsize = [2e-3, 2e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 2.5e-4\n"
+                            "[packing]\ncount = 256\n[analysis]\nmargin = 2.0\n[flow]\naccuracy = \"draft\"\n",
+                            "test.toml", sets);
+}
+
+TEST(CasePlan, ALatticeIsMeshedInItsPeriod) {
+  const auto sc = scene::parse_scene("[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"sc\"\n"
+                                     "solid_fraction = 0.343\n[flow]\naccuracy = \"draft\"\n", "sc.toml");
+  const auto lat = packer::lattice_packing(packer::LatticeKind::sc, 1e-4, 0.343, {1, 1, 1});
+  const auto p = foam_cases::plan_case(sc, lat, "p/packing.csv");
+  ASSERT_EQ(p.boxes.size(), 1u);
+  EXPECT_NEAR(p.boxes[0].plan.box.size().x(), lat.domain.size_x, 1e-15);
+  EXPECT_NEAR(p.boxes[0].plan.box.size().z(), lat.domain.height, 1e-15);
+  EXPECT_EQ(p.bulk_porosity, -1);
+  EXPECT_EQ(p.facts["lattice"]["kind"], "sc");
+  EXPECT_FALSE(p.boxes[0].coarse) << "draft does not extrapolate";
+  EXPECT_TRUE(p.warnings.empty());
+}
+
+TEST(CasePlan, OneBoxOfAPackingIsACubeInTheBulkWindow) {
+  const auto packing = column();
+  const auto p = foam_cases::plan_case(scene_with(), packing, "p/packing.csv");
+  ASSERT_EQ(p.boxes.size(), 1u);
+  const auto& box = p.boxes[0].plan.box;
+  const double D = 2 * kRadius, top = 32 * kRadius;
+  EXPECT_NEAR(box.size().z(), 4 * D, 1e-12) << "as tall as the period";
+  EXPECT_GE(box.lo.z(), 2 * D - 1e-12);
+  EXPECT_LE(box.hi.z(), top - 2 * D + 1e-12);
+  EXPECT_NEAR(box.lo.z() + box.hi.z(), top, 1e-9) << "centred in the bulk window";
+  EXPECT_NEAR(p.bulk_porosity, 1 - 0.5235987755982988, 1e-6);
+  EXPECT_EQ(p.facts["packing"], "p/packing.csv");
+  EXPECT_EQ(p.boxes[0].facts["scene"]["flow"]["accuracy"], "draft");
+  EXPECT_EQ(p.boxes[0].plan.spec.cells_per_diameter, 16);
+}
+
+TEST(CasePlan, SamplesAreDisjointCubesStackedInTheBulkWindow) {
+  const auto p = foam_cases::plan_case(scene_with({"flow.samples=2"}), column(), "p/packing.csv");
+  ASSERT_EQ(p.boxes.size(), 2u);
+  EXPECT_LE(p.boxes[0].plan.box.hi.z(), p.boxes[1].plan.box.lo.z() + 1e-12);
+  for (const auto& b : p.boxes) EXPECT_NEAR(b.plan.box.size().z(), 4 * 2 * kRadius, 1e-12);
+  EXPECT_EQ(p.boxes[1].facts["sample"]["index"], 2);
+  EXPECT_EQ(p.boxes[1].facts["sample"]["of"], 2);
+}
+
+TEST(CasePlan, MoreSamplesThanTheWindowHoldsAreRefusedWithWhatFits) {
+  try {
+    foam_cases::plan_case(scene_with({"flow.samples=4"}), column(), "p/packing.csv");
+    FAIL() << "accepted";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("[flow] samples = 4"));
+    EXPECT_THAT(e.what(), HasSubstr("at most 2 samples")) << "three cubes fill the window with no gap between them";
+  }
+}
+
+TEST(CasePlan, ABoxAboveThePackingIsRefusedAndOneOutsideTheBulkWindowSaid) {
+  try {
+    foam_cases::plan_case(scene_with({"mesh.box_z=[0.0, 0.01]"}), column(), "p/packing.csv");
+    FAIL() << "accepted";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("[mesh] box_z = [0, 0.01] reaches above the packing's top"));
+  }
+  const auto p = foam_cases::plan_case(scene_with({"mesh.box_z=[0.0, 0.002]"}), column(), "p/packing.csv");
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_THAT(p.warnings[0], HasSubstr("leaves the bulk window"));
+}
+
+TEST(CasePlan, ExtrapolationAddsTheBoxHalfAsFineAndSaysWhenItIsBelow16) {
+  const auto p = foam_cases::plan_case(scene_with({"flow.extrapolate=true"}), column(), "p/packing.csv");
+  ASSERT_TRUE(p.boxes[0].coarse);
+  EXPECT_EQ(p.boxes[0].coarse->spec.cells_per_diameter, 8);
+  EXPECT_EQ(p.boxes[0].coarse->box.lo, p.boxes[0].plan.box.lo) << "the same box";
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_THAT(p.warnings[0], HasSubstr("the coarse mesh (8) is below the 16"));
+  EXPECT_TRUE(foam_cases::plan_case(scene_with({"flow.extrapolate=true", "mesh.cells_per_diameter=32"}), column(), "p").warnings.empty());
+}
+
+TEST(CasePlan, FlowAndMeshFromTheScene) {
+  EXPECT_EQ(foam_cases::flow_spec(scene_with({"flow.tensor=true"})).directions, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(foam_cases::flow_spec(scene_with({"flow.direction=z"})).directions, (std::vector<int>{2}));
+  const auto creeping = foam_cases::flow_spec(scene_with());
+  EXPECT_TRUE(creeping.creeping());
+  EXPECT_DOUBLE_EQ(creeping.tolerance, 1e-3);
+  const auto inertial = foam_cases::flow_spec(scene_with({"flow.reynolds=1"}));
+  EXPECT_DOUBLE_EQ(inertial.tolerance, 1e-4) << "the nonlinear term converges slower";
+  const auto m = foam_cases::mesh_spec(scene_with({"mesh.contacts=\"shrink\"", "mesh.facet_size=1", "analysis.contact_tolerance=1e-5"}));
+  EXPECT_EQ(m.contacts, meshing::ContactTreatment::shrink);
+  EXPECT_EQ(m.facet_size, 1);
+  EXPECT_EQ(m.contact_tolerance, 1e-5);
+  EXPECT_EQ(m.snap_iterations, scene::kPackingSnapIterations);
+}
+
+}  // namespace
