@@ -20,7 +20,7 @@ packages=(
   libeigen3-dev libgsl-dev libfftw3-dev     # packer: vectors, normal quantiles, MT19937, the correlated field
   libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev  # scene, command line, JSON
   libvtk9-dev                               # packing.vtp
-  libgtest-dev libgmock-dev                 # tests
+  libgtest-dev libgmock-dev shellcheck      # tests (shellcheck: every script porepack writes or ships)
   openfoam                                  # v1912: blockMesh, snappyHexMesh, simpleFoam, Open MPI (the flow stage)
 )
 ((bench)) && packages+=(python3-matplotlib python3-numpy time linux-perf python3-gmsh)  # gmsh: bench/gmsh_route.py

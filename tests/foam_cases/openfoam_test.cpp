@@ -9,6 +9,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -263,6 +264,29 @@ TEST_F(OpenFoam, RunSolvesAgainWithoutMeshingWhenOnlyTheFlowChanges) {
   EXPECT_NE(slurp(dir_ / "r/case/results.json"), results) << "not solved again";
   EXPECT_NEAR(k(), k_first, 0.01 * k_first);
   EXPECT_NE(slurp(dir_ / "r/case/system/fvSolution").find("1e-05"), std::string::npos);
+}
+
+// Issue 16 item 6: every dictionary porepack writes, in every kind of case, parses with OpenFOAM's own
+// foamDictionary (includes expanded): a dictionary typo is found here without meshing.
+TEST_F(OpenFoam, FoamDictionaryReadsEveryDictionaryPorepackWrites) {
+  pack_random("rk");
+  const std::string b = POREPACK_BINARY;
+  int files = 0;
+  for (const auto& [name, packing, sets] :
+       {std::tuple{"plain", "pk", ""}, std::tuple{"tensor", "pk", "--set flow.tensor=true"}, std::tuple{"coarse", "pk", "--set flow.extrapolate=true"},
+        std::tuple{"inertial", "pk", "--set flow.reynolds=1"}, std::tuple{"shrunk", "rk", "--set mesh.contacts=shrink --set mesh.refinement=0"},
+        std::tuple{"samples", "rk", "--set flow.samples=2 --set mesh.cells_per_diameter=10"}}) {
+    const fs::path c = dir_ / name;
+    ASSERT_EQ(sh(b + " -q case " + (dir_ / packing).string() + " -o " + c.string() + " " + sets), 0) << name;
+    for (const auto& e : fs::recursive_directory_iterator(c)) {
+      if (!e.is_regular_file()) continue;
+      const std::string folder = e.path().parent_path().filename().string();
+      if (folder != "system" && folder != "constant" && folder != "0.orig") continue;
+      ++files;
+      EXPECT_EQ(sh("WM_PROJECT_DIR=/usr/share/openfoam foamDictionary -expand " + e.path().string()), 0) << e.path();
+    }
+  }
+  EXPECT_GE(files, 60);
 }
 
 }  // namespace
