@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 
@@ -66,9 +67,72 @@ class RunLock {
   int fd_ = -1;
 };
 
+// The last `bytes` of a file (a log that grows).
+std::string tail_of(const fs::path& file, std::streamoff bytes) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) return {};
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - bytes));
+  std::string out(static_cast<std::size_t>(size - in.tellg()), '\0');
+  in.read(out.data(), static_cast<std::streamsize>(out.size()));
+  return out;
+}
+
+// The text after the last `key` in `text`, up to the end of its line or a comma.
+std::string after_last(const std::string& text, const std::string& key) {
+  const auto at = text.rfind(key);
+  if (at == std::string::npos) return {};
+  const auto from = at + key.size();
+  return text.substr(from, text.find_first_of(",\n", from) - from);
+}
+
+// How far a case's Allrun is, on stderr while it runs, a line every 10 s: the step whose log grows and how
+// long the stage has run; simpleFoam's iteration and p residual. Whole lines, not a rewritten one: Allrun's own
+// lines come in between.
+class StepReport {
+ public:
+  StepReport(fs::path dir, std::string stage) : dir_(std::move(dir)), stage_(std::move(stage)) {}
+
+  void operator()() {
+    if (!common::Progress::globally_enabled() || clock_.seconds() - last_ < kEvery) return;
+    last_ = clock_.seconds();
+    std::error_code ec;
+    fs::path newest;
+    fs::file_time_type newest_time{};
+    for (const char* sub : {"", "coarse", "flow_y", "flow_z"}) {
+      const fs::path d = dir_ / sub;
+      if (!fs::is_directory(d, ec)) continue;
+      for (const auto& e : fs::directory_iterator(d, ec)) {
+        if (e.path().filename().string().rfind("log.", 0) != 0) continue;
+        const auto t = fs::last_write_time(e.path(), ec);
+        if (!ec && (newest.empty() || t > newest_time)) newest = e.path(), newest_time = t;
+      }
+    }
+    if (newest.empty()) return;
+    std::string line = fmt::format("[{}] {:.0f} s, {}", stage_, clock_.seconds(), newest.lexically_relative(dir_).string());
+    if (newest.filename().string().rfind("log.simpleFoam", 0) == 0) {
+      const std::string tail = tail_of(newest, 16384);
+      const std::string time = after_last(tail, "\nTime = ");
+      const std::string p = after_last(tail, "Solving for p, Initial residual = ");
+      if (!time.empty()) line += fmt::format(": iteration {}", time);
+      if (!p.empty()) line += fmt::format(", p residual {:.3g}", std::strtod(p.c_str(), nullptr));
+    }
+    fmt::print(stderr, "{}\n", line);
+    std::fflush(stderr);
+  }
+
+ private:
+  static constexpr double kEvery = 10;  // seconds between lines
+  fs::path dir_;
+  std::string stage_;
+  common::Stopwatch clock_;
+  double last_ = 0;
+};
+
 // The case's Allrun or Allclean in `dir`, with porepack's output; a failure is a ProgramFailed naming the logs.
 void run_script(const fs::path& dir, const std::vector<std::string>& argv, const std::string& stage) {
-  const int code = common::run_program(dir, argv);
+  StepReport report(dir, stage);
+  const int code = common::run_program(dir, argv, [&report] { report(); });
   if (code != 0)
     throw common::ProgramFailed(fmt::format("the {} stage: {} in {} failed with exit code {}; its steps' logs are {}/log.*", stage,
                                             fmt::join(argv, " "), dir.string(), code, dir.string()));

@@ -21,6 +21,7 @@ std::string format_duration(double s) {
 }  // namespace
 
 void Progress::set_globally_enabled(bool enabled) { g_enabled = enabled; }
+bool Progress::globally_enabled() { return g_enabled; }
 
 Progress::Progress(std::string stage, std::size_t total, bool enabled)
     : stage_(std::move(stage)),

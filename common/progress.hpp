@@ -24,6 +24,8 @@ class Progress {
 
   /// Turns progress output off process-wide (for --quiet and for tests).
   static void set_globally_enabled(bool enabled);
+  /// Whether progress output is on (no --quiet).
+  static bool globally_enabled();
 
  private:
   void print(std::size_t done, bool final_line);

@@ -17,7 +17,7 @@
 
 namespace porepack::common {
 
-int run_program(const std::filesystem::path& dir, const std::vector<std::string>& argv) {
+int run_program(const std::filesystem::path& dir, const std::vector<std::string>& argv, const std::function<void()>& every_second) {
   POREPACK_ASSERT(!argv.empty());
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -39,6 +39,7 @@ int run_program(const std::filesystem::path& dir, const std::vector<std::string>
   setpgid(pid, pid);  // also here: no signal may reach the group before the child has made it
   using clock = std::chrono::steady_clock;
   std::optional<clock::time_point> stopping;
+  auto last_tick = clock::now();
   int status = 0;
   for (;;) {
     const pid_t done = waitpid(pid, &status, WNOHANG);
@@ -51,6 +52,10 @@ int run_program(const std::filesystem::path& dir, const std::vector<std::string>
       } else if (clock::now() - *stopping > std::chrono::seconds(10)) {
         kill(-pid, SIGKILL);
       }
+    }
+    if (every_second && !stopping && clock::now() - last_tick >= std::chrono::seconds(1)) {
+      last_tick = clock::now();
+      every_second();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
