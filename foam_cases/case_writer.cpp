@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "common/file_output.hpp"
 #include "io/surface_files.hpp"
+#include "foam_cases/templates.hpp"  // generated from foam_cases/templates/ (CMakeLists.txt)
 
 namespace porepack::foam_cases {
 namespace fs = std::filesystem;
@@ -234,321 +235,52 @@ std::string transport(const FlowSpec& flow) {
                      flow.viscosity, flow.density, flow.nu());
 }
 
-const char* kRunFunctions = R"SH(# Sourced by Allrun: the runApplication idiom of OpenFOAM tutorials (Debian's OpenFOAM ships no
-# RunFunctions), written by porepack.
-#   runApplication [-s SUFFIX] APP [ARGS...]  output to log.APP[.SUFFIX]; refuses to run again while
-#                                             that log exists (./Allclean removes it); a failed step
-#                                             stops the script with its exit code
-#   runParallel [-s SUFFIX] APP [ARGS...]     the same on $NP MPI ranks (mpirun -np $NP APP -parallel)
-#   meshPore                                  blockMesh, snappyHexMesh, createPatch, checkPoreMesh, serial or
-#                                             on $NP ranks (then the mesh stays decomposed: processor*/)
-#   requireMesh                               stops unless the mesh is here (for Allrun -solve)
-#   linkMesh DIR                              uses DIR's mesh here (serial or decomposed), by links
-#   runFlow                                   0.orig -> 0, simpleFoam serial or on $NP ranks; if
-#                                             it diverges, once more with system/fvSolution.simple
-export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
-if [[ $(id -u) -eq 0 ]]; then
-  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
-fi
-NP=${NP:-1}
 
-requireOpenFOAM() {
-  local app
-  for app in blockMesh snappyHexMesh createPatch checkMesh simpleFoam surfaceCheck foamDictionary topoSet subsetMesh decomposePar; do
-    if ! command -v "$app" >/dev/null; then
-      echo "$app not found: this case needs OpenFOAM v1912 (Debian 12: apt-get install openfoam; porepack's scripts/setup.sh installs it)" >&2
-      exit 1
-    fi
-  done
-  if (( NP > 1 )) && ! command -v mpirun >/dev/null; then
-    echo "mpirun not found: -np $NP needs Open MPI (Debian 12: apt-get install openmpi-bin)" >&2
-    exit 1
-  fi
-}
 
-_run() {
-  local log=$1; shift
-  local name=$1
-  if [[ -f "$log" ]]; then
-    echo "$name already run in $PWD: remove $log (or run ./Allclean) to run it again" >&2
-    exit 1
-  fi
-  echo "Running $name in $PWD (log: $log)"
-  local rc=0
-  "$@" >"$log" 2>&1 || rc=$?
-  if [[ $rc -ne 0 ]]; then
-    echo "$name failed with exit code $rc; the end of $log:" >&2
-    tail -n 20 "$log" >&2
-    exit "$rc"
-  fi
+// A template of foam_cases/templates/ with every {{name}} replaced by its value. A name the template lacks, or a
+// placeholder left without a value, is a bug of porepack's.
+std::string fill(std::string_view text, const std::vector<std::pair<std::string, std::string>>& values) {
+  std::string out(text);
+  for (const auto& [name, value] : values) {
+    const std::string key = "{{" + name + "}}";
+    std::size_t at = out.find(key);
+    if (at == std::string::npos) throw common::InternalError(fmt::format("a case template lacks {}", key));
+    for (; at != std::string::npos; at = out.find(key, at + value.size())) out.replace(at, key.size(), value);
+  }
+  if (const auto left = out.find("{{"); left != std::string::npos)
+    throw common::InternalError(fmt::format("a case template's placeholder has no value: {}", out.substr(left, 32)));
+  return out;
 }
-
-runApplication() {
-  local suffix=""
-  if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
-  _run "log.$1$suffix" "$@"
-}
-
-# requireInLog LOG TEXT WHY: stops Allrun unless LOG contains TEXT.
-requireInLog() {
-  if ! grep -qF "$2" "$1"; then
-    echo "$1 lacks \"$2\": $3" >&2
-    exit 1
-  fi
-}
-
-# refuseInLog LOG TEXT WHY: stops Allrun if LOG contains TEXT.
-refuseInLog() {
-  if grep -qF "$2" "$1"; then
-    echo "$1 has \"$2\": $3" >&2
-    exit 1
-  fi
-}
-
-# checkPoreMesh: checkMesh, which must find one region. snappyHexMesh can leave a few broken cells
-# (inverted, or with faces wrongly oriented or folded beyond 90 degrees) where a face of the periodic
-# box grazes a sphere (docs/meshing.md). If checkMesh finds any, the cells it flags (inverted, on its
-# wrongly oriented faces, and, if some face is beyond 90 degrees, on every face beyond 70), up to one
-# in 10^4 (at least 1), are cut out (topoSet, subsetMesh: their faces join the sphere wall, and so do
-# their partners across the box where they lay on a cyclic face) and the mesh is checked again
-# (log.checkMesh.cut). More than that stops Allrun.
-_brokenIn() {
-  grep -qE "Zero or negative cell volume|faces are incorrectly oriented|Number of non-orthogonality errors" "$1"
-}
-
-# The mesh's polyMesh folders: constant/polyMesh, or each rank's once meshPore has meshed on $NP ranks.
-_decomposed() { [[ -e processor0/constant/polyMesh ]]; }
-_meshDirs() {
-  if _decomposed; then printf '%s\n' processor*/constant/polyMesh; else echo constant/polyMesh; fi
-}
-
-# runMesh [-s SUFFIX] APP [ARGS...]: APP on the mesh as it is, serial or decomposed.
-runMesh() {
-  if _decomposed; then runParallel "$@"; else runApplication "$@"; fi
-}
-
-_emptySet() {  # CLASS NAME: a set of nothing where checkMesh wrote none, for topoSetDict.cut
-  local d f
-  for d in $(_meshDirs); do
-    f=$d/sets/$2
-    [[ -f $f ]] && continue
-    mkdir -p "$d/sets"
-    printf 'FoamFile\n{\n    version 2.0;\n    format ascii;\n    class %s;\n    location "constant/polyMesh/sets";\n    object %s;\n}\n0()\n' "$1" "$2" >"$f"
-  done
-}
-
-checkPoreMesh() {
-  runMesh checkMesh
-  requireInLog log.checkMesh "Number of regions: 1 (OK)" "the meshed pore space is not one connected region"
-  _brokenIn log.checkMesh || return 0
-  local bad cells d
-  cells=$(sed -n 's/^ *cells: *\([0-9]*\).*/\1/p' log.checkMesh | head -n 1)
-  # checkMesh writes nonOrthoFaces for faces beyond 70 degrees even where none is beyond 90: those
-  # cells are cut only on a mesh that has faces beyond 90 (a few severe faces are normal).
-  if ! grep -qF "Number of non-orthogonality errors" log.checkMesh; then
-    for d in $(_meshDirs); do rm -f "$d/sets/nonOrthoFaces"; done
-  fi
-  _emptySet cellSet zeroVolumeCells
-  _emptySet faceSet wrongOrientedFaces
-  _emptySet faceSet nonOrthoFaces
-  runMesh topoSet -constant -dict system/topoSetDict.cut
-  # The size of keep before it is inverted: the cells to cut (topoSet reports the sum over the ranks).
-  bad=$(sed -n 's/.*cellSet keep now size *\([0-9]*\).*/\1/p' log.topoSet | sed -n 3p)
-  if [[ -z "$bad" || -z "$cells" ]] || (( bad * 10000 > cells && bad > 1 )); then
-    echo "log.checkMesh: snappyHexMesh left ${bad:-some} broken cells of ${cells:-?} (inverted, or on wrongly oriented or folded faces), more than one in 10^4: the flow would not converge. Try another [mesh] cells_per_diameter or box (docs/meshing.md)" >&2
-    exit 1
-  fi
-  echo "checkMesh found $bad broken cells of $cells (inverted, or on wrongly oriented or folded faces): cutting them out"
-  runMesh subsetMesh keep -patch spheres -overwrite
-  for d in $(_meshDirs); do rm -rf "$d/sets"; done
-  runMesh -s cut checkMesh
-  requireInLog log.checkMesh.cut "Number of regions: 1 (OK)" "the pore space is not one connected region once the broken cells are cut out"
-  if _brokenIn log.checkMesh.cut; then
-    echo "log.checkMesh.cut: broken cells are left after cutting out those checkMesh found" >&2
-    exit 1
-  fi
-}
-
-# meshPore: blockMesh, snappyHexMesh and createPatch, serially or on $NP MPI ranks, then checkPoreMesh.
-# The box's faces are plain patches while snappyHexMesh meshes (so that any decomposition works:
-# docs/meshing.md); createPatch then couples them as cyclicAMI pairs (system/createPatchDict). On N
-# ranks the mesh stays decomposed in processor*/ for checkMesh and the flow: nothing is reconstructed
-# (porepack permeability reads the ranks' files; ParaView opens a decomposed case).
-_setDecomposition() {
-  foamDictionary -entry numberOfSubdomains -set "$NP" system/decomposeParDict >/dev/null
-  foamDictionary -entry coeffs/n -set "($NP 1 1)" system/decomposeParDict >/dev/null
-}
-
-meshPore() {
-  runApplication blockMesh
-  if (( NP > 1 )); then
-    _setDecomposition
-    runApplication -s mesh decomposePar -force
-    rm -rf constant/polyMesh  # the background mesh, now in processor*/: nothing should read it as the pore mesh
-    runParallel snappyHexMesh -overwrite
-    runParallel createPatch -overwrite
-  else
-    runApplication snappyHexMesh -overwrite
-    runApplication createPatch -overwrite
-  fi
-  checkPoreMesh
-}
-
-runParallel() {
-  local suffix=""
-  if [[ "${1:-}" == "-s" ]]; then suffix=".$2"; shift 2; fi
-  local app=$1; shift
-  _run "log.$app$suffix" mpirun -np "$NP" "$app" -parallel "$@"
-}
-
-# requireMesh: stops Allrun -solve unless an earlier Allrun -mesh left the mesh here (serial or on $NP ranks).
-requireMesh() {
-  if _decomposed; then
-    local ranks
-    ranks=$(compgen -G "processor[0-9]*" | wc -l)
-    if (( ranks != NP )); then
-      echo "Allrun -solve -np $NP: the mesh here is decomposed on $ranks ranks; give -np $ranks, or mesh again (./Allclean; ./Allrun -np $NP)" >&2
-      exit 1
-    fi
-  elif [[ ! -f constant/polyMesh/owner && ! -f constant/polyMesh/owner.gz ]]; then
-    echo "Allrun -solve: no mesh in $PWD (constant/polyMesh); run ./Allrun -mesh first" >&2
-    exit 1
-  fi
-}
-
-linkMesh() {  # DIR: the mesh of the run folder DIR, serial or decomposed, linked into this one
-  mkdir -p constant
-  if [[ -e $1/processor0/constant/polyMesh ]]; then
-    local p
-    for p in "$1"/processor*; do
-      mkdir -p "${p##*/}/constant"
-      ln -sfn "../../$p/constant/polyMesh" "${p##*/}/constant/polyMesh"
-    done
-  else
-    ln -sfn "../$1/constant/polyMesh" constant/polyMesh
-  fi
-}
-
-_flowOnce() {
-  # No earlier run's fields or flow rates left; a decomposed mesh stays.
-  rm -rf 0 [1-9]* postProcessing processor*/0 processor*/[1-9]*
-  cp -r 0.orig 0
-  if _decomposed; then
-    _setDecomposition  # a parallel run checks numberOfSubdomains against its ranks
-    local p
-    for p in processor*; do cp -r 0.orig "$p/0"; done  # setConstraintTypes covers the processor faces
-    runParallel simpleFoam
-  elif (( NP > 1 )); then
-    _setDecomposition
-    runApplication decomposePar -force
-    runParallel simpleFoam
-  else
-    runApplication simpleFoam
-  fi
-}
-
-runFlow() {
-  rm -f system/fvSolution.retry
-  _flowOnce
-  # The divergence guard of system/controlDict stopped the run: there is no k to take from it. SIMPLEC
-  # can oscillate on a few skewed faces where under-relaxed SIMPLE converges, so that runs once more.
-  if grep -qF "diverging condition satisfied" log.simpleFoam; then
-    echo "simpleFoam diverged with SIMPLEC; running it again with SIMPLE, under-relaxed (system/fvSolution.simple). The first run's logs: log.*.simplec"
-    local log
-    for log in log.simpleFoam log.decomposePar; do
-      if [[ -f $log ]]; then mv "$log" "$log.simplec"; fi
-    done
-    cp system/fvSolution.simple system/fvSolution.retry
-    _flowOnce
-  fi
-  refuseInLog log.simpleFoam "diverging condition satisfied" "simpleFoam diverged with SIMPLEC and again with under-relaxed SIMPLE (the guard in system/controlDict found its p residual still high); look for bad cells in log.checkMesh"
-}
-)SH";
 
 std::string allrun(const FlowSpec& flow, bool coarse) {
-  std::string s = R"SH(#!/usr/bin/env bash
-# Meshes the pore space and runs the Stokes flow through it; `porepack permeability .` then reports k.
-#   ./Allrun          serial
-#   ./Allrun -np N    snappyHexMesh and simpleFoam on N MPI ranks
-#   ./Allrun -mesh    only the mesh (porepack run's mesh stage)
-#   ./Allrun -solve   only the flow, on the mesh an earlier ./Allrun -mesh made on as many ranks
-#                     (./Allclean -flow first removes an earlier flow)
-# ./Allclean starts again. Each step logs to log.<application>.
-cd "${0%/*}" || exit 1
-NP=1
-PHASE=all
-while (( $# )); do
-  case "$1" in
-    -np)
-      if (( $# < 2 )); then echo "Allrun: -np needs a number of MPI ranks, e.g. -np 2" >&2; exit 2; fi
-      NP=$2; shift 2 ;;
-    -mesh) PHASE=mesh; shift ;;
-    -solve) PHASE=solve; shift ;;
-    *) echo "Allrun: unknown option '$1'; allowed: -np N, -mesh, -solve" >&2; exit 2 ;;
-  esac
-done
-if ! [[ "$NP" =~ ^[1-9][0-9]*$ ]]; then echo "Allrun: -np needs a positive integer, got '$NP'" >&2; exit 2; fi
-export NP PHASE
-. ./run_functions
-requireOpenFOAM
-
-if [[ $PHASE != solve ]]; then
-  runApplication surfaceCheck -outputThreshold 0 constant/triSurface/spheres.stl
-  requireInLog log.surfaceCheck "Surface is closed." "the sphere surface has open edges"
-  requireInLog log.surfaceCheck "Surface has no illegal triangles." "the sphere surface has illegal triangles"
-  meshPore
-else
-  requireMesh
-fi
-)SH";
-  s += fmt::format("\nif [[ $PHASE != mesh ]]; then\n  # Flow along {}.\n  runFlow\n", kAxes[flow.directions[0]]);
+  std::string flows = fmt::format("\nif [[ $PHASE != mesh ]]; then\n  # Flow along {}.\n  runFlow\n", kAxes[flow.directions[0]]);
   for (std::size_t k = 1; k < flow.directions.size(); ++k) {
-    s += fmt::format(
+    flows += fmt::format(
         "\n  # Flow along {0}, on the same mesh.\n"
         "  (cd {1} && . ../run_functions && linkMesh .. && runFlow) || exit $?\n",
         kAxes[flow.directions[k]], run_folder(flow, k));
   }
-  s += "fi\n";
-  if (coarse) {
-    s += "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
-         "(cd coarse && . ../run_functions &&\n"
-         " if [[ $PHASE != solve ]]; then\n"
-         "   mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && meshPore\n"
-         " else\n"
-         "   requireMesh\n"
-         " fi &&\n"
-         " if [[ $PHASE != mesh ]]; then runFlow; fi) || exit $?\n";
-  }
-  return s;
+  flows += "fi\n";
+  const std::string coarse_run =
+      coarse ? "\n# The same box meshed half as finely, for the extrapolation of k to h -> 0 (porepack permeability).\n"
+               "(cd coarse && . ../run_functions &&\n"
+               " if [[ $PHASE != solve ]]; then\n"
+               "   mkdir -p constant && ln -sfn ../../constant/triSurface constant/triSurface && meshPore\n"
+               " else\n"
+               "   requireMesh\n"
+               " fi &&\n"
+               " if [[ $PHASE != mesh ]]; then runFlow; fi) || exit $?\n"
+             : "";
+  return fill(templates::Allrun, {{"flows", flows}, {"coarse", coarse_run}});
 }
 
 std::string allclean(const FlowSpec& flow, bool coarse) {
-  std::string s = R"SH(#!/usr/bin/env bash
-# Removes what Allrun made (mesh, time folders, logs, results.json); keeps the case as porepack wrote it.
-#   ./Allclean         everything Allrun made
-#   ./Allclean -flow   only the flow (fields, flow rates, the solver's logs, results.json): the mesh stays
-cd "${0%/*}" || exit 1
-clean() {
-  rm -rf 0 [1-9]* processor* postProcessing constant/polyMesh log.* results.json constant/triSurface/spheres.vtp system/fvSolution.retry
-}
-cleanFlow() {
-  rm -rf 0 [1-9]* processor*/0 processor*/[1-9]* postProcessing log.simpleFoam* results.json system/fvSolution.retry
-  # A serial mesh decomposed for the flow (log.decomposePar, not log.decomposePar.mesh): its ranks are the flow's.
-  if compgen -G "log.decomposePar" >/dev/null || compgen -G "log.decomposePar.simplec" >/dev/null; then
-    rm -rf processor* log.decomposePar log.decomposePar.simplec
-  fi
-}
-case "${1:-}" in
-  "") ONLY=all ;;
-  -flow) ONLY=flow ;;
-  *) echo "Allclean: unknown option '$1'; allowed: -flow" >&2; exit 2 ;;
-esac
-if [[ $ONLY == all ]]; then clean; else cleanFlow; fi
-)SH";
+  std::string runs;
   // The runs along y and z only link the mesh: all they hold is flow.
-  for (std::size_t k = 1; k < flow.directions.size(); ++k) s += fmt::format("(cd {} && clean)\n", run_folder(flow, k));
-  if (coarse) s += "if [[ $ONLY == all ]]; then (cd coarse && clean && rm -f constant/triSurface); else (cd coarse && cleanFlow); fi\n";
-  return s;
+  for (std::size_t k = 1; k < flow.directions.size(); ++k) runs += fmt::format("(cd {} && clean)\n", run_folder(flow, k));
+  const std::string coarse_clean =
+      coarse ? "if [[ $ONLY == all ]]; then (cd coarse && clean && rm -f constant/triSurface); else (cd coarse && cleanFlow); fi\n" : "";
+  return fill(templates::Allclean, {{"runs", runs}, {"coarse", coarse_clean}});
 }
 
 }  // namespace
@@ -683,7 +415,7 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   fs::create_directories(dir / "constant/triSurface");
   io::write_stl(dir / "constant/triSurface/spheres.stl", surface, "spheres", ascii_stl);
   io::write_surface_vtp(dir / "spheres.vtp", surface);
-  write_text(dir / "run_functions", kRunFunctions);
+  write_text(dir / "run_functions", std::string(templates::run_functions));
   write_text(dir / "Allrun", allrun(flow, coarse != nullptr), true);
   write_text(dir / "Allclean", allclean(flow, coarse != nullptr), true);
   write_text(dir / "scene.toml", scene_toml);
@@ -747,57 +479,11 @@ void write_sample_set(const fs::path& dir, const std::vector<std::string>& sampl
                       const nlohmann::json& set_json) {
   std::string names;
   for (const auto& s : samples) names += (names.empty() ? "" : " ") + s;
-  write_text(dir / "Allrun", fmt::format(R"SH(#!/usr/bin/env bash
-# {0} sample boxes of one packing, each a complete case of its own ({1}/ to {2}/). Runs each box's
-# Allrun in turn; `porepack permeability .` then reports every box's k and the medium's: their mean and its
-# standard error.
-#   ./Allrun [-np N] [BOX ...]   every box, or only those named, each on N MPI ranks (default 1)
-# A box whose Allrun finished (BOX/log.Allrun) is kept; one that did not (BOX/log.Allrun.running) is
-# cleaned and run again. The boxes are independent: run them side by side, or one cluster job per box
-# (./Allrun -np 16 {1}), and `porepack permeability .` once all are done. ./Allclean starts again.
-cd "${{0%/*}}" || exit 1
-NP=1
-boxes=()
-while (( $# )); do
-  case "$1" in
-    -np)
-      if (( $# < 2 )); then echo "Allrun: -np needs a number of MPI ranks, e.g. -np 2" >&2; exit 2; fi
-      NP=$2; shift 2 ;;
-    sample_[1-9]*)
-      if [[ ! -x ${{1%/}}/Allrun ]]; then echo "Allrun: no box '$1' here; the boxes are {3}" >&2; exit 2; fi
-      boxes+=("${{1%/}}"); shift ;;
-    *) echo "Allrun: unknown option '$1'; allowed: -np N and box folders ({3})" >&2; exit 2 ;;
-  esac
-done
-if ! [[ "$NP" =~ ^[1-9][0-9]*$ ]]; then echo "Allrun: -np needs a positive integer, got '$NP'" >&2; exit 2; fi
-if (( ${{#boxes[@]}} == 0 )); then boxes=({3}); fi
-set -o pipefail
-for box in "${{boxes[@]}}"; do
-  if [[ -f $box/log.Allrun ]]; then
-    echo "$box: solved before (its log.Allrun is there): kept"
-    continue
-  fi
-  if compgen -G "$box/log.*" >/dev/null; then
-    echo "$box: an earlier Allrun did not finish: cleaned and run again"
-    (cd "$box" && ./Allclean) || exit 1
-  fi
-  echo "$box: ./Allrun -np $NP (log: $box/log.Allrun)"
-  if ! (cd "$box" && ./Allrun -np "$NP") 2>&1 | tee "$box/log.Allrun.running"; then
-    echo "$box failed: see $box/log.Allrun.running; ./Allrun runs it again" >&2
-    exit 1
-  fi
-  mv "$box/log.Allrun.running" "$box/log.Allrun"
-done
-echo "Allrun: done; porepack permeability . gives each box's k and the medium's"
-)SH", samples.size(), samples.front(), samples.back(), names), true);
-  write_text(dir / "Allclean", fmt::format(R"SH(#!/usr/bin/env bash
-# Removes what Allrun made in every box (meshes, time folders, logs, results.json); keeps the case as porepack wrote it.
-cd "${{0%/*}}" || exit 1
-for box in {}; do
-  (cd "$box" && ./Allclean) && rm -f "$box/log.Allrun" "$box/log.Allrun.running"
-done
-rm -f results.json
-)SH", names), true);
+  write_text(dir / "Allrun",
+             fill(templates::sample_set_Allrun,
+                  {{"count", std::to_string(samples.size())}, {"first", samples.front()}, {"last", samples.back()}, {"boxes", names}}),
+             true);
+  write_text(dir / "Allclean", fill(templates::sample_set_Allclean, {{"boxes", names}}), true);
   write_text(dir / "scene.toml", scene_toml);
   nlohmann::json j = set_json;
   j["samples"] = samples;
