@@ -33,210 +33,6 @@ void write_text(const fs::path& file, const std::string& text, bool executable =
   common::write_file(file, text, executable);
 }
 
-std::string header(const std::string& cls, const std::string& location, const std::string& object) {
-  return fmt::format(
-      "/*--------------------------------*- C++ -*----------------------------------*\\\n"
-      "  Written by porepack for OpenFOAM v1912. See README.md in the case folder.\n"
-      "\\*---------------------------------------------------------------------------*/\n"
-      "FoamFile\n{{\n    version     2.0;\n    format      ascii;\n    class       {};\n    location    \"{}\";\n"
-      "    object      {};\n}}\n\n",
-      cls, location, object);
-}
-
-std::string vec(const Vec3& v) { return fmt::format("({:.12g} {:.12g} {:.12g})", v.x(), v.y(), v.z()); }
-
-std::string block_mesh_dict(const meshing::MeshPlan& plan) {
-  const Vec3& a = plan.box.lo;
-  const Vec3& b = plan.box.hi;
-  std::string s = header("dictionary", "system", "blockMeshDict");
-  s += "// The sample box (porepack's [mesh] box). Its faces are plain patches while snappyHexMesh meshes it,\n"
-       "// which it then can on MPI ranks; createPatch (system/createPatchDict) couples them as periodic pairs.\n";
-  s += fmt::format("scale 1;\n\nvertices\n(\n    ({0:.12g} {1:.12g} {2:.12g})\n    ({3:.12g} {1:.12g} {2:.12g})\n"
-                   "    ({3:.12g} {4:.12g} {2:.12g})\n    ({0:.12g} {4:.12g} {2:.12g})\n    ({0:.12g} {1:.12g} {5:.12g})\n"
-                   "    ({3:.12g} {1:.12g} {5:.12g})\n    ({3:.12g} {4:.12g} {5:.12g})\n    ({0:.12g} {4:.12g} {5:.12g})\n);\n\n",
-                   a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-  s += fmt::format("blocks\n(\n    hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\n", plan.cells[0],
-                   plan.cells[1], plan.cells[2]);
-  s += "boundary\n(\n"
-       "    x_min_open { type patch; faces ((0 4 7 3)); }\n"
-       "    x_max_open { type patch; faces ((1 2 6 5)); }\n"
-       "    y_min_open { type patch; faces ((0 1 5 4)); }\n"
-       "    y_max_open { type patch; faces ((3 7 6 2)); }\n"
-       "    z_min_open { type patch; faces ((0 3 2 1)); }\n"
-       "    z_max_open { type patch; faces ((4 5 6 7)); }\n"
-       ");\n\nmergePatchPairs\n(\n);\n";
-  return s;
-}
-
-// Couples the faces of the box once snappyHexMesh has meshed it with plain patches: cyclicAMI, since
-// the two sides of a pair no longer match face for face (docs/meshing.md, "Meshing on MPI ranks").
-std::string create_patch_dict(const meshing::MeshPlan& plan) {
-  std::string s = header("dictionary", "system", "createPatchDict");
-  s += "// The box's opposite faces, meshed as plain patches (blockMeshDict), coupled as periodic pairs.\n"
-       "// partialFaceAreaWeightAMI: snappyHexMesh leaves the two sides of a pair with different faces near\n"
-       "// the spheres; faces whose overlap is under lowWeightCorrection of their area take the cell value.\n"
-       "pointSync false;\n\npatches\n(\n";
-  const Vec3 size = plan.box.size();
-  for (int a = 0; a < 3; ++a) {
-    Vec3 sep = Vec3::Zero();
-    sep[a] = size[a];
-    for (const auto& [self, other, sign] : {std::tuple{"min", "max", 1.0}, std::tuple{"max", "min", -1.0}})
-      s += fmt::format(
-          "    {{\n        name {0}_{1};\n        patchInfo\n        {{\n            type cyclicAMI;\n            neighbourPatch {0}_{2};\n"
-          "            transform translational;\n            separationVector {3};\n            method partialFaceAreaWeightAMI;\n"
-          "            lowWeightCorrection 0.2;\n        }}\n        constructFrom patches;\n        patches ({0}_{1}_open);\n    }}\n",
-          kAxes[a], self, other, vec(sign * sep));
-  }
-  s += ");\n";
-  return s;
-}
-
-std::string snappy_dict(const meshing::MeshPlan& plan) {
-  const double h = plan.surface_cell;
-  std::string s = header("dictionary", "system", "snappyHexMeshDict");
-  s += fmt::format(
-      "// Castellate and snap to the spheres; no boundary layers (they fail silently in narrow gaps).\n"
-      "castellatedMesh true;\nsnap            true;\naddLayers       false;\n\n"
-      "geometry\n{{\n    spheres.stl {{ type triSurfaceMesh; name spheres; }}\n}}\n\n"
-      "castellatedMeshControls\n{{\n    maxLocalCells 100000000;\n    maxGlobalCells 2000000000;\n    minRefinementCells 0;\n"
-      "    maxLoadUnbalance 0.10;\n    nCellsBetweenLevels 3;\n    features ();\n"
-      "    refinementSurfaces\n    {{\n        spheres {{ level ({0} {0}); patchInfo {{ type wall; }} }}\n    }}\n"
-      "    resolveFeatureAngle 30;\n    refinementRegions {{}}\n"
-      "    // A point in the pore space {1:.4g} m ({2:.3g} surface cells) from the nearest sphere; only the\n"
-      "    // pore space connected to it is kept.\n"
-      "    locationInMesh {3};\n    allowFreeStandingZoneFaces true;\n}}\n\n"
-      "// nFeatureSnapIter: with no features, the snapping iterations ([mesh] snap_iterations).\n"
-      "snapControls\n{{\n    nSmoothPatch 3;\n    tolerance 2.0;\n    nSolveIter 30;\n    nRelaxIter 5;\n    nFeatureSnapIter {5};\n"
-      "    implicitFeatureSnap false;\n    explicitFeatureSnap false;\n    multiRegionFeatureSnap false;\n}}\n\n"
-      "addLayersControls\n{{\n    relativeSizes true;\n    layers {{}}\n    expansionRatio 1.0;\n    finalLayerThickness 0.3;\n"
-      "    minThickness 0.1;\n    nGrow 0;\n    featureAngle 60;\n    nRelaxIter 3;\n    nSmoothSurfaceNormals 1;\n"
-      "    nSmoothNormals 3;\n    nSmoothThickness 10;\n    maxFaceThicknessRatio 0.5;\n    maxThicknessToMedialRatio 0.3;\n"
-      "    minMedialAxisAngle 90;\n    nBufferCellsNoExtrude 0;\n    nLayerIter 50;\n}}\n\n"
-      "// OpenFOAM's caseDicts/meshQualityDict, but minVol, which is absolute (1e-13 m^3 there), is\n"
-      "// scaled to the cells of this mesh.\n"
-      "meshQualityControls\n{{\n    maxNonOrtho 65;\n    maxBoundarySkewness 20;\n    maxInternalSkewness 4;\n    maxConcave 80;\n"
-      "    minVol {4:.6g};\n    minTetQuality 1e-15;\n    minArea -1;\n    minTwist 0.02;\n    minDeterminant 0.001;\n"
-      "    minFaceWeight 0.05;\n    minVolRatio 0.01;\n    minTriangleTwist -1;\n    nSmoothScale 4;\n    errorReduction 0.75;\n"
-      "    relaxed {{ maxNonOrtho 75; }}\n}}\n\nmergeTolerance 1e-6;\n",
-      plan.spec.refinement, plan.clearance, plan.clearance / h, vec(plan.location), 1e-8 * h * h * h, plan.spec.snap_iterations);
-  return s;
-}
-
-std::string control_dict(const FlowSpec& flow) {
-  std::string s = header("dictionary", "system", "controlDict");
-  s += fmt::format(
-      "application     simpleFoam;\nstartFrom       startTime;\nstartTime       0;\nstopAt          endTime;\n"
-      "endTime         {0};          // [flow] max_iterations; SIMPLE residualControl stops it sooner\n"
-      "deltaT          1;\nwriteControl    timeStep;\nwriteInterval   {0};\npurgeWrite      0;\nwriteFormat     binary;       // meshes and fields: ascii took seconds per step to write and read again\n"
-      "writePrecision  12;\nwriteCompression off;\ntimeFormat      general;\ntimePrecision   8;\nrunTimeModifiable false;\n\n"
-      "functions\n{{\n    // The integral of U over the fluid: U_superficial = it / V_box (porepack permeability).\n"
-      "    flowRate\n    {{\n        type            volFieldValue;\n        libs            (\"libfieldFunctionObjects.so\");\n"
-      "        writeControl    timeStep;\n        writeInterval   1;\n        log             false;\n        writeFields     false;\n"
-      "        regionType      all;\n        operation       volIntegrate;\n        fields          (U);\n    }}\n"
-      "    // A diverging run stops here instead of at endTime: converging runs of porepack's cases reached\n"
-      "    // 1e-5 within 200 iterations (docs/accuracy-cost.md), one whose p residual is still above {1:g}\n"
-      "    // at iteration {2} is not converging. runFlow (run_functions) then runs it again with\n"
-      "    // under-relaxed SIMPLE, and fails the Allrun if that diverges too.\n"
-      "    divergence\n    {{\n        type            runTimeControl;\n        libs            (\"libutilityFunctionObjects.so\");\n"
-      "        executeControl  timeStep;\n        executeInterval 50;\n        writeControl    timeStep;\n        writeInterval   50;\n"
-      "        conditions\n        {{\n            diverging\n            {{\n                type            equationInitialResidual;\n"
-      "                fields          (p);\n                value           {1:g};\n                mode            maximum;\n"
-      "                timeStart       {2};\n            }}\n        }}\n    }}\n}}\n",
-      flow.max_iterations, kDivergedResidual, kDivergenceCheckFrom);
-  return s;
-}
-
-std::string fv_schemes(const FlowSpec& flow) {
-  std::string s = header("dictionary", "system", "fvSchemes");
-  s += fmt::format(
-      "ddtSchemes {{ default steadyState; }}\ngradSchemes {{ default Gauss linear; }}\n"
-      "divSchemes\n{{\n    default none;\n    {}\n    div((nuEff*dev2(T(grad(U))))) Gauss linear;\n}}\n"
-      "laplacianSchemes {{ default Gauss linear corrected; }}\ninterpolationSchemes {{ default linear; }}\n"
-      "snGradSchemes {{ default corrected; }}\n",
-      flow.creeping() ? "// Creeping flow: convection is O(Re) of diffusion here; central differences cost least.\n"
-                        "    div(phi,U) bounded Gauss linear;"
-                      : "// Re asked for: inertia matters; second-order upwind keeps it bounded.\n"
-                        "    div(phi,U) bounded Gauss linearUpwind grad(U);");
-  return s;
-}
-
-std::string fv_solution(const FlowSpec& flow) {
-  std::string s = header("dictionary", "system", "fvSolution");
-  s += fmt::format(
-      "solvers\n{{\n    p {{ solver GAMG; smoother GaussSeidel; tolerance 1e-12; relTol 0.05; }}\n"
-      "    U {{ solver smoothSolver; smoother symGaussSeidel; tolerance 1e-14; relTol 0.1; }}\n}}\n\n"
-      "// SIMPLEC; stops when the initial residuals of p and U are below [flow] tolerance.\n"
-      "SIMPLE\n{{\n    consistent yes;\n    nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;\n"
-      "    residualControl {{ p {0:g}; U {0:g}; }}\n}}\n\n"
-      "relaxationFactors\n{{\n    equations {{ U 0.9; }}\n    fields {{ p 1; }}\n}}\n\n"
-      "// Only if simpleFoam diverged with the settings above: runFlow (run_functions) then copies\n"
-      "// fvSolution.simple to fvSolution.retry and runs it again. Otherwise there is no such file.\n"
-      "#includeIfPresent \"fvSolution.retry\"\n",
-      flow.tolerance);
-  return s;
-}
-
-// What fvSolution.retry changes: plain SIMPLE, under-relaxed. On a mesh with skewed faces where SIMPLEC
-// oscillated (residuals flat at 0.5), it converged in 53 iterations (docs/flow.md).
-std::string fv_solution_simple() {
-  return "// Included by fvSolution as fvSolution.retry once SIMPLEC has diverged (runFlow, run_functions):\n"
-         "// plain SIMPLE with the usual under-relaxation, slower per iteration but stable on skewed faces.\n"
-         "SIMPLE\n{\n    consistent no;\n}\n\n"
-         "relaxationFactors\n{\n    equations { U 0.7; }\n    fields { p 0.3; }\n}\n";
-}
-
-std::string fv_options(const Vec3& ubar) {
-  std::string s = header("dictionary", "constant", "fvOptions");
-  s += fmt::format(
-      "// Drives the flow by a uniform pressure gradient that keeps the mean velocity over the fluid at\n"
-      "// Ubar (interstitial); the gradient it needs is printed in log.simpleFoam each iteration.\n"
-      "momentumSource\n{{\n    type            meanVelocityForce;\n    active          yes;\n    selectionMode   all;\n"
-      "    fields          (U);\n    Ubar            {};\n}}\n",
-      vec(ubar));
-  return s;
-}
-
-std::string field_u() {
-  return header("volVectorField", "0", "U") +
-         "dimensions      [0 1 -1 0 0 0 0];\ninternalField   uniform (0 0 0);\n\nboundaryField\n{\n"
-         "    #includeEtc \"caseDicts/setConstraintTypes\"\n    spheres { type noSlip; }\n}\n";
-}
-
-std::string field_p() {
-  return header("volScalarField", "0", "p") +
-         "// Kinematic pressure (m^2/s^2), periodic part only: the mean gradient is meanVelocityForce's.\n"
-         "dimensions      [0 2 -2 0 0 0 0];\ninternalField   uniform 0;\n\nboundaryField\n{\n"
-         "    #includeEtc \"caseDicts/setConstraintTypes\"\n    spheres { type zeroGradient; }\n}\n";
-}
-
-std::string cut_dict() {
-  return header("dictionary", "system", "topoSetDict") +
-         "// Used by checkPoreMesh (run_functions) only if checkMesh finds broken cells: cellSet keep is every\n"
-         "// cell but the inverted ones (checkMesh's set zeroVolumeCells) and those on a face that is wrongly\n"
-         "// oriented or, on a mesh with faces beyond 90 degrees, more than 70 degrees non-orthogonal\n"
-         "// (wrongOrientedFaces, nonOrthoFaces), for subsetMesh. checkPoreMesh writes an empty set for each\n"
-         "// that does not apply.\n"
-         "actions\n(\n"
-         "    { name keep; type cellSet; action new; source cellToCell; set zeroVolumeCells; }\n"
-         "    { name keep; type cellSet; action add; source faceToCell; set wrongOrientedFaces; option any; }\n"
-         "    { name keep; type cellSet; action add; source faceToCell; set nonOrthoFaces; option any; }\n"
-         "    { name keep; type cellSet; action invert; }\n);\n";
-}
-
-std::string decompose_dict() {
-  return header("dictionary", "system", "decomposeParDict") +
-         "// Allrun -np N sets numberOfSubdomains and n. scotch and metis are stubs in Debian's build.\n"
-         "numberOfSubdomains 2;\nmethod          hierarchical;\ncoeffs\n{\n    n       (2 1 1);\n    order   xyz;\n}\n";
-}
-
-std::string transport(const FlowSpec& flow) {
-  return header("dictionary", "constant", "transportProperties") +
-         fmt::format("// [flow] viscosity {:g} Pa s / density {:g} kg/m^3\ntransportModel  Newtonian;\nnu              {:.12g};\n",
-                     flow.viscosity, flow.density, flow.nu());
-}
-
-
-
 // A template of foam_cases/templates/ with every {{name}} replaced by its value. A name the template lacks, or a
 // placeholder left without a value, is a bug of porepack's.
 std::string fill(std::string_view text, const std::vector<std::pair<std::string, std::string>>& values) {
@@ -250,6 +46,70 @@ std::string fill(std::string_view text, const std::vector<std::pair<std::string,
   if (const auto left = out.find("{{"); left != std::string::npos)
     throw common::InternalError(fmt::format("a case template's placeholder has no value: {}", out.substr(left, 32)));
   return out;
+}
+
+std::string vec(const Vec3& v) { return fmt::format("({:.12g} {:.12g} {:.12g})", v.x(), v.y(), v.z()); }
+std::string number(double v) { return fmt::format("{:.12g}", v); }
+
+std::string block_mesh_dict(const meshing::MeshPlan& plan) {
+  const Vec3& a = plan.box.lo;
+  const Vec3& b = plan.box.hi;
+  return fill(templates::system_blockMeshDict,
+              {{"x0", number(a.x())}, {"y0", number(a.y())}, {"z0", number(a.z())}, {"x1", number(b.x())}, {"y1", number(b.y())},
+               {"z1", number(b.z())}, {"nx", std::to_string(plan.cells[0])}, {"ny", std::to_string(plan.cells[1])},
+               {"nz", std::to_string(plan.cells[2])}});
+}
+
+// Couples the faces of the box once snappyHexMesh has meshed it with plain patches: cyclicAMI, since
+// the two sides of a pair no longer match face for face (docs/meshing.md, "Meshing on MPI ranks").
+std::string create_patch_dict(const meshing::MeshPlan& plan) {
+  std::string patches;
+  const Vec3 size = plan.box.size();
+  for (int a = 0; a < 3; ++a) {
+    Vec3 sep = Vec3::Zero();
+    sep[a] = size[a];
+    for (const auto& [self, other, sign] : {std::tuple{"min", "max", 1.0}, std::tuple{"max", "min", -1.0}})
+      patches += fmt::format(
+          "    {{\n        name {0}_{1};\n        patchInfo\n        {{\n            type cyclicAMI;\n            neighbourPatch {0}_{2};\n"
+          "            transform translational;\n            separationVector {3};\n            method partialFaceAreaWeightAMI;\n"
+          "            lowWeightCorrection 0.2;\n        }}\n        constructFrom patches;\n        patches ({0}_{1}_open);\n    }}\n",
+          kAxes[a], self, other, vec(sign * sep));
+  }
+  return fill(templates::system_createPatchDict, {{"patches", patches}});
+}
+
+std::string snappy_dict(const meshing::MeshPlan& plan) {
+  const double h = plan.surface_cell;
+  return fill(templates::system_snappyHexMeshDict,
+              {{"level", std::to_string(plan.spec.refinement)}, {"clearance", fmt::format("{:.4g}", plan.clearance)},
+               {"clearance_cells", fmt::format("{:.3g}", plan.clearance / h)}, {"location", vec(plan.location)},
+               {"min_vol", fmt::format("{:.6g}", 1e-8 * h * h * h)}, {"snap_iterations", std::to_string(plan.spec.snap_iterations)}});
+}
+
+std::string control_dict(const FlowSpec& flow) {
+  return fill(templates::system_controlDict, {{"max_iterations", std::to_string(flow.max_iterations)},
+                                              {"diverged_residual", fmt::format("{:g}", kDivergedResidual)},
+                                              {"check_from", std::to_string(kDivergenceCheckFrom)}});
+}
+
+std::string fv_schemes(const FlowSpec& flow) {
+  return fill(templates::system_fvSchemes,
+              {{"div_phi_U", flow.creeping() ? "// Creeping flow: convection is O(Re) of diffusion here; central differences cost least.\n"
+                                               "    div(phi,U) bounded Gauss linear;"
+                                             : "// Re asked for: inertia matters; second-order upwind keeps it bounded.\n"
+                                               "    div(phi,U) bounded Gauss linearUpwind grad(U);"}});
+}
+
+std::string fv_solution(const FlowSpec& flow) {
+  return fill(templates::system_fvSolution, {{"tolerance", fmt::format("{:g}", flow.tolerance)}});
+}
+
+std::string fv_options(const Vec3& ubar) { return fill(templates::constant_fvOptions, {{"ubar", vec(ubar)}}); }
+
+std::string transport(const FlowSpec& flow) {
+  return fill(templates::constant_transportProperties, {{"viscosity", fmt::format("{:g}", flow.viscosity)},
+                                                        {"density", fmt::format("{:g}", flow.density)},
+                                                        {"nu", fmt::format("{:.12g}", flow.nu())}});
 }
 
 std::string allrun(const FlowSpec& flow, bool coarse) {
@@ -354,13 +214,15 @@ void write_flow_files(const fs::path& run, const FlowSpec& flow, const Vec3& uba
   write_text(run / "system/controlDict", control_dict(flow));
   write_text(run / "system/fvSchemes", fv_schemes(flow));
   write_text(run / "system/fvSolution", fv_solution(flow));
-  write_text(run / "system/fvSolution.simple", fv_solution_simple());
-  write_text(run / "system/decomposeParDict", decompose_dict());
+  // What fvSolution.retry changes: plain SIMPLE, under-relaxed. On a mesh with skewed faces where SIMPLEC
+  // oscillated (residuals flat at 0.5), it converged in 53 iterations (docs/flow.md).
+  write_text(run / "system/fvSolution.simple", std::string(templates::system_fvSolution_simple));
+  write_text(run / "system/decomposeParDict", std::string(templates::system_decomposeParDict));
   write_text(run / "constant/transportProperties", transport(flow));
-  write_text(run / "constant/turbulenceProperties", header("dictionary", "constant", "turbulenceProperties") + "simulationType  laminar;\n");
+  write_text(run / "constant/turbulenceProperties", std::string(templates::constant_turbulenceProperties));
   write_text(run / "constant/fvOptions", fv_options(ubar));
-  write_text(run / "0.orig/U", field_u());
-  write_text(run / "0.orig/p", field_p());
+  write_text(run / "0.orig/U", std::string(templates::_0_orig_U));
+  write_text(run / "0.orig/p", std::string(templates::_0_orig_p));
 }
 
 nlohmann::json mesh_json(const meshing::MeshPlan& plan) {
@@ -403,14 +265,14 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       write_flow_files(dir / "coarse", flow, ubar);
       write_text(dir / "coarse/system/blockMeshDict", block_mesh_dict(*coarse));
       write_text(dir / "coarse/system/snappyHexMeshDict", snappy_dict(*coarse));
-      write_text(dir / "coarse/system/topoSetDict.cut", cut_dict());
+      write_text(dir / "coarse/system/topoSetDict.cut", std::string(templates::system_topoSetDict_cut));
       write_text(dir / "coarse/system/createPatchDict", create_patch_dict(*coarse));
     }
     runs.push_back({{"folder", run_folder(flow, k)}, {"direction", kAxes[axis]}, {"ubar", u_interstitial}});
   }
   write_text(dir / "system/blockMeshDict", block_mesh_dict(plan));
   write_text(dir / "system/snappyHexMeshDict", snappy_dict(plan));
-  write_text(dir / "system/topoSetDict.cut", cut_dict());
+  write_text(dir / "system/topoSetDict.cut", std::string(templates::system_topoSetDict_cut));
   write_text(dir / "system/createPatchDict", create_patch_dict(plan));
   fs::create_directories(dir / "constant/triSurface");
   io::write_stl(dir / "constant/triSurface/spheres.stl", surface, "spheres", ascii_stl);
