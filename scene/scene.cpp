@@ -18,11 +18,40 @@
 #include "packer/lattice.hpp"
 
 namespace porepack::scene {
+
+const std::vector<SectionKeys>& known_keys() {
+  static const std::vector<SectionKeys> keys = {
+      {"domain", {"size", "height"}},
+      {"sizes", {"distribution", "median_radius", "sigma", "truncation", "table", "table_basis"}},
+      {"packing",
+       {"preset", "target_porosity", "pilot_count", "count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed",
+        "rearrange", "max_step", "small_radius", "bridging", "kicks_before_shrink", "shrink", "site_spread", "lattice", "solid_fraction",
+        "lattice_cells"}},
+      {"correlation", {"model", "lengths", "grid_spacing", "seed"}},
+      {"analysis", {"margin", "rdf", "rdf_max", "rdf_bin", "profile_bin", "contact_tolerance", "radius_class_edges"}},
+      {"mesh", {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "snap_iterations", "stl"}},
+      {"flow",
+       {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations", "extrapolate",
+        "extrapolation_order", "samples"}},
+  };
+  return keys;
+}
 namespace {
 
 using common::InputError;
 
-const std::vector<std::string> kSections = {"domain", "sizes", "packing", "correlation", "analysis", "mesh", "flow"};
+const std::vector<std::string> kSections = [] {
+  std::vector<std::string> out;
+  for (const auto& s : known_keys()) out.push_back(s.section);
+  return out;
+}();
+
+// The keys of `section` (known_keys()).
+const std::vector<std::string>& keys_of(const std::string& section) {
+  for (const auto& s : known_keys())
+    if (s.section == section) return s.keys;
+  throw std::logic_error("no scene section " + section);
+}
 
 struct Accuracy {
   double cells_per_diameter;
@@ -363,7 +392,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   const bool lattice = packing_table && packing_table->get("lattice");
 
   // [domain]
-  const SectionReader domain(section_table(root, "domain", loc), "domain", loc, {"size", "height"});
+  const SectionReader domain(section_table(root, "domain", loc), "domain", loc, keys_of("domain"));
   if (lattice) {
     if (root.get("domain"))
       throw InputError(fmt::format("{}: [domain] does not apply to a lattice: its period follows from [packing] solid_fraction, "
@@ -380,8 +409,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
 
   // [sizes]
-  const SectionReader sizes(section_table(root, "sizes", loc), "sizes", loc,
-                            {"distribution", "median_radius", "sigma", "truncation", "table", "table_basis"});
+  const SectionReader sizes(section_table(root, "sizes", loc), "sizes", loc, keys_of("sizes"));
   sc.sizes.distribution = sizes.choice("distribution", {"lognormal", "uniform", "table"}).value_or("lognormal");
   if (lattice && sc.sizes.distribution != "uniform")
     throw InputError(fmt::format("{}: a lattice has one radius: [sizes] distribution must be \"uniform\" (with median_radius the "
@@ -434,11 +462,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
 
   // [packing]
-  const std::vector<std::string> random_keys = {"preset", "target_porosity", "pilot_count", "count", "initial_porosity",
-                                                "porosity_index", "stable_sites", "max_moves", "rearrange", "max_step",
-                                                "small_radius", "bridging", "kicks_before_shrink", "shrink", "site_spread"};
-  std::vector<std::string> packing_keys = random_keys;
-  packing_keys.insert(packing_keys.end(), {"seed", "lattice", "solid_fraction", "lattice_cells"});
+  const auto& packing_keys = keys_of("packing");
+  std::vector<std::string> random_keys;  // the keys of a random packing, which a lattice refuses
+  for (const auto& k : packing_keys)
+    if (k != "seed" && k != "lattice" && k != "solid_fraction" && k != "lattice_cells") random_keys.push_back(k);
   const SectionReader packing(packing_table, "packing", loc, packing_keys);
   auto& pk = sc.packing;
   if (lattice) {
@@ -511,7 +538,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [correlation]
   if (const auto* table = section_table(root, "correlation", loc)) {
-    const SectionReader co(table, "correlation", loc, {"model", "lengths", "grid_spacing", "seed"});
+    const SectionReader co(table, "correlation", loc, keys_of("correlation"));
     CorrelationSection c;
     c.model = co.choice("model", {"exponential"}).value_or("exponential");
     if (!co.has("lengths")) throw InputError(fmt::format("{}: [correlation] lengths = [l_cx, l_cy, l_cz] (metres) is required", source));
@@ -524,8 +551,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
 
   // [analysis]
-  const SectionReader an(section_table(root, "analysis", loc), "analysis", loc,
-                         {"margin", "rdf", "rdf_max", "rdf_bin", "profile_bin", "contact_tolerance", "radius_class_edges"});
+  const SectionReader an(section_table(root, "analysis", loc), "analysis", loc, keys_of("analysis"));
   auto& a = sc.analysis;
   a.margin = an.number("margin", [](double v) { return v >= 0 && v <= 1000; }, "in [0, 1000] mean diameters").value_or(3.0);
   a.rdf = an.boolean("rdf").value_or(true);
@@ -549,9 +575,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   // [flow] first: its accuracy preset gives [mesh] cells_per_diameter its default.
   sc.has_flow = root.get("mesh") || root.get("flow");
   sc.flow_section = root.get("flow") != nullptr;
-  const SectionReader fl(section_table(root, "flow", loc), "flow", loc,
-                         {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations",
-                          "extrapolate", "extrapolation_order", "samples"});
+  const SectionReader fl(section_table(root, "flow", loc), "flow", loc, keys_of("flow"));
   auto& f = sc.flow;
   f.accuracy = fl.choice("accuracy", {"draft", "standard", "fine"}).value_or("standard");
   const auto acc = accuracy_values(f.accuracy);
@@ -577,8 +601,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
 
   // [mesh]
-  const SectionReader me(section_table(root, "mesh", loc), "mesh", loc,
-                         {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "snap_iterations", "stl"});
+  const SectionReader me(section_table(root, "mesh", loc), "mesh", loc, keys_of("mesh"));
   auto& m = sc.mesh;
   if (auto z = me.numbers("box_z", 2)) {
     if (lattice) me.fail("box_z", "does not apply to a lattice: the box is its period");

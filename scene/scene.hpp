@@ -106,6 +106,15 @@ struct CorrelationSection {
   std::optional<std::uint64_t> seed;       ///< the field's own seed; default [packing] seed
 };
 
+/// One section of a scene and its keys, in the order docs/scene-reference.md lists them.
+struct SectionKeys {
+  std::string section;            ///< "domain", "sizes", ...
+  std::vector<std::string> keys;  ///< every key the section accepts
+};
+/// Every section and key a scene may have: the parser accepts these and no other, the resolved echo writes no
+/// other, and docs/scene-reference.md lists exactly these (tests/scene). The top level has `description` only.
+const std::vector<SectionKeys>& known_keys();
+
 /// A parsed, validated scene with every default filled in.
 struct Scene {
   std::string source;                  ///< where it came from (file path), for messages

@@ -1,6 +1,9 @@
 // Scene parsing: defaults, strictness (unknown keys, types, ranges, with file:line), overrides,
 // and the resolved echo parsing back to the same scene.
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -369,6 +372,64 @@ TEST(Scene, MeshAndFlowKeysAreChecked) {
 
 TEST(Scene, MissingFileIsAnInputError) {
   EXPECT_THROW(load_scene("/nonexistent/scene.toml"), common::InputError);
+}
+
+// One list of keys (known_keys) for the parser, the echo and the reference: docs/scene-reference.md lists every
+// key of every section, in that order, and no other; the resolved echo writes no other.
+TEST(SceneKeys, TheReferenceListsEveryKeyAndNoOther) {
+  std::ifstream in(std::string(POREPACK_TEST_DATA) + "/../../docs/scene-reference.md");
+  ASSERT_TRUE(in) << "docs/scene-reference.md";
+  std::vector<SectionKeys> documented;
+  std::vector<std::string> top;
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.rfind("## `[", 0) == 0) {
+      section = line.substr(5, line.find(']') - 5);
+      documented.push_back({section, {}});
+    } else if (line.rfind("## Top level", 0) == 0) {
+      section = "";
+    } else if (line.rfind("## ", 0) == 0) {
+      section = "-";  // prose sections hold no key rows
+    } else if (line.rfind("| `", 0) == 0 && section != "-") {
+      const std::string key = line.substr(3, line.find('`', 3) - 3);
+      (section.empty() ? top : documented.back().keys).push_back(key);
+    }
+  }
+  EXPECT_EQ(top, std::vector<std::string>{"description"});
+  ASSERT_EQ(documented.size(), known_keys().size());
+  for (std::size_t i = 0; i < documented.size(); ++i) {
+    EXPECT_EQ(documented[i].section, known_keys()[i].section);
+    EXPECT_EQ(documented[i].keys, known_keys()[i].keys) << "[" << known_keys()[i].section << "]";
+  }
+}
+
+TEST(SceneKeys, TheEchoWritesKnownKeysOnlyAndTheParserTakesThemAll) {
+  auto known = [](const std::string& section, const std::string& key) {
+    for (const auto& s : known_keys())
+      if (s.section == section) return std::find(s.keys.begin(), s.keys.end(), key) != s.keys.end();
+    return false;
+  };
+  for (const std::string& text :
+       {kMinimal + "[flow]\naccuracy = \"standard\"\ntolerance = 1e-6\n[mesh]\nbox_z = [1e-3, 3e-3]\ncontacts = \"shrink\"\n",
+        std::string("[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"fcc\"\nsolid_fraction = 0.5\n[flow]\n"),
+        kMinimal + "[correlation]\nlengths = [2e-3, 2e-3, 1e-3]\nseed = 4\n[analysis]\nradius_class_edges = [0, 1e-4, 1e-3]\n"}) {
+    const std::string echo = to_toml(parse_scene(text, "s.toml"));
+    std::istringstream lines(echo);
+    std::string line, section;
+    while (std::getline(lines, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == ' ' || line[0] == ']') continue;
+      if (line[0] == '[') {
+        section = line.substr(1, line.find(']') - 1);
+        continue;
+      }
+      const std::string key = line.substr(0, line.find(' '));
+      if (section.empty()) EXPECT_EQ(key, "description");
+      else EXPECT_TRUE(known(section, key)) << "[" << section << "] " << key << " in\n" << echo;
+    }
+  }
+  for (const auto& s : known_keys())
+    for (const auto& k : s.keys) EXPECT_THAT(error_of(kMinimal, {s.section + "." + k + "=0"}), ::testing::Not(HasSubstr("unknown key")))
+        << s.section << "." << k;
 }
 
 }  // namespace
