@@ -2,7 +2,9 @@
 // and the resolved echo parsing back to the same scene.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gmock/gmock.h>
@@ -430,6 +432,63 @@ TEST(SceneKeys, TheEchoWritesKnownKeysOnlyAndTheParserTakesThemAll) {
   for (const auto& s : known_keys())
     for (const auto& k : s.keys) EXPECT_THAT(error_of(kMinimal, {s.section + "." + k + "=0"}), ::testing::Not(HasSubstr("unknown key")))
         << s.section << "." << k;
+}
+
+// The defaults the reference states are the ones the parser fills in: each key whose default cell is a plain value
+// (a number, a quoted string, a boolean, an array) against the resolved echo of a scene that leaves it out.
+TEST(SceneKeys, TheReferencesDefaultsAreTheParsers) {
+  // The echoes of scenes that give as few keys as they can: a random packing with [mesh] and [flow], and a lattice.
+  std::map<std::string, std::string> echoed;
+  for (const std::string& text :
+       {kMinimal + "[mesh]\n[flow]\n[correlation]\nlengths = [2e-3, 2e-3, 1e-3]\n",
+        std::string("[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n[packing]\nlattice = \"sc\"\nsolid_fraction = 0.3\n")}) {
+    std::istringstream lines(to_toml(parse_scene(text, "s.toml")));
+    std::string line, section;
+    while (std::getline(lines, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (line[0] == '[') {
+        section = line.substr(1, line.find(']') - 1);
+        continue;
+      }
+      const auto eq = line.find(" = ");
+      std::string value = line.substr(eq + 3);
+      value = value.substr(0, value.find("  #"));
+      echoed.emplace(section + "." + line.substr(0, eq), value);
+    }
+  }
+  auto same = [](std::string doc, std::string echo) {
+    auto strip = [](std::string v) {
+      v.erase(std::remove(v.begin(), v.end(), ' '), v.end());
+      std::replace(v.begin(), v.end(), '\'', '"');
+      return v;
+    };
+    doc = strip(doc), echo = strip(echo);
+    char* end = nullptr;
+    const double d = std::strtod(doc.c_str(), &end);
+    if (end && *end == '\0' && !doc.empty()) return std::abs(d - std::strtod(echo.c_str(), nullptr)) <= 1e-12 * std::abs(d);
+    return doc == echo;
+  };
+  std::ifstream in(std::string(POREPACK_TEST_DATA) + "/../../docs/scene-reference.md");
+  std::string line, section;
+  int checked = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("## `[", 0) == 0) section = line.substr(5, line.find(']') - 5);
+    if (line.rfind("| `", 0) != 0 || section.empty()) continue;
+    std::vector<std::string> cells;
+    for (std::size_t at = 1, next; (next = line.find(" | ", at)) != std::string::npos; at = next + 3) cells.push_back(line.substr(at, next - at));
+    if (cells.size() < 3) continue;
+    const std::string key = cells[0].substr(2, cells[0].find('`', 2) - 2);
+    std::string def = cells[2];
+    if (def.size() > 2 && def.front() == '`' && def.back() == '`') def = def.substr(1, def.size() - 2);
+    const bool plain = def.find_first_of("(),;:") == std::string::npos && def.find(" or ") == std::string::npos &&
+                       def.find("from") == std::string::npos && def.rfind("required", 0) != 0 && def != "—" && def != "none";
+    const auto e = echoed.find(section + "." + key);
+    if (!plain || e == echoed.end()) continue;
+    ++checked;
+    EXPECT_TRUE(same(def, e->second)) << "[" << section << "] " << key << ": the reference says " << def << ", the parser " << e->second;
+  }
+  EXPECT_GE(checked, 25) << "too few defaults compared: has the reference's table changed shape?";
+  RecordProperty("defaults_compared", checked);
 }
 
 }  // namespace
