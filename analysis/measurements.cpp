@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
+
 #include "common/progress.hpp"
 #include "packer/cell_grid.hpp"
 
@@ -31,7 +33,7 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   const double d = m.mean_diameter;
   m.window = {spec.margin * d, m.top - spec.margin * d};
   if (!(m.window.thickness() > 0)) {
-    throw std::invalid_argument(fmt::format(
+    throw common::SettingError("analysis", "margin", fmt::format(
         "the packing is {:.4g} mean diameters thick, too thin for a bulk window with margin {} (needs more than {}); "
         "lower [analysis] margin or pack more spheres",
         m.top / d, spec.margin, 2 * spec.margin));

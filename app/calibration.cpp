@@ -36,9 +36,9 @@ Calibration calibrate_porosity_index(const scene::Scene& sc) {
     double porosity;
     try {
       porosity = analysis::measure(pilot, sc.analysis, sizes.median_radius()).porosity;
-    } catch (const std::invalid_argument& e) {
-      throw common::InputError(fmt::format("{}: [packing] pilot_count = {} is too small for a bulk window: {}", sc.source,
-                                           sc.packing.pilot_count, e.what()));
+    } catch (const common::SettingError& e) {  // the pilot's window, not the scene's: the pilot's size is the key
+      throw common::SettingError("packing", "pilot_count", fmt::format("{} is too small for a bulk window: {}", sc.packing.pilot_count, e.what()))
+          .in(sc.source);
     }
     c.pilots.push_back({index, porosity});
     fmt::print("  pilot: I = {:>4}  porosity {:.4f}\n", index, porosity);

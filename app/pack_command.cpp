@@ -143,8 +143,8 @@ int run_pack(const PackOptions& opt) {
   packer::CorrelationReport field_report;
   try {
     packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr, &field_report);
-  } catch (const std::invalid_argument& e) {
-    throw common::InputError(fmt::format("{}: {}", sc.source, e.what()));
+  } catch (const common::SettingError& e) {
+    throw e.in(sc.source);
   }
   const auto analysis_spec = analysis_spec_for(sc);
   if (correlated) {
@@ -174,8 +174,8 @@ int run_pack(const PackOptions& opt) {
     clock = {};
     try {
       info.rearrangement = packer::rearrange(packing, sc.rearrangement());
-    } catch (const std::invalid_argument& e) {
-      throw common::InputError(fmt::format("{}: [packing] {}", sc.source, e.what()));
+    } catch (const common::SettingError& e) {
+      throw e.in(sc.source);
     }
     info.timings["rearrangement"] = clock.seconds();
     info.stage = "packed";

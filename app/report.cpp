@@ -32,8 +32,8 @@ analysis::Measurements measure_for_scene(const packer::Packing& packing, const s
                                          const analysis::AnalysisSpec& spec) {
   try {
     return analysis::measure(packing, spec, scene.size_distribution().median_radius());
-  } catch (const std::invalid_argument& e) {
-    throw common::InputError(fmt::format("{}: [analysis] {}", scene.source, e.what()));
+  } catch (const common::SettingError& e) {
+    throw e.in(scene.source);
   }
 }
 

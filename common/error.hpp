@@ -34,6 +34,22 @@ class InputError : public Error {
   int exit_code() const noexcept override { return 3; }
 };
 
+/// A scene key whose value the code that uses it refuses (a check the scene parser cannot make: the field too
+/// large to draw, a run-away packing, a window or box the packing cannot fill). Thrown where the check is made,
+/// naming the key; `what()` is "[section] key: message". The command that read the scene adds its file (`in`).
+class SettingError : public InputError {
+ public:
+  SettingError(std::string section, std::string key, const std::string& message)
+      : InputError(fmt::format("[{}] {}: {}", section, key, message)), section_(std::move(section)), key_(std::move(key)) {}
+  const std::string& section() const noexcept { return section_; }
+  const std::string& key() const noexcept { return key_; }
+  /// The same error, naming the scene file `source` it came from.
+  InputError in(const std::string& source) const { return InputError(fmt::format("{}: {}", source, what())); }
+
+ private:
+  std::string section_, key_;
+};
+
 /// porepack itself failed (a bug, a full disk, a failed write): exit code 1.
 class InternalError : public Error {
  public:

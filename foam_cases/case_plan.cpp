@@ -108,8 +108,8 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
         const auto [box, clearance] = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0);
         boxes.push_back(box);
         clearances.emplace_back(clearance);
-      } catch (const std::invalid_argument& e) {
-        throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+      } catch (const common::SettingError& e) {
+        throw e.in(sc.source);
       }
     }
     if (bulk.thickness() > 0) p.bulk_porosity = analysis::slab_porosity(packing, bulk);
@@ -141,8 +141,8 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
                                            spec.cells_per_diameter, half.cells_per_diameter, kConvergesFrom));
         b.coarse = meshing::plan_mesh(spheres, boxes[i], half);
       }
-    } catch (const std::invalid_argument& e) {
-      throw common::InputError(fmt::format("{}: [mesh] {}", sc.source, e.what()));
+    } catch (const common::SettingError& e) {
+      throw e.in(sc.source);
     }
     b.facts = p.facts;
     if (!sc.is_lattice()) b.facts["sauter_diameter"] = b.plan.sauter_diameter;

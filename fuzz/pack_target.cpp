@@ -161,7 +161,8 @@ PackOutcome pack_scene(const std::string& text) {
     check_packing(p, true, text, false);
     return {"", p.spheres.size()};
   }
-  // The libraries' refusals: common::Error, and std::invalid_argument, which the app names the scene for (issue 16).
+  // The libraries' refusals: common::Error (common::SettingError names the scene key), and std::invalid_argument, a
+  // precondition the scene parser is meant to have checked (the app reports it as an internal error).
   // A Finding is neither, and goes through.
   packer::Packing packing;
   try {

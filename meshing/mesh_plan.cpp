@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
+
 #include "common/interrupt.hpp"
 #include "common/progress.hpp"
 
@@ -78,7 +80,7 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
   plan.spec = spec;
   const auto tile = periodic_tile(spheres, box);
   if (tile.empty())
-    throw std::invalid_argument(fmt::format("the sample box z = [{}, {}] m holds no sphere centre", box.lo.z(), box.hi.z()));
+    throw common::SettingError("mesh", "box_z", fmt::format("the sample box z = [{}, {}] m holds no sphere centre", box.lo.z(), box.hi.z()));
   double sum_d = 0, sum_r2 = 0, sum_r3 = 0;
   for (const auto& s : tile) sum_d += 2 * s.radius, sum_r2 += s.radius * s.radius, sum_r3 += s.radius * s.radius * s.radius;
   plan.diameter = sum_d / static_cast<double>(tile.size());
@@ -94,7 +96,8 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
   plan.spheres = images_meeting_box(plan.tile.spheres, box);
   plan.bridges = bridge_images_meeting_box(plan.tile.bridges, box);
   std::tie(plan.location, plan.clearance) = pore_point(plan.spheres, plan.bridges, box, plan.cells);
-  if (!(plan.clearance > 0)) throw std::invalid_argument("the sample box has no pore space a background cell can reach");
+  if (!(plan.clearance > 0))
+    throw common::SettingError("mesh", "cells_per_diameter", "the sample box has no pore space a background cell can reach; give more cells");
   plan.estimated_cells = estimate_cells(plan);
   return plan;
 }

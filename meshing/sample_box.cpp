@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
+
 #include "packer/cell_grid.hpp"
 
 namespace porepack::meshing {
@@ -20,8 +22,8 @@ std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spher
     const double z = s.centre.z();
     if (z < box.lo.z() || z >= box.hi.z()) continue;
     if (2 * s.radius > size.minCoeff() * (1 + 1e-9))
-      throw std::invalid_argument(fmt::format("sphere {} (radius {} m) is wider than the sample box ({} x {} x {} m); "
-                                              "make the box larger",
+      throw common::SettingError("mesh", "box_z", fmt::format("sphere {} (radius {} m) is wider than the sample box ({} x {} x {} m); "
+                                                             "make the box larger",
                                               i + 1, s.radius, size.x(), size.y(), size.z()));
     PlacedSphere p;
     p.centre = {box.lo.x() + packer::wrap_periodic(s.centre.x() - box.lo.x(), size.x()),
@@ -149,7 +151,7 @@ std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& sp
   box.hi = box.lo + size;
   const auto tile = periodic_tile(spheres, box);
   if (tile.empty())
-    throw std::invalid_argument(fmt::format("no sphere centre lies in the box of height {} m from z = {} m", size.z(), z0));
+    throw common::SettingError("mesh", "box_z", fmt::format("no sphere centre lies in the box of height {} m from z = {} m", size.z(), z0));
   // The obstacles are relative to lo, so the clearest lateral offsets are added to it.
   const auto obs = obstacles(tile, box, near_gap);
   FaceClearance c;

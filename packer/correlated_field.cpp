@@ -8,6 +8,8 @@
 
 #include <fftw3.h>
 #include <fmt/format.h>
+
+#include "common/error.hpp"
 #include <gsl/gsl_randist.h>
 
 #include "common/interrupt.hpp"
@@ -70,8 +72,8 @@ void refuse_a_covariance_beyond_ten_minutes(const FieldSpec& s, int m, const std
   terms += m * sx * sy;
   const double seconds = terms * kSecondsPerCovarianceTerm;
   if (seconds <= kMaxCovarianceSeconds) return;
-  throw std::invalid_argument(fmt::format(
-      "[correlation] lengths = [{}, {}, {}] m on a {} x {} m domain: the periodic field's covariance would sum {:.3g} image terms, "
+  throw common::SettingError("correlation", "lengths", fmt::format(
+      "[{}, {}, {}] m on a {} x {} m domain: the periodic field's covariance would sum {:.3g} image terms, "
       "about {:.3g} minutes on one core (at most 10); lengths beyond the domain add little but images (a length of {} periods sums {:.0f} images "
       "an axis); give lengths of at most a few domain widths, or a larger [correlation] grid_spacing (now {} m)",
       s.length_x, s.length_y, s.length_z, s.size_x, s.size_y, terms, seconds / 60, s.length_x / s.size_x,
@@ -131,7 +133,8 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
   f.dy = s.size_y / f.ny;
   f.dz = s.size_z / (f.nz - 1);
   const double cells = static_cast<double>(f.nx) * f.ny * f.nz;
-  if (cells > 4e8) throw std::invalid_argument(fmt::format("a field of {:.3g} nodes is too large; use a larger grid_spacing", cells));
+  if (cells > 4e8)
+    throw common::SettingError("correlation", "grid_spacing", fmt::format("a field of {:.3g} nodes is too large; give a larger one", cells));
 
   constexpr double cut = kImageCut;
   const auto tx = axis_terms(f.nx, f.dx, s.size_x, s.length_x, cut);
@@ -181,8 +184,8 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
     f.min_eigenvalue = lo / hi;
     if (f.min_eigenvalue >= -1e-12) break;
     if (m >= 8 * f.nz)
-      throw std::invalid_argument(fmt::format(
-          "[correlation] lengths: l_cz = {} m against a field {:.3g} m deep (the packing's initial depth): no circulant embedding "
+      throw common::SettingError("correlation", "lengths", fmt::format(
+          "l_cz = {} m against a field {:.3g} m deep (the packing's initial depth): no circulant embedding "
           "along z up to {} nodes is non-negative (smallest eigenvalue {:.3g} of the largest), so the field cannot be drawn exactly; "
           "give a shorter l_cz or a deeper packing (more spheres)",
           s.length_z, s.size_z, m, f.min_eigenvalue));

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
+
 #include "common/interrupt.hpp"
 #include "common/progress.hpp"
 #include "packer/random_stream.hpp"
@@ -136,7 +138,7 @@ class Rearranger {
   }
 
   [[noreturn]] void throw_too_many_moves() const {
-    throw std::invalid_argument(fmt::format(
+    throw common::SettingError("packing", "max_moves", fmt::format(
         "the packing has taken {} overlap-removal moves by its sphere {} of {} (in settling order), more than the {} allowed for "
         "{} spheres with {} stable sites each; with max_moves = {} moves before a kick and moves of at most {:.3g} m (max_step) "
         "locked-in spheres move on for long: lower max_moves or raise max_step (defaults 100 and 1 r_o)",
@@ -144,7 +146,7 @@ class Rearranger {
   }
 
   [[noreturn]] void throw_stuck(const Vec3& p, double r) const {
-    throw std::invalid_argument(fmt::format(
+    throw common::SettingError("packing", "max_moves", fmt::format(
         "sphere {} of {} in settling order (radius {:.4g} m, now at z = {:.4g} m) still overlaps its neighbours after {} overlap-removal moves and {} kicks "
         "of its own; with max_moves = {} moves before a kick and moves of at most {:.3g} m (max_step) it may never come free: "
         "lower max_moves or raise max_step (defaults 100 and 1 r_o)",

@@ -220,7 +220,7 @@ TEST_F(Cli, FailureLeavesNothingBehind) {
   // have been, fails after the packing, inside the output stage.
   const auto r = run("pack " + scene() + " -o " + out("p") + " --set analysis.margin=8");
   EXPECT_EQ(r.code, 3);
-  EXPECT_THAT(r.output, HasSubstr("[analysis] the packing is"));
+  EXPECT_THAT(r.output, HasSubstr("small.toml: [analysis] margin: the packing is"));
   EXPECT_EQ(entries(), 0u);
 }
 
@@ -391,7 +391,7 @@ TEST_F(Cli, AFullDiskLeavesNothingHalfWritten) {
 TEST_F(Cli, ARunawayMoveCountEndsWithAClearError) {
   const auto r = run("pack " + scene() + " -o " + out("m") + " --set packing.max_moves=100000000");
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("small.toml: [packing] the packing has taken 7000001 overlap-removal moves"));
+  EXPECT_THAT(r.output, HasSubstr("small.toml: [packing] max_moves: the packing has taken 7000001 overlap-removal moves"));
   EXPECT_THAT(r.output, HasSubstr("lower max_moves or raise max_step"));
   EXPECT_EQ(entries(), 0u);
 }

@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "common/error.hpp"
 #include "meshing/contact_treatment.hpp"
 #include "meshing/mesh_plan.hpp"
 #include "meshing/sample_box.hpp"
@@ -115,7 +116,7 @@ TEST(PeriodicSample, SphereOnTheCornerHasEightImages) {
 
 TEST(PeriodicSample, RejectsASphereWiderThanTheBox) {
   const Box box{Vec3(0, 0, 0), Vec3(1, 1, 1)};
-  EXPECT_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.6}}, box), std::invalid_argument);
+  EXPECT_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.6}}, box), common::SettingError);
   EXPECT_NO_THROW(periodic_tile({{Vec3(0.5, 0.5, 0.5), 0.5}}, box));  // SC at touching
 }
 
@@ -206,7 +207,7 @@ TEST(FaceClearance, AFixedOriginIsKeptAndAGrazedFaceIsAvoided) {
   const auto [fixed, fixed_clear] = clearest_box(spheres, size, std::array<double, 2>{0, 0}, 0);
   EXPECT_EQ(fixed.lo, Vec3(0, 0, 0));
   EXPECT_LT(fixed_clear.faces[1], 1e-8);
-  EXPECT_THROW(clearest_box(spheres, size, std::nullopt, 10), std::invalid_argument);  // no centre there
+  EXPECT_THROW(clearest_box(spheres, size, std::nullopt, 10), common::SettingError);  // no centre there
 }
 
 TEST(StackedFloors, DisjointWithEqualGapsInsideTheSlab) {
@@ -312,7 +313,7 @@ TEST(MeshPlan, SimpleCubicCellsAndPorosity) {
   EXPECT_EQ(plan.spheres.size(), 1u);  // below touching nothing crosses the box
   const auto surface = build_surface(plan);
   EXPECT_TRUE(check_surface(surface).closed());
-  EXPECT_THROW(plan_mesh(spheres, Box{Vec3(0, 0, 5), Vec3(box.hi.x(), box.hi.y(), 6)}, spec), std::invalid_argument);  // empty box
+  EXPECT_THROW(plan_mesh(spheres, Box{Vec3(0, 0, 5), Vec3(box.hi.x(), box.hi.y(), 6)}, spec), common::SettingError);  // empty box
 }
 
 TEST(MeshPlan, CountsTheSpheresUnderFourCellsAcross) {
