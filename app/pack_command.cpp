@@ -9,7 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "analysis/radius_correlation.hpp"
-#include "app/calibration.hpp"
+#include "analysis/calibration.hpp"
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "common/file_output.hpp"
@@ -129,7 +129,16 @@ int run_pack(const PackOptions& opt) {
   if (sc.packing.target_porosity && sc.packing.rearrange) {
     fmt::print("  calibrating the porosity index for target porosity {} on {}-sphere pilots\n", *sc.packing.target_porosity,
                sc.packing.pilot_count);
-    const auto cal = calibrate_porosity_index(sc);
+    const analysis::PilotSpec pilots{*sc.packing.target_porosity, sc.packing.pilot_count, sc.packing.initial_porosity, sc.packing.seed,
+                                     sc.rearrangement(), sc.analysis};
+    analysis::Calibration cal;
+    try {
+      cal = analysis::calibrate_porosity_index(pilots, sc.size_distribution(), [](const analysis::Pilot& pilot) {
+        fmt::print("  pilot: I = {:>4}  porosity {:.4f}\n", pilot.porosity_index, pilot.porosity);
+      });
+    } catch (const common::SettingError& e) {
+      throw e.in(sc.source);
+    }
     sc.packing.porosity_index = cal.porosity_index;
     io::RunInfo::Calibration c{cal.target, {}, cal.porosity_index};
     for (const auto& pilot : cal.pilots) c.pilots.emplace_back(pilot.porosity_index, pilot.porosity);

@@ -99,7 +99,7 @@ TEST_F(Cli, TargetPorosityIsCalibratedAndReported) {
   // Out of reach: refused with the range the index spans.
   const auto far = run("pack " + scene() + " -o " + out("q") + sets + " --set packing.target_porosity=0.30");
   EXPECT_EQ(far.code, 3);
-  EXPECT_THAT(far.output, HasSubstr("target_porosity = 0.3 is outside what the porosity index reaches"));
+  EXPECT_THAT(far.output, HasSubstr("[packing] target_porosity: 0.3 is outside what the porosity index reaches"));
   EXPECT_FALSE(fs::exists(dir_ / "q"));
 }
 
@@ -766,6 +766,47 @@ TEST_F(Cli, FlowKeysThatKeepTheMeshLeaveEveryMeshingFileAlike) {
     for (const auto& f : meshing_files) differs = differs || slurp(dir_ / name / f) != slurp(dir_ / "c0" / f);
     EXPECT_TRUE(differs) << set;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A step of the case's Allrun that fails (OpenFOAM replaced by stubs, blockMesh failing): porepack run stops with
+// exit code 4 naming the folder and its logs, keeps no record of the stage, and the next run starts there.
+TEST_F(Cli, RunStopsAtAFailedStepAndGoesOnThereNextTime) {
+  std::ofstream(dir_ / "flow.toml") << slurp(scene()) << "\n[flow]\naccuracy = \"draft\"\n[mesh]\ncells_per_diameter = 6\n";
+  const fs::path bin = dir_ / "stub-bin";
+  fs::create_directories(bin);
+  for (const char* app : {"blockMesh", "snappyHexMesh", "createPatch", "checkMesh", "simpleFoam", "surfaceCheck", "foamDictionary", "topoSet",
+                          "subsetMesh", "decomposePar"}) {
+    std::ofstream(bin / app) << "#!/usr/bin/env bash\n"
+                             << (std::string(app) == "blockMesh" ? "echo 'blockMesh: stub failure' >&2; exit 1\n"
+                                                                 : "echo 'Surface is closed.'; echo 'Surface has no illegal triangles.'\n");
+    fs::permissions(bin / app, fs::perms::owner_all);
+  }
+  const std::string with_stubs = "PATH=" + bin.string() + ":$PATH ";
+  auto run_with_stubs = [&](const std::string& args) {
+    const std::string cmd = with_stubs + std::string(POREPACK_BINARY) + " --quiet " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int status = pclose(p);
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  };
+  const auto r = run_with_stubs("run " + out("flow.toml") + " -o " + out("r"));
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the mesh stage: ./Allrun -np 1 -mesh in"));
+  EXPECT_THAT(r.output, HasSubstr("log.*"));
+  const auto record = nlohmann::json::parse(slurp(dir_ / "r/run.json"));
+  std::vector<std::string> finished;
+  for (const auto& s : record["stages"]) finished.push_back(s["name"]);
+  EXPECT_THAT(finished, ::testing::ElementsAre("pack", "case"));
+  const auto again = run_with_stubs("run " + out("flow.toml") + " -o " + out("r") + " --dry-run");
+  EXPECT_THAT(again.output, HasSubstr("pack               reuse"));
+  EXPECT_THAT(again.output, HasSubstr("case               reuse"));
+  EXPECT_THAT(again.output, ::testing::ContainsRegex("mesh +run .*not run yet here"));
 }
 
 }  // namespace

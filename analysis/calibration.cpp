@@ -1,0 +1,66 @@
+#include "analysis/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "packer/initial_placement.hpp"
+
+namespace porepack::analysis {
+
+namespace {
+// The pilot's cube is sized for this porosity, about a dense packing's, so that it is about as tall as wide.
+constexpr double kPilotPorosity = 0.42;
+// Half the spread between neighbouring pilots is as close as the index can get: a target this far beyond the
+// pilots' range is still taken.
+constexpr double kSlack = 0.002;
+}  // namespace
+
+Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDistribution& sizes,
+                                     const std::function<void(const Pilot&)>& on_pilot) {
+  Calibration c;
+  c.target = spec.target_porosity;
+  const double n = static_cast<double>(spec.pilot_count);
+  const double solid = n * 4.0 / 3.0 * std::numbers::pi * sizes.moment(3);
+  const double width = std::cbrt(solid / (1 - kPilotPorosity));
+  const packer::PlacementSpec place{width, width, std::nullopt, spec.pilot_count, spec.initial_porosity, spec.seed};
+
+  const int ns = spec.rearrangement.stable_sites;
+  std::vector<int> ladder;
+  for (int i : {1, 2, 3, 5, 8, 12, 16, 20, 30, 50, 100, 200, 500, 1000})
+    if (i < ns) ladder.push_back(i);
+  ladder.push_back(ns);
+  for (int index : ladder) {
+    auto pilot = packer::place_initial(place, sizes);
+    auto rearrangement = spec.rearrangement;
+    rearrangement.porosity_index = index;
+    packer::rearrange(pilot, rearrangement);
+    double porosity;
+    try {
+      porosity = measure(pilot, spec.analysis, sizes.median_radius()).porosity;
+    } catch (const common::SettingError& e) {  // the pilot's window: the pilot's size is what to change
+      throw common::SettingError("packing", "pilot_count", fmt::format("{} is too small for a bulk window: {}", spec.pilot_count, e.what()));
+    }
+    c.pilots.push_back({index, porosity});
+    if (on_pilot) on_pilot(c.pilots.back());
+  }
+  double lo = c.pilots.front().porosity, hi = lo;
+  for (const auto& p : c.pilots) lo = std::min(lo, p.porosity), hi = std::max(hi, p.porosity);
+  if (c.target < lo - kSlack || c.target > hi + kSlack)
+    throw common::SettingError(
+        "packing", "target_porosity",
+        fmt::format("{} is outside what the porosity index reaches for this size distribution: {:.4f} to {:.4f} on {}-sphere pilot "
+                    "packings with stable_sites = {} and initial_porosity = {}",
+                    c.target, lo, hi, spec.pilot_count, ns, spec.initial_porosity));
+  const Pilot* best = &c.pilots.front();
+  for (const auto& p : c.pilots)
+    if (std::abs(p.porosity - c.target) < std::abs(best->porosity - c.target)) best = &p;
+  c.porosity_index = best->porosity_index;
+  c.pilot_porosity = best->porosity;
+  return c;
+}
+
+}  // namespace porepack::analysis

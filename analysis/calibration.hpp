@@ -1,0 +1,46 @@
+#pragma once
+// [packing] target_porosity: the porosity index I (Sec. III.B) that gives a wanted bulk porosity, chosen on pilot
+// packings of the scene's sizes and rearrangement controls, each measured as the packing will be.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "analysis/measurements.hpp"
+#include "packer/rearrangement.hpp"
+#include "packer/size_distribution.hpp"
+
+namespace porepack::analysis {
+
+/// One pilot packing: the index tried and the bulk porosity it gave.
+struct Pilot {
+  int porosity_index;
+  double porosity;
+};
+
+/// The pilots and the index chosen.
+struct Calibration {
+  double target = 0;
+  std::vector<Pilot> pilots;
+  int porosity_index = 1;  ///< the I whose pilot porosity is nearest the target
+  double pilot_porosity = 0;
+};
+
+/// What the pilots are made of.
+struct PilotSpec {
+  double target_porosity = 0;            ///< the bulk porosity wanted
+  std::uint64_t pilot_count = 4000;      ///< spheres in each pilot
+  double initial_porosity = 0.45;        ///< phi_0 of Eq. 3.3
+  std::uint64_t seed = 1;                ///< the scene's seed, the same for every pilot
+  packer::RearrangementSpec rearrangement;  ///< the scene's controls; porosity_index is the one varied
+  AnalysisSpec analysis;                 ///< how each pilot's bulk porosity is measured
+};
+
+/// Packs `pilot_count` spheres of `sizes` in a cube about as tall as wide for a ladder of I from 1 to N_s
+/// (rearrangement.stable_sites) and picks the I whose bulk porosity is nearest the target; `on_pilot` hears of
+/// each pilot as it is measured. A target the pilots do not reach (to 0.002) is a common::SettingError naming
+/// [packing] target_porosity with the range they reach; pilots too small for a bulk window, one naming
+/// [packing] pilot_count.
+Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDistribution& sizes,
+                                     const std::function<void(const Pilot&)>& on_pilot = {});
+
+}  // namespace porepack::analysis
