@@ -196,6 +196,23 @@ void write_run_record(const fs::path& file, const RunRecord& record) {
   fs::rename(temp, file);
 }
 
+namespace {
+// A folder porepack wrote, with every file its marker lists still there.
+bool whole_output(const fs::path& dir) {
+  std::ifstream in(dir / io::kOutputMarker);
+  if (!in) return false;
+  try {
+    const auto marker = nlohmann::json::parse(in);
+    std::error_code ec;
+    for (const auto& f : marker.at("files"))
+      if (!fs::exists(dir / f.get<std::string>(), ec)) return false;
+    return true;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 bool stage_complete_on_disk(const fs::path& root, const Stage& stage) {
   std::error_code ec;
   const fs::path dir = root / stage.folder;
@@ -203,9 +220,9 @@ bool stage_complete_on_disk(const fs::path& root, const Stage& stage) {
   const auto extrapolate = stage.inputs.find("flow.extrapolate");
   const bool coarse = extrapolate != stage.inputs.end() && extrapolate->second == "true";
   switch (stage.kind) {
-    case StageKind::pack: return has(dir / io::kOutputMarker) && has(dir / "packing.csv");
+    case StageKind::pack:
     case StageKind::surfaces:
-    case StageKind::case_files: return has(dir / io::kOutputMarker);
+    case StageKind::case_files: return whole_output(dir);
     case StageKind::mesh: {
       auto meshed = [&](const fs::path& d) {
         return has(d / "log.checkMesh") && (has(d / "constant/polyMesh/owner") || has(d / "processor0/constant/polyMesh/owner"));

@@ -92,8 +92,8 @@ void write_run_record(const std::filesystem::path& file, const RunRecord& record
 
 /// Whether a stage's output is all in the run folder `root` (stage_complete_on_disk for the real files).
 using OutputCheck = std::function<bool(const Stage&)>;
-/// The files a finished stage leaves: its folder's porepack marker (pack, surfaces, case), the mesh and
-/// checkMesh's log (mesh), simpleFoam's log (solve), results.json (permeability).
+/// The files a finished stage leaves: every file its folder's porepack marker lists (pack, surfaces, case), the
+/// mesh and checkMesh's log (mesh), simpleFoam's log (solve), results.json (permeability).
 bool stage_complete_on_disk(const std::filesystem::path& root, const Stage& stage);
 
 /// What a run does with a stage.

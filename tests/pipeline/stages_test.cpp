@@ -251,6 +251,13 @@ TEST_F(RunRecordFile, CompleteOnlyWhenTheOutputIsThere) {
   fs::create_directories(dir_ / "case/processor0/constant/polyMesh");
   std::ofstream(dir_ / "case/processor0/constant/polyMesh/owner") << "";
   EXPECT_TRUE(pipeline::stage_complete_on_disk(dir_, s[2])) << "decomposed";
+  // A folder porepack wrote is complete while every file its marker lists is there.
+  fs::create_directories(dir_ / "packing");
+  std::ofstream(dir_ / "packing/.porepack-output.json") << R"({"written_by": "porepack", "files": ["packing.csv", "stats.json"]})";
+  std::ofstream(dir_ / "packing/packing.csv") << "x,y,z,r\n";
+  EXPECT_FALSE(pipeline::stage_complete_on_disk(dir_, s[0])) << "stats.json is missing";
+  std::ofstream(dir_ / "packing/stats.json") << "{}";
+  EXPECT_TRUE(pipeline::stage_complete_on_disk(dir_, s[0]));
 }
 
 }  // namespace
