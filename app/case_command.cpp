@@ -86,9 +86,7 @@ Planned plan_for(const MeshOptions& opt) {
   }
   p.plan = foam_cases::plan_case(p.loaded.scene, p.loaded.packing, p.loaded.csv);
   for (const auto& w : p.plan.warnings) fmt::print(stderr, "warning: {}\n", w);
-  auto sc = p.loaded.scene;
-  sc.has_flow = true;  // a case's scene says how it was meshed and solved
-  p.scene_toml = scene::to_toml(sc, {fmt::format("meshed from {}", p.loaded.csv.string())});
+  p.scene_toml = scene::to_toml(p.plan.scene, {fmt::format("meshed from {}", p.loaded.csv.string())});
   return p;
 }
 
@@ -354,19 +352,6 @@ int run_case(const MeshOptions& opt) {
 
 namespace {
 
-// Writes `text` to `file` through a temporary beside it, so that a failed write leaves no half file.
-void write_atomically(const fs::path& file, const std::string& text) {
-  const fs::path temp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
-  try {
-    common::write_file(temp, text);
-  } catch (const common::Error&) {
-    std::error_code ec;
-    fs::remove(temp, ec);
-    throw;
-  }
-  fs::rename(temp, file);
-}
-
 // porepack permeability on a set of sample boxes: each box's results.json, then the set's with `medium`.
 // Refuses, before anything is read, results.json files an earlier call wrote, unless --force.
 void refuse_existing(const std::vector<fs::path>& files, bool force) {
@@ -381,9 +366,9 @@ int run_sample_set_permeability(const PermeabilityOptions& opt, const std::vecto
   refuse_existing(targets, opt.force);
   std::vector<std::string> texts;
   for (const auto& f : folders) texts.push_back(foam_cases::permeability_results(opt.case_dir / f));  // all read before any is written
-  for (std::size_t i = 0; i < folders.size(); ++i) write_atomically(targets[i + 1], texts[i]);
+  for (std::size_t i = 0; i < folders.size(); ++i) common::write_file_atomically(targets[i + 1], texts[i]);
   const std::string text = foam_cases::sample_set_results(opt.case_dir, folders, texts);
-  write_atomically(targets[0], text);
+  common::write_file_atomically(targets[0], text);
   const auto j = nlohmann::json::parse(text);
   for (const auto& s : j["samples"])
     fmt::print("{}: k = {:.6g} m^2, k/D^2 = {:.6g}, porosity {:.5f} as packed, {} spheres, {} cells{}\n", s["folder"].get<std::string>(),
@@ -412,7 +397,7 @@ int run_permeability(const PermeabilityOptions& opt) {
   const fs::path results = opt.case_dir / "results.json";
   refuse_existing({results}, opt.force);
   const std::string text = foam_cases::permeability_results(opt.case_dir);
-  write_atomically(results, text);
+  common::write_file_atomically(results, text);
   const auto j = nlohmann::json::parse(text);
   const auto& k = j["permeability"];
   fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} (D = {:.6g} m)\n", k["direction"].get<std::string>(),

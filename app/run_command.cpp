@@ -33,6 +33,12 @@ namespace {
 // Where a killed case stage left the case it was replacing (the mesh moved out of it first).
 constexpr const char* kPreviousCase = ".case.previous";
 
+// The options of `porepack mesh` or `case` on the run's packing, written to `output` (replacing it: the plan
+// has checked that porepack may).
+MeshOptions on_the_packing(const RunOptions& opt, const fs::path& root, const fs::path& output) {
+  return {root / pipeline::kPackingFolder, opt.scene, output, opt.overrides, true, false, opt.cluster};
+}
+
 // A folder as the user reads it: "run/case/".
 std::string folder_text(const fs::path& p) {
   std::string s = p.lexically_normal().string();
@@ -176,9 +182,8 @@ void write_case_keeping_meshes(const RunOptions& opt, const fs::path& root, cons
       throw common::InputError(fmt::format("porepack may not replace {}: {}", case_dir.string(), why));
     fs::rename(case_dir, previous);
   }
-  MeshOptions m{root / pipeline::kPackingFolder, opt.scene, case_dir, opt.overrides, true, false, opt.cluster};
   try {
-    run_case(m);
+    run_case(on_the_packing(opt, root, case_dir));
   } catch (...) {
     if (keep && !fs::exists(fs::symlink_status(case_dir, ec))) fs::rename(previous, case_dir);  // the case and its mesh, as they were
     throw;
@@ -200,7 +205,7 @@ void run_stage(const RunOptions& opt, const fs::path& root, const pipeline::Stag
   const std::string np = std::to_string(opt.np);
   switch (stage.kind) {
     case StageKind::pack: run_pack({opt.scene, dir, opt.overrides, true, false}); return;
-    case StageKind::surfaces: run_mesh({root / pipeline::kPackingFolder, opt.scene, dir, opt.overrides, true, false, opt.cluster}); return;
+    case StageKind::surfaces: run_mesh(on_the_packing(opt, root, dir)); return;
     case StageKind::case_files: write_case_keeping_meshes(opt, root, plan); return;
     case StageKind::mesh:
       run_script(dir, {"./Allclean"}, stage.name);  // what an earlier, stopped Allrun left
@@ -255,7 +260,7 @@ void print_results(const fs::path& root, bool flow) {
 
 // With --cluster: a case whose meshing needs more memory than this machine has is written, not meshed here.
 bool beyond_this_machine(const RunOptions& opt, const fs::path& root) {
-  const auto e = estimate_case({root / pipeline::kPackingFolder, opt.scene, root / pipeline::kCaseFolder, opt.overrides, false, false, true});
+  const auto e = estimate_case(on_the_packing(opt, root, root / pipeline::kCaseFolder));
   const double have = common::physical_memory_bytes();
   return e.cost && have > 0 && e.cost->snappy_bytes > have;
 }
@@ -284,7 +289,7 @@ int run_scene(const RunOptions& opt) {
   std::optional<CaseEstimate> estimate;
   const bool packed = !plan.front().run;
   if (packed && sc.flow_section)
-    estimate = estimate_case({root / pipeline::kPackingFolder, opt.scene, root / pipeline::kCaseFolder, opt.overrides, false, false, opt.cluster});
+    estimate = estimate_case(on_the_packing(opt, root, root / pipeline::kCaseFolder));
   print_plan(plan, estimate);
   if (estimate && estimate->cost)
     fmt::print("  meshing, from the estimate: about {:.2g} GB of memory, {:.0f} s serially or {:.0f} s on 2 ranks (docs/meshing.md)\n",

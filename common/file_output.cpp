@@ -37,4 +37,16 @@ void write_file(const std::filesystem::path& file, std::string_view text, bool e
   if (::close(fd) != 0) throw InternalError(write_failure(file, errno));
 }
 
+void write_file_atomically(const std::filesystem::path& file, std::string_view text) {
+  const std::filesystem::path temp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
+  try {
+    write_file(temp, text);
+  } catch (const Error&) {
+    std::error_code ec;
+    std::filesystem::remove(temp, ec);
+    throw;
+  }
+  std::filesystem::rename(temp, file);
+}
+
 }  // namespace porepack::common

@@ -12,6 +12,10 @@ namespace porepack::common {
 /// rather than 0666, less the umask. The parent folder must exist.
 void write_file(const std::filesystem::path& file, std::string_view text, bool executable = false);
 
+/// The same through a temporary file beside it (".NAME.tmp"), renamed over `file` once whole: a failed write leaves
+/// `file` as it was and no temporary.
+void write_file_atomically(const std::filesystem::path& file, std::string_view text);
+
 /// The text of a failed write of `file` for an error message: the path and strerror(errno), and for a
 /// full disk or a file-size limit what the user can do about it.
 std::string write_failure(const std::filesystem::path& file, int error_number);

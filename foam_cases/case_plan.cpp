@@ -62,8 +62,9 @@ FlowSpec flow_spec(const scene::Scene& sc) {
 
 CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, const std::filesystem::path& csv) {
   CasePlan p;
-  scene::Scene sc = scene;
-  sc.has_flow = true;  // a case's scene says how it was meshed and solved
+  p.scene = scene;
+  p.scene.has_flow = true;  // a case's scene says how it was meshed and solved
+  const auto& sc = p.scene;
   const auto& spheres = packing.spheres;
   std::vector<meshing::Box> boxes;
   std::vector<std::optional<meshing::FaceClearance>> clearances;  // packings only: a lattice's box is its period

@@ -26,6 +26,7 @@ struct BoxPlan {
 
 /// A whole case.
 struct CasePlan {
+  scene::Scene scene;          ///< the scene as the case records it: with [mesh] and [flow] (has_flow)
   std::vector<BoxPlan> boxes;  ///< one, or [flow] samples disjoint boxes from the bottom up
   double bulk_porosity = -1;   ///< of the packing's bulk window; -1 for a lattice
   nlohmann::json facts;        ///< what every box's case.json, and a sample set's, says of the lattice or packing, and the scene

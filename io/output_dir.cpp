@@ -78,6 +78,30 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
 
 }  // namespace
 
+std::optional<OutputRecord> read_output_record(const fs::path& folder, std::string* why) {
+  auto fail = [&](std::string text) -> std::optional<OutputRecord> {
+    if (why) *why = std::move(text);
+    return std::nullopt;
+  };
+  const fs::path marker = folder / kOutputMarker;
+  std::ifstream in(marker);
+  if (!in) return fail(fmt::format("porepack did not write it (it has no {})", kOutputMarker));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return fail(fmt::format("its {} is not porepack's", marker.string()));
+  }
+  if (!j.is_object() || !j.contains("files") || !j["files"].is_array()) return fail(fmt::format("its {} is not porepack's", marker.string()));
+  OutputRecord record;
+  for (const auto& f : j["files"])
+    if (f.is_string()) record.files.push_back(f.get<std::string>());
+  if (j.contains("derived") && j["derived"].is_array())
+    for (const auto& p : j["derived"])
+      if (p.is_string()) record.derived.push_back(p.get<std::string>());
+  return record;
+}
+
 std::string why_not_replaceable(const fs::path& folder, const std::vector<fs::path>& inputs) {
   std::error_code ec;
   const auto st = fs::symlink_status(folder, ec);
@@ -85,23 +109,11 @@ std::string why_not_replaceable(const fs::path& folder, const std::vector<fs::pa
   if (!fs::is_directory(st)) return "it is a file, not a folder porepack wrote";
   for (const auto& in : inputs)
     if (!in.empty() && is_within(in, folder)) return fmt::format("it holds this command's input '{}'", in.string());
-  const fs::path marker = folder / kOutputMarker;
-  std::ifstream in(marker);
-  if (!in) return fmt::format("porepack did not write it (it has no {})", kOutputMarker);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return fmt::format("its {} is not porepack's", marker.string());
-  }
-  if (!j.is_object() || !j.contains("files") || !j["files"].is_array()) return fmt::format("its {} is not porepack's", marker.string());
-  std::set<std::string> written;
-  for (const auto& f : j["files"])
-    if (f.is_string()) written.insert(f.get<std::string>());
-  std::vector<std::string> derived;
-  if (j.contains("derived") && j["derived"].is_array())
-    for (const auto& p : j["derived"])
-      if (p.is_string()) derived.push_back(p.get<std::string>());
+  std::string why;
+  const auto record = read_output_record(folder, &why);
+  if (!record) return why;
+  const std::set<std::string> written(record->files.begin(), record->files.end());
+  const auto& derived = record->derived;
   std::vector<std::string> foreign;
   for (const auto& p : relative_paths(folder)) {
     if (p == kOutputMarker || written.count(p)) continue;

@@ -1,6 +1,7 @@
 #pragma once
 // Output folders that appear whole or not at all, and that never replace what porepack did not write.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,14 @@ class OutputDir {
   std::vector<std::string> derived_;
   bool committed_ = false;
 };
+
+/// What porepack's marker in a folder records: the files it wrote there and what their scripts make (patterns).
+struct OutputRecord {
+  std::vector<std::string> files;    ///< relative paths
+  std::vector<std::string> derived;  ///< OutputDir::declare_derived's patterns
+};
+/// The record of `folder`, or none if it has no marker or one that is not porepack's (`why` then says which).
+std::optional<OutputRecord> read_output_record(const std::filesystem::path& folder, std::string* why = nullptr);
 
 /// Why porepack may not replace `folder` (empty if it may): it is not a folder, it has no marker, it
 /// holds files porepack did not write (named), or it holds one of `inputs`.

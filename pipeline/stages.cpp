@@ -191,25 +191,16 @@ void write_run_record(const fs::path& file, const RunRecord& record) {
   for (const auto& s : record.stages)
     j["stages"].push_back(
         {{"name", s.name}, {"fingerprint", s.fingerprint}, {"inputs", s.inputs}, {"seconds", s.seconds}, {"finished", s.finished}});
-  const fs::path temp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
-  common::write_file(temp, j.dump(2) + "\n");
-  fs::rename(temp, file);
+  common::write_file_atomically(file, j.dump(2) + "\n");
 }
 
 namespace {
 // A folder porepack wrote, with every file its marker lists still there.
 bool whole_output(const fs::path& dir) {
-  std::ifstream in(dir / io::kOutputMarker);
-  if (!in) return false;
-  try {
-    const auto marker = nlohmann::json::parse(in);
-    std::error_code ec;
-    for (const auto& f : marker.at("files"))
-      if (!fs::exists(dir / f.get<std::string>(), ec)) return false;
-    return true;
-  } catch (const nlohmann::json::exception&) {
-    return false;
-  }
+  const auto record = io::read_output_record(dir);
+  if (!record) return false;
+  std::error_code ec;
+  return std::all_of(record->files.begin(), record->files.end(), [&](const std::string& f) { return fs::exists(dir / f, ec); });
 }
 }  // namespace
 

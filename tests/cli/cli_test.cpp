@@ -25,8 +25,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(POREPACK_BINARY) + " --quiet " + args + " 2>&1";
+// `env`: variable assignments put before the command (PATH=...).
+Result run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + std::string(POREPACK_BINARY) + " --quiet " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -786,16 +787,7 @@ TEST_F(Cli, RunStopsAtAFailedStepAndGoesOnThereNextTime) {
     fs::permissions(bin / app, fs::perms::owner_all);
   }
   const std::string with_stubs = "PATH=" + bin.string() + ":$PATH ";
-  auto run_with_stubs = [&](const std::string& args) {
-    const std::string cmd = with_stubs + std::string(POREPACK_BINARY) + " --quiet " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    const int status = pclose(p);
-    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-  };
-  const auto r = run_with_stubs("run " + out("flow.toml") + " -o " + out("r"));
+  const auto r = run("run " + out("flow.toml") + " -o " + out("r"), with_stubs);
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_THAT(r.output, HasSubstr("the mesh stage: ./Allrun -np 1 -mesh in"));
   EXPECT_THAT(r.output, HasSubstr("log.*"));
@@ -803,7 +795,7 @@ TEST_F(Cli, RunStopsAtAFailedStepAndGoesOnThereNextTime) {
   std::vector<std::string> finished;
   for (const auto& s : record["stages"]) finished.push_back(s["name"]);
   EXPECT_THAT(finished, ::testing::ElementsAre("pack", "case"));
-  const auto again = run_with_stubs("run " + out("flow.toml") + " -o " + out("r") + " --dry-run");
+  const auto again = run("run " + out("flow.toml") + " -o " + out("r") + " --dry-run", with_stubs);
   EXPECT_THAT(again.output, HasSubstr("pack               reuse"));
   EXPECT_THAT(again.output, HasSubstr("case               reuse"));
   EXPECT_THAT(again.output, ::testing::ContainsRegex("mesh +run .*not run yet here"));

@@ -61,23 +61,24 @@ TEST(CasePlan, SamplesAreDisjointCubesStackedInTheBulkWindow) {
   EXPECT_EQ(p.boxes[1].facts["sample"]["of"], 2);
 }
 
-TEST(CasePlan, MoreSamplesThanTheWindowHoldsAreRefusedWithWhatFits) {
+// Why plan_case refuses the column with these overrides, or "accepted".
+std::string refusal(const std::vector<std::string>& sets) {
   try {
-    foam_cases::plan_case(scene_with({"flow.samples=4"}), column(), "p/packing.csv");
-    FAIL() << "accepted";
+    foam_cases::plan_case(scene_with(sets), column(), "p/packing.csv");
   } catch (const common::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("[flow] samples = 4"));
-    EXPECT_THAT(e.what(), HasSubstr("at most 2 samples")) << "three cubes fill the window with no gap between them";
+    return e.what();
   }
+  return "accepted";
+}
+
+TEST(CasePlan, MoreSamplesThanTheWindowHoldsAreRefusedWithWhatFits) {
+  const auto why = refusal({"flow.samples=4"});
+  EXPECT_THAT(why, HasSubstr("[flow] samples = 4"));
+  EXPECT_THAT(why, HasSubstr("at most 2 samples")) << "three cubes fill the window with no gap between them";
 }
 
 TEST(CasePlan, ABoxAboveThePackingIsRefusedAndOneOutsideTheBulkWindowSaid) {
-  try {
-    foam_cases::plan_case(scene_with({"mesh.box_z=[0.0, 0.01]"}), column(), "p/packing.csv");
-    FAIL() << "accepted";
-  } catch (const common::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("[mesh] box_z = [0, 0.01] reaches above the packing's top"));
-  }
+  EXPECT_THAT(refusal({"mesh.box_z=[0.0, 0.01]"}), HasSubstr("[mesh] box_z = [0, 0.01] reaches above the packing's top"));
   const auto p = foam_cases::plan_case(scene_with({"mesh.box_z=[0.0, 0.002]"}), column(), "p/packing.csv");
   ASSERT_EQ(p.warnings.size(), 1u);
   EXPECT_THAT(p.warnings[0], HasSubstr("leaves the bulk window"));
