@@ -364,29 +364,15 @@ int run_sample_set_permeability(const PermeabilityOptions& opt, const std::vecto
   std::vector<fs::path> targets{opt.case_dir / "results.json"};
   for (const auto& f : folders) targets.push_back(opt.case_dir / f / "results.json");
   refuse_existing(targets, opt.force);
-  std::vector<std::string> texts;
-  for (const auto& f : folders) texts.push_back(foam_cases::permeability_results(opt.case_dir / f));  // all read before any is written
-  for (std::size_t i = 0; i < folders.size(); ++i) common::write_file_atomically(targets[i + 1], texts[i]);
-  const std::string text = foam_cases::sample_set_results(opt.case_dir, folders, texts);
-  common::write_file_atomically(targets[0], text);
-  const auto j = nlohmann::json::parse(text);
-  for (const auto& s : j["samples"])
-    fmt::print("{}: k = {:.6g} m^2, k/D^2 = {:.6g}, porosity {:.5f} as packed, {} spheres, {} cells{}\n", s["folder"].get<std::string>(),
-               s["k_m2"].get<double>(), s["k_over_d2"].get<double>(), s["porosity_box_packed"].get<double>(), s["spheres"].get<long>(),
-               s["cells"].get<long>(), s["converged"].get<bool>() ? "" : ", NOT converged");
-  const auto& m = j["medium"];
-  const auto interval = m["k_interval_95"];
-  fmt::print("medium, from {} boxes: k = {:.6g} m^2 = {:.6g} darcy, standard error {:.3g} m^2 ({:.2f}%), 95% interval [{:.6g}, {:.6g}] m^2; "
-             "k/D^2 = {:.6g} (D = {:.6g} m); boxes' sd {:.2f}%\n",
-             m["samples"].get<int>(), m["k"].get<double>(), m["k_darcy"].get<double>(), m["k_standard_error"].get<double>(),
-             100 * m["k_relative_standard_error"].get<double>(), interval[0].get<double>(), interval[1].get<double>(),
-             m["k_over_d2"].get<double>(), m["diameter"].get<double>(), 100 * m["k_sd_between_boxes"].get<double>() / m["k"].get<double>());
-  if (!m["mesh_error"]["fine_minus_extrapolated"].is_null())
-    fmt::print("the boxes' k are extrapolated to h -> 0; their finer meshes were {:+.2f}% off on average\n",
-               100 * m["mesh_error"]["fine_minus_extrapolated"].get<double>());
+  std::vector<foam_cases::PermeabilityResult> boxes;
+  for (const auto& f : folders) boxes.push_back(foam_cases::permeability_results(opt.case_dir / f));  // all read before any is written
+  for (std::size_t i = 0; i < folders.size(); ++i) common::write_file_atomically(targets[i + 1], foam_cases::results_text(boxes[i]));
+  const auto set = foam_cases::sample_set_results(opt.case_dir, folders, boxes);
+  common::write_file_atomically(targets[0], foam_cases::results_text(set));
+  for (const auto& line : foam_cases::summary_lines(set)) fmt::print("{}\n", line);
   fmt::print("wrote {} and each box's results.json\n", targets[0].string());
   std::fflush(stdout);
-  for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+  for (const auto& w : set.warnings) fmt::print(stderr, "warning: {}\n", w);
   return 0;
 }
 
@@ -396,49 +382,12 @@ int run_permeability(const PermeabilityOptions& opt) {
   if (const auto folders = foam_cases::sample_folders(opt.case_dir); !folders.empty()) return run_sample_set_permeability(opt, folders);
   const fs::path results = opt.case_dir / "results.json";
   refuse_existing({results}, opt.force);
-  const std::string text = foam_cases::permeability_results(opt.case_dir);
-  common::write_file_atomically(results, text);
-  const auto j = nlohmann::json::parse(text);
-  const auto& k = j["permeability"];
-  fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} (D = {:.6g} m)\n", k["direction"].get<std::string>(),
-             k["m2"].get<double>(), k["darcy"].get<double>(), k["k_over_d2"].get<double>(), k["diameter"].get<double>());
-  if (j.contains("extrapolation")) {
-    const auto& e = j["extrapolation"];
-    fmt::print("extrapolated to h -> 0 from {:.6g} m^2 (this mesh) and {:.6g} m^2 (coarse/, cells {:.3g} times larger): the fine "
-               "mesh is {:+.2f}% off\n",
-               e["k_fine_m2"].get<double>(), e["k_coarse_m2"].get<double>(), e["cell_ratio"].get<double>(),
-               100 * e["fine_minus_extrapolated"].get<double>());
-  }
-  if (j.contains("tensor_m2")) {
-    fmt::print("tensor (m^2):\n");
-    for (const auto& row : j["tensor_m2"]) fmt::print("  {:12.5g} {:12.5g} {:12.5g}\n", row[0].get<double>(), row[1].get<double>(), row[2].get<double>());
-  }
-  const auto& por = j["porosity"];
-  fmt::print("porosity: mesh {:.5f}, box as packed {:.5f}{}\n", por["mesh"].get<double>(), por["box_packed"].get<double>(),
-             por.contains("packing_bulk") ? fmt::format(", packing bulk {:.5f}", por["packing_bulk"].get<double>()) : std::string());
-  fmt::print("{} cells; {} iterations, {}; Re = {:.3g} ({} flow)\n", j["mesh"]["cells"].get<long>(), j["iterations"].get<int>(),
-             j["converged"].get<bool>() ? "converged" : "NOT converged (max_iterations reached)",
-             j["runs"][0]["reynolds"].get<double>(), j["regime"].get<std::string>());
-  for (const auto& [name, ref] : j["references"].items()) {
-    if (name == "zick_homsy_1982")
-      fmt::print("Zick & Homsy (1982): k/a^2 = {:.5g}; porepack {:+.2f}%\n", ref["k_over_a2"].get<double>(), 100 * ref["relative_error"].get<double>());
-    if (name == "kozeny_carman")
-      fmt::print("Kozeny-Carman (d32 = {:.4g} m, porosity {:.4f}): {:.4g} m^2; porepack / KC = {:.3f}\n", ref["sauter_diameter"].get<double>(),
-                 ref["porosity"].get<double>(), ref["k_m2"].get<double>(), ref["ratio"].get<double>());
-  }
+  const auto r = foam_cases::permeability_results(opt.case_dir);
+  common::write_file_atomically(results, foam_cases::results_text(r));
+  for (const auto& line : foam_cases::summary_lines(r)) fmt::print("{}\n", line);
   fmt::print("wrote {}\n", results.string());
   std::fflush(stdout);  // the notes below follow the summary, also when both go to one log
-  if (const long bad = j["mesh"]["snappy_illegal_faces"].get<long>(); bad > 0)
-    fmt::print(stderr, "note: snappyHexMesh left {} illegal faces and checkMesh failed {} checks (log.snappyHexMesh, log.checkMesh)\n", bad,
-               j["mesh"]["checkMesh_failed_checks"].get<long>());
-  if (const long cut = j["mesh"]["cells_cut"].get<long>(); cut > 0)
-    fmt::print(stderr, "note: {} broken cells that snappyHexMesh left (inverted, or on wrongly oriented or folded faces) were cut out of the "
-                       "mesh (log.checkMesh, log.topoSet, log.checkMesh.cut)\n",
-               cut);
-  if (j["simplec_diverged"].get<bool>())
-    fmt::print(stderr, "note: simpleFoam diverged with SIMPLEC and was run again with under-relaxed SIMPLE (runs[].algorithm; "
-                       "log.simpleFoam.simplec); on a mesh where both converge their k differ by about 0.5% (docs/flow.md)\n");
-  for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+  for (const auto& note : foam_cases::notes(r)) fmt::print(stderr, "{}\n", note);
   return 0;
 }
 

@@ -21,6 +21,7 @@
 #include "common/progress.hpp"
 #include "common/subprocess.hpp"
 #include "foam_cases/case_writer.hpp"
+#include "foam_cases/results.hpp"
 #include "io/output_dir.hpp"
 #include "pipeline/stages.hpp"
 
@@ -240,22 +241,19 @@ void print_results(const fs::path& root, bool flow) {
   }
   if (!flow) return;
   const fs::path file = (root / pipeline::kCaseFolder / "results.json").lexically_normal();
-  const auto r = read_json(file);
-  if (!r) return;
-  const auto& j = *r;
-  if (j.contains("samples")) {  // a set of boxes (one box's results.json has a medium of one sample too)
-    const auto& m = j["medium"];
-    fmt::print("permeability of the medium, from {} boxes: k = {:.6g} m^2 = {:.6g} darcy, standard error {:.2f}% ({})\n",
-               m["samples"].get<int>(), m["k"].get<double>(), m["k_darcy"].get<double>(), 100 * m["k_relative_standard_error"].get<double>(),
-               file.string());
-  } else {
-    const auto& k = j["permeability"];
-    fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} ({})\n", k["direction"].get<std::string>(),
-               k["m2"].get<double>(), k["darcy"].get<double>(), k["k_over_d2"].get<double>(), file.string());
-    if (j.contains("tensor_m2"))
-      for (const auto& row : j["tensor_m2"])
-        fmt::print("  {:12.5g} {:12.5g} {:12.5g}  (tensor, m^2)\n", row[0].get<double>(), row[1].get<double>(), row[2].get<double>());
+  const auto results = foam_cases::read_results(file);
+  if (!results) return;
+  if (const auto* set = std::get_if<foam_cases::SampleSetResult>(&*results)) {
+    const auto& m = set->medium;
+    fmt::print("permeability of the medium, from {} boxes: k = {:.6g} m^2 = {:.6g} darcy, standard error {:.2f}% ({})\n", m.samples, m.k,
+               m.k / foam_cases::kDarcy, 100 * m.k_standard_error.value_or(0) / m.k, file.string());
+    return;
   }
+  const auto& r = std::get<foam_cases::PermeabilityResult>(*results);
+  fmt::print("permeability along {}: k = {:.6g} m^2 = {:.6g} darcy, k/D^2 = {:.6g} ({})\n", r.direction, r.k_m2, r.k_m2 / foam_cases::kDarcy,
+             r.k_m2 / (r.diameter * r.diameter), file.string());
+  if (r.tensor_m2)
+    for (const auto& row : *r.tensor_m2) fmt::print("  {:12.5g} {:12.5g} {:12.5g}  (tensor, m^2)\n", row[0], row[1], row[2]);
 }
 
 // With --cluster: a case whose meshing needs more memory than this machine has is written, not meshed here.

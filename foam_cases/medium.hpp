@@ -31,6 +31,7 @@ struct MediumPermeability {
   double porosity_box = 0;           ///< mean of the boxes' porosity as packed
   std::optional<double> fine_minus_extrapolated;  ///< mean over the boxes, where extrapolated: the mesh error of the finer mesh
   bool converged = true;             ///< every box converged
+  bool operator==(const MediumPermeability&) const = default;
 };
 
 /// The estimate from the boxes (at least one; each with k > 0 and a diameter > 0).

@@ -12,6 +12,7 @@
 
 #include "common/error.hpp"
 #include "foam_cases/medium.hpp"
+#include "foam_cases/results.hpp"
 #include "meshing/sample_box.hpp"
 
 namespace porepack::foam_cases {
@@ -20,7 +21,6 @@ namespace {
 
 using common::InputError;
 using nlohmann::json;
-constexpr double kDarcy = 9.869233e-13;  // m^2
 // A run whose k moved by more than this over its last tenth of iterations is reported as not converged in k.
 constexpr double kDriftWarning = 0.005;
 
@@ -132,52 +132,8 @@ double zick_homsy_k_over_a2(double c) {
 }
 
 namespace {
-std::string results_of(const fs::path& case_dir);
-}  // namespace
 
-namespace {
-
-// What the medium's estimate takes from one box's results.json.
-BoxPermeability box_permeability(const json& r, const std::string& folder) {
-  BoxPermeability b;
-  b.folder = folder;
-  b.k = r.at("permeability").at("m2");
-  b.diameter = r.at("permeability").at("diameter");
-  b.spheres = r.value("spheres_in_box", 0L);
-  b.porosity_box = r.at("porosity").at("box_packed");
-  if (r.contains("extrapolation")) b.fine_minus_extrapolated = r["extrapolation"].at("fine_minus_extrapolated").get<double>();
-  b.converged = r.at("converged");
-  return b;
-}
-
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
-json medium_json(const MediumPermeability& m) {
-  json out = {{"k", m.k},
-              {"k_darcy", m.k / kDarcy},
-              {"k_standard_error", optional_number(m.k_standard_error)},
-              {"k_relative_standard_error", m.k_standard_error ? json(*m.k_standard_error / m.k) : json(nullptr)},
-              {"k_sd_between_boxes", optional_number(m.k_sd)},
-              {"k_interval_95", m.k_interval_95 ? json::array({m.k_interval_95->first, m.k_interval_95->second}) : json(nullptr)},
-              {"k_over_d2", m.k_over_d2},
-              {"diameter", m.diameter},
-              {"porosity_box_mean", m.porosity_box},
-              {"samples", m.samples},
-              {"converged", m.converged}};
-  out["mesh_error"] =
-      m.fine_minus_extrapolated
-          ? json{{"fine_minus_extrapolated", *m.fine_minus_extrapolated},
-                 {"note", "the boxes' mean of (k of the finer mesh) / (extrapolated k) - 1: the mesh error the extrapolation removed; k is "
-                          "the mean of the extrapolated k"}}
-          : json{{"fine_minus_extrapolated", nullptr},
-                 {"note", "not extrapolated: the mesh error of the [flow] accuracy preset is measured in docs/accuracy-cost.md, not here"}};
-  out["note"] = m.samples > 1
-                    ? "k is the mean of the boxes' k, taken as independent samples of the medium; k_standard_error = sd / sqrt(samples), "
-                      "the interval k -+ t(0.975, samples - 1) standard errors; the sampling error it measures is docs/sampling-error.md's"
-                    : "one box: its k is the medium's only as far as the box stands for it; the spread between boxes of this size is in "
-                      "docs/sampling-error.md, and [flow] samples = K measures it for this medium";
-  return out;
-}
+PermeabilityResult results_of(const fs::path& case_dir);
 
 // A case.json edited by hand or cut short: named, rather than reported as an internal error.
 InputError corrupt_case_json(const fs::path& file, const json::exception& e) {
@@ -186,7 +142,7 @@ InputError corrupt_case_json(const fs::path& file, const json::exception& e) {
 
 }  // namespace
 
-std::string permeability_results(const fs::path& case_dir) {
+PermeabilityResult permeability_results(const fs::path& case_dir) {
   try {
     return results_of(case_dir);
   } catch (const json::exception& e) {
@@ -195,7 +151,7 @@ std::string permeability_results(const fs::path& case_dir) {
 }
 
 namespace {
-std::string results_of(const fs::path& case_dir) {
+PermeabilityResult results_of(const fs::path& case_dir) {
   const json info = json::parse(read_file(case_dir / "case.json", "is this a case `porepack case` wrote?"));
   const double nu = info.at("fluid").at("nu"), mu = info.at("fluid").at("viscosity"), rho = info.at("fluid").at("density");
   const double v_box = info.at("box").at("volume"), D = info.at("diameter");
@@ -243,30 +199,17 @@ std::string results_of(const fs::path& case_dir) {
                                    dir, dir, dir));
   }
 
-  json out;
-  out["case"] = fs::absolute(case_dir).lexically_normal().string();
+  PermeabilityResult out;
+  out.case_dir = fs::absolute(case_dir).lexically_normal().string();
   std::array<std::array<double, 3>, 3> tensor{};
-  json run_json = json::array();
   // Which pressure-velocity coupling gave the run: runFlow falls back to SIMPLE if SIMPLEC diverged.
   auto algorithm = [](const Run& r) { return r.retried ? "SIMPLE (SIMPLEC diverged: log.simpleFoam.simplec)" : "SIMPLEC"; };
-  bool retried = false;
-  for (const auto& r : runs) retried = retried || r.retried;
+  for (const auto& r : runs) out.simplec_diverged = out.simplec_diverged || r.retried;
   for (const auto& r : runs) {
-    json col;
     for (int i = 0; i < 3; ++i) tensor[i][r.axis] = nu * (r.integral[i] / v_box) / r.gradient;
     const double us = r.integral[r.axis] / v_box;
-    const double drift = last_tenth_drift(r);
-    run_json.push_back({{"folder", r.folder},
-                        {"direction", r.direction},
-                        {"k_m2", tensor[r.axis][r.axis]},
-                        {"superficial_velocity", us},
-                        {"pressure_gradient", rho * r.gradient},
-                        {"reynolds", rho * us * D / mu},
-                        {"iterations", r.iterations},
-                        {"converged", r.converged},
-                        {"k_change_last_tenth", drift},
-                        {"algorithm", algorithm(r)},
-                        {"cpu_seconds", r.execution_time}});
+    out.runs.push_back({r.folder, r.direction, tensor[r.axis][r.axis], us, rho * r.gradient, rho * us * D / mu, r.iterations, r.converged,
+                        last_tenth_drift(r), algorithm(r), r.execution_time});
   }
   const auto& first = runs.front();
   const double k_fine = tensor[first.axis][first.axis];
@@ -283,55 +226,23 @@ std::string results_of(const fs::path& case_dir) {
     const double r = ex.at("mesh").at("surface_cell").get<double>() / info.at("mesh").at("surface_cell").get<double>();
     const double rp = std::pow(r, p);
     k = (rp * k_fine - kc) / (rp - 1);
-    out["extrapolation"] = {{"k_fine_m2", k_fine},
-                            {"k_coarse_m2", kc},
-                            {"cell_ratio", r},
-                            {"order", p},
-                            {"k_m2", k},
-                            {"fine_minus_extrapolated", k_fine / k - 1},
-                            {"coarse_cells", c.cells},
-                            {"coarse_iterations", c.iterations},
-                            {"coarse_converged", c.converged},
-                            {"note", p == 2 ? "k0 = (r^2 k_fine - k_coarse) / (r^2 - 1), the h^2 error the simple cubic array shows from 16 "
-                                              "cells per diameter on (docs/accuracy-cost.md); the reported permeability is k0"
-                                            : "k0 = (r k_fine - k_coarse) / (r - 1): linear in h, as two uniform random packings fall from 16 to 48 "
-                                              "cells per diameter; a log-normal one falls more steeply from 24 on, and this k0 still lay within "
-                                              "2% of where its finest meshes point (docs/accuracy-cost.md); the reported permeability is k0"}};
-    run_json.push_back({{"folder", c.folder}, {"direction", c.direction}, {"k_m2", kc}, {"iterations", c.iterations},
-                        {"converged", c.converged}, {"k_change_last_tenth", last_tenth_drift(c)}, {"algorithm", algorithm(c)},
-                        {"cpu_seconds", c.execution_time}});
-    retried = retried || c.retried;
-    if (!c.converged) out["converged_coarse"] = false;
+    out.extrapolation = ExtrapolationResult{k_fine, kc, r, p, k, k_fine / k - 1, c.cells, c.iterations, c.converged, std::nullopt};
+    out.runs.push_back({c.folder, c.direction, kc, std::nullopt, std::nullopt, std::nullopt, c.iterations, c.converged, last_tenth_drift(c),
+                        algorithm(c), c.execution_time});
+    out.simplec_diverged = out.simplec_diverged || c.retried;
   }
-  out["permeability"] = {{"m2", k},
-                         {"darcy", k / kDarcy},
-                         {"k_over_d2", k / (D * D)},
-                         {"diameter", D},
-                         {"diameter_is", "number mean diameter of the spheres whose centres are in the box, as packed"},
-                         {"direction", first.direction}};
-  if (runs.size() == 3) {
-    out["tensor_m2"] = tensor;
-    out["tensor_note"] = "column j: the run driven along axis j; K_ij = mu <u_i>_s / |grad p|_j";
-  }
-  out["definition"] =
-      "k = mu U_s / |grad p|: U_s = (integral of U over the fluid cells) / (box volume), i.e. the superficial velocity "
-      "averaged over the whole periodic box; grad p the uniform mean pressure gradient meanVelocityForce applies "
-      "(rho times the kinematic gradient)";
-  out["runs"] = run_json;
-  const double mesh_porosity = first.fluid_volume / v_box;
-  out["porosity"] = {{"mesh", mesh_porosity},
-                     {"box_packed", info.at("porosity").at("box_packed")},
-                     {"box_treated", info.at("porosity").at("box_treated")},
-                     {"mesh_minus_packed", mesh_porosity - info.at("porosity").at("box_packed").get<double>()}};
-  if (info.contains("packing_bulk_porosity")) out["porosity"]["packing_bulk"] = info["packing_bulk_porosity"];
-  out["mesh"] = {{"cells", first.cells}, {"regions", regions}, {"cells_per_diameter", info.at("mesh").at("cells_per_diameter")},
-                 {"surface_cell", info.at("mesh").at("surface_cell")}, {"checkMesh_failed_checks", failed_checks},
-                 {"cells_cut", cells_cut},
-                 {"snappy_illegal_faces", illegal_faces}};
+  out.k_m2 = k;
+  out.diameter = D;
+  out.direction = first.direction;
+  if (runs.size() == 3) out.tensor_m2 = tensor;
+  out.porosity = {first.fluid_volume / v_box, info.at("porosity").at("box_packed"), info.at("porosity").at("box_treated"),
+                  info.contains("packing_bulk_porosity") ? std::optional<double>(info["packing_bulk_porosity"].get<double>()) : std::nullopt};
+  out.mesh = {first.cells,   regions,   info.at("mesh").at("cells_per_diameter"), info.at("mesh").at("surface_cell"), failed_checks,
+              cells_cut, illegal_faces, 0.0};
   // Meshes that do not resolve the spheres (docs/meshing.md, "Small spheres"): said in results.json
   // and by porepack permeability, with the k kept, since it is what the mesh gives.
-  json warnings = json::array();
-  const double solid_treated = 1 - info.at("porosity").at("box_treated").get<double>();
+  auto& warnings = out.warnings;
+  const double solid_treated = 1 - out.porosity.box_treated;
   auto solid_change = [&](double fluid) { return solid_treated > 0 ? (1 - fluid / v_box) / solid_treated - 1 : 0.0; };
   auto check_solid = [&](double fluid, const std::string& which) {
     if (const double c = solid_change(fluid); std::abs(c) > kSolidVolumeWarning)
@@ -351,75 +262,58 @@ std::string results_of(const fs::path& case_dir) {
   };
   // A run the residuals stopped while k still moved: its k is that far from the converged one (a random
   // packing's 32-cell mesh at draft's 1e-3 stopped with k moving 1.9% over its last tenth, 2026-12-17).
-  for (const auto& r : run_json)
-    if (const double d = r.value("k_change_last_tenth", 0.0); d > kDriftWarning)
+  for (const auto& r : out.runs)
+    if (r.k_change_last_tenth > kDriftWarning)
       warnings.push_back(fmt::format("k of the run in {} still moved by {:.2g}% over its last tenth of iterations when it stopped "
                                      "([flow] tolerance{}, or max_iterations): it is that far from converged; a tighter tolerance "
                                      "(standard's 1e-4), and enough iterations, converge it",
-                                     r["folder"].get<std::string>(), 100 * d,
+                                     r.folder, 100 * r.k_change_last_tenth,
                                      info.contains("tolerance") ? fmt::format(" = {:g}", info["tolerance"].get<double>()) : std::string()));
-  if (info.contains("packing_bulk_porosity")) {
-    const double box = info.at("porosity").at("box_packed").get<double>(), bulk = info["packing_bulk_porosity"].get<double>();
-    if (!meshing::stands_for_packing(box, bulk))
-      warnings.push_back(fmt::format("the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more "
-                                     "than {:g}): the box does not stand for the packing, and k is that box's (docs/meshing.md, \"A box "
-                                     "too small for its spheres\"); a larger box needs a wider [domain] size and proportionally more "
-                                     "spheres, packed again",
-                                     box, box - bulk, bulk, meshing::kBoxPorosityWarning));
-  }
-  out["mesh"]["solid_volume_vs_spheres"] = solid_change(first.fluid_volume);
+  if (const auto& bulk = out.porosity.packing_bulk; bulk && !meshing::stands_for_packing(out.porosity.box_packed, *bulk))
+    warnings.push_back(fmt::format("the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more "
+                                   "than {:g}): the box does not stand for the packing, and k is that box's (docs/meshing.md, \"A box "
+                                   "too small for its spheres\"); a larger box needs a wider [domain] size and proportionally more "
+                                   "spheres, packed again",
+                                   out.porosity.box_packed, out.porosity.box_packed - *bulk, *bulk, meshing::kBoxPorosityWarning));
+  out.mesh.solid_volume_vs_spheres = solid_change(first.fluid_volume);
   check_solid(first.fluid_volume, "the mesh");
   check_small(info.at("mesh"), "the mesh");
   if (coarse_fluid_volume > 0) {
-    out["extrapolation"]["coarse_solid_volume_vs_spheres"] = solid_change(coarse_fluid_volume);
+    out.extrapolation->coarse_solid_volume_vs_spheres = solid_change(coarse_fluid_volume);
     check_solid(coarse_fluid_volume, "the coarse/ mesh of the extrapolation");
     check_small(info.at("extrapolation").at("mesh"), "the coarse/ mesh of the extrapolation");
   }
-  bool converged = true;
-  int iterations = 0;
-  for (const auto& r : runs) converged = converged && r.converged, iterations += r.iterations;
+  for (const auto& r : runs) out.converged = out.converged && r.converged, out.iterations += r.iterations;
   for (const auto& r : runs)
     if (!r.converged)
       warnings.push_back(fmt::format("simpleFoam in {} stopped at [flow] max_iterations ({}) before the residuals reached [flow] tolerance: "
                                      "k is that run's last iterate (runs[].k_change_last_tenth says how far it still moved)",
                                      r.folder, r.iterations));
-  if (out.contains("converged_coarse"))
+  if (out.extrapolation && !out.extrapolation->coarse_converged)
     warnings.push_back("simpleFoam in coarse/ (the extrapolation's mesh) stopped at [flow] max_iterations before the residuals reached "
                        "[flow] tolerance: the extrapolated k takes that run's last iterate");
-  out["converged"] = converged;
-  out["simplec_diverged"] = retried;
-  out["iterations"] = iterations;
-  out["regime"] = info.at("regime");
-  out["contacts"] = info.at("contacts");
-  out["warnings"] = warnings;
+  out.regime = info.at("regime");
+  out.contacts = info.at("contacts");
 
-  json refs = json::object();
-  const bool creeping = info.at("regime") == "creeping";
-  if (!creeping) out["references_note"] = "none apply: they are creeping-flow permeabilities, and this run keeps inertia (apparent k)";
+  const bool creeping = out.regime == "creeping";
   if (creeping && info.contains("lattice")) {
     const auto& lat = info["lattice"];
     const double c = lat.at("solid_fraction"), a = lat.at("radius");
-    if (lat.at("kind") == "sc") {
-      if (const double zh = zick_homsy_k_over_a2(c); zh > 0) {
-        refs["zick_homsy_1982"] = {{"k_over_a2", zh}, {"k_m2", zh * a * a}, {"relative_error", k / (zh * a * a) - 1},
-                                   {"fine_mesh_relative_error", k_fine / (zh * a * a) - 1},
-                                   {"source", "Zick & Homsy 1982, J. Fluid Mech. 115:13, Table 2"}};
-      }
-    }
+    if (lat.at("kind") == "sc")
+      if (const double zh = zick_homsy_k_over_a2(c); zh > 0)
+        out.zick_homsy = ZickHomsyReference{zh, zh * a * a, k / (zh * a * a) - 1, k_fine / (zh * a * a) - 1};
   }
   if (creeping && info.contains("sauter_diameter")) {
-    const double d32 = info["sauter_diameter"], eps = info.at("porosity").at("box_packed");
+    const double d32 = info["sauter_diameter"], eps = out.porosity.box_packed;
     const double kc = d32 * d32 * eps * eps * eps / (180 * (1 - eps) * (1 - eps));
-    refs["kozeny_carman"] = {{"k_m2", kc}, {"ratio", k / kc}, {"sauter_diameter", d32}, {"porosity", eps},
-                             {"note", "k = d32^2 eps^3 / (180 (1 - eps)^2) with the box porosity as packed: a plausibility check"}};
+    out.kozeny_carman = KozenyCarmanReference{kc, k / kc, d32, eps};
   }
-  out["references"] = refs;
-  if (info.contains("spheres")) out["spheres_in_box"] = info["spheres"].at("tile");
-  if (info.contains("box")) out["box"] = info["box"];
-  if (info.contains("sample")) out["sample"] = info["sample"];
-  out["medium"] = medium_json(medium_permeability({box_permeability(out, ".")}));
-  if (info.contains("scene")) out["scene"] = info["scene"];
-  return out.dump(2) + "\n";
+  if (info.contains("spheres")) out.spheres_in_box = info["spheres"].at("tile").get<long>();
+  if (info.contains("box")) out.box = info["box"];
+  if (info.contains("sample")) out.sample = info["sample"];
+  out.medium = medium_permeability({box_permeability(out, ".")});
+  if (info.contains("scene")) out.scene = info["scene"];
+  return out;
 }
 
 }  // namespace
@@ -439,37 +333,22 @@ std::vector<std::string> sample_folders(const fs::path& case_dir) {
   return out;
 }
 
-std::string sample_set_results(const fs::path& set_dir, const std::vector<std::string>& folders, const std::vector<std::string>& box_results) {
+SampleSetResult sample_set_results(const fs::path& set_dir, const std::vector<std::string>& folders,
+                                   const std::vector<PermeabilityResult>& box_results) {
   const json info = json::parse(read_file(set_dir / "case.json", "not a case porepack wrote"));
+  SampleSetResult out;
+  out.case_dir = fs::absolute(set_dir).lexically_normal().string();
   std::vector<BoxPermeability> boxes;
-  json samples = json::array(), warnings = json::array();
   for (std::size_t i = 0; i < folders.size(); ++i) {
-    const json r = json::parse(box_results.at(i));
+    const auto& r = box_results.at(i);
     boxes.push_back(box_permeability(r, folders[i]));
-    const auto& b = boxes.back();
-    samples.push_back({{"folder", folders[i]},
-                       {"results", folders[i] + "/results.json"},
-                       {"k_m2", b.k},
-                       {"k_over_d2", r.at("permeability").at("k_over_d2")},
-                       {"diameter", b.diameter},
-                       {"spheres", b.spheres},
-                       {"box_lo_z", r.contains("box") && r["box"].contains("lo") ? r["box"]["lo"].at(2) : json(nullptr)},
-                       {"porosity_box_packed", b.porosity_box},
-                       {"porosity_mesh", r.at("porosity").at("mesh")},
-                       {"cells", r.at("mesh").at("cells")},
-                       {"fine_minus_extrapolated", optional_number(b.fine_minus_extrapolated)},
-                       {"converged", b.converged}});
-    for (const auto& w : r.at("warnings")) warnings.push_back(folders[i] + ": " + w.get<std::string>());
+    out.samples.push_back(sample_result(r, folders[i]));
+    for (const auto& w : r.warnings) out.warnings.push_back(folders[i] + ": " + w);
   }
-  json out;
-  out["case"] = fs::absolute(set_dir).lexically_normal().string();
-  out["medium"] = medium_json(medium_permeability(boxes));
-  out["samples"] = samples;
-  out["converged"] = out["medium"]["converged"];
-  if (info.contains("packing_bulk_porosity")) out["porosity_packing_bulk"] = info["packing_bulk_porosity"];
-  out["warnings"] = warnings;
-  if (info.contains("scene")) out["scene"] = info["scene"];
-  return out.dump(2) + "\n";
+  out.medium = medium_permeability(boxes);
+  if (info.contains("packing_bulk_porosity")) out.porosity_packing_bulk = info["packing_bulk_porosity"].get<double>();
+  if (info.contains("scene")) out.scene = info["scene"];
+  return out;
 }
 
 }  // namespace porepack::foam_cases

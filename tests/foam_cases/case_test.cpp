@@ -337,7 +337,7 @@ TEST(Permeability, KFromTheLogAndTheFlowRate) {
   TempDir dir;
   fake_case(dir.path);
   fake_run(dir.path, 2.0e-6, "(3.2 0.1 -0.2)", 3.0);
-  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j = to_json(permeability_results(dir.path));
   // k = nu (integral / V_box) / G = 1e-6 * 0.4 / 2e-6
   EXPECT_DOUBLE_EQ(j["permeability"]["m2"].get<double>(), 1e-6 * (3.2 / 8.0) / 2.0e-6);
   EXPECT_DOUBLE_EQ(j["porosity"]["mesh"].get<double>(), 3.0 / 8.0);
@@ -362,7 +362,7 @@ TEST(Permeability, WarnsWhenKStillMovedAtTheEnd) {
         << "\n";
   std::ofstream(dir.path / "log.simpleFoam") << log.str() << "ExecutionTime = 1.5 s  ClockTime = 2 s\n\nSIMPLE solution converged in 40 "
                                                               "iterations\n\nEnd\n\n";
-  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j = to_json(permeability_results(dir.path));
   EXPECT_NEAR(j["runs"][0]["k_change_last_tenth"].get<double>(), 0.004 / 1.004, 1e-9);
   bool warned = false;
   for (const auto& w : j["warnings"]) warned |= w.get<std::string>().find("still moved by 0.4%") != std::string::npos;
@@ -373,7 +373,7 @@ TEST(Permeability, WarnsWhenKStillMovedAtTheEnd) {
          << "\n";
   std::ofstream(dir.path / "log.simpleFoam") << log2.str() << "ExecutionTime = 1.5 s  ClockTime = 2 s\n\nSIMPLE solution converged in 40 "
                                                                "iterations\n\nEnd\n\n";
-  const auto j2 = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j2 = to_json(permeability_results(dir.path));
   ASSERT_FALSE(j2["warnings"].empty());
   EXPECT_THAT(j2["warnings"][0].get<std::string>(), ::testing::HasSubstr("still moved by 2% over its last tenth"));
 }
@@ -385,7 +385,7 @@ TEST(Permeability, ARunStoppedAtMaxIterationsIsAWarningInResults) {
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
   std::ofstream(dir.path / "log.simpleFoam") << "Time = 1\n\nPressure gradient source: uncorrected Ubar = 1, pressure gradient = 2e-06\n"
                                                 "ExecutionTime = 1.5 s  ClockTime = 2 s\n\nEnd\n\n";  // no "SIMPLE solution converged"
-  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j = to_json(permeability_results(dir.path));
   EXPECT_FALSE(j["converged"].get<bool>());
   ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("stopped at [flow] max_iterations"));
@@ -436,11 +436,11 @@ TEST(Permeability, CountsTheCellsCutOut) {
   TempDir dir;
   fake_case(dir.path);
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
-  EXPECT_EQ(nlohmann::json::parse(permeability_results(dir.path))["mesh"]["cells_cut"], 0);
+  EXPECT_EQ(to_json(permeability_results(dir.path))["mesh"]["cells_cut"], 0);
   std::ofstream(dir.path / "log.checkMesh") << "Mesh stats\n    points:           2000\n    cells:            1000\n"
                                                "    Number of regions: 1 (OK).\n ***Number of non-orthogonality errors: 3.\n";
   std::ofstream(dir.path / "log.checkMesh.cut") << "Mesh stats\n    cells:            993\n    Number of regions: 1 (OK).\n";
-  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j = to_json(permeability_results(dir.path));
   EXPECT_EQ(j["mesh"]["cells_cut"], 7);
   EXPECT_EQ(j["mesh"]["checkMesh_failed_checks"], 0);  // of the mesh solved on
 }
@@ -449,12 +449,12 @@ TEST(Permeability, SaysWhenSimpleRanAfterSimplecDiverged) {
   TempDir dir;
   fake_case(dir.path);
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
-  auto j = nlohmann::json::parse(permeability_results(dir.path));
+  auto j = to_json(permeability_results(dir.path));
   EXPECT_FALSE(j["simplec_diverged"].get<bool>());
   EXPECT_EQ(j["runs"][0]["algorithm"], "SIMPLEC");
   fs::create_directories(dir.path / "system");
   std::ofstream(dir.path / "system/fvSolution.retry") << "SIMPLE { consistent no; }\n";
-  j = nlohmann::json::parse(permeability_results(dir.path));
+  j = to_json(permeability_results(dir.path));
   EXPECT_TRUE(j["simplec_diverged"].get<bool>());
   EXPECT_THAT(j["runs"][0]["algorithm"].get<std::string>(), ::testing::StartsWith("SIMPLE (SIMPLEC diverged"));
   EXPECT_DOUBLE_EQ(j["permeability"]["m2"].get<double>(), 1e-6 * (3.2 / 8.0) / 2.0e-6);
@@ -476,7 +476,7 @@ TEST(Permeability, RichardsonFromTheCoarseMesh) {
   std::ofstream(dir.path / "case.json") << info.dump();
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
   fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0);
-  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j = to_json(permeability_results(dir.path));
   const double kf = 1e-6 * 0.4 / 2e-6, kc = 1e-6 * 0.5 / 2e-6;
   EXPECT_DOUBLE_EQ(j["extrapolation"]["k_fine_m2"].get<double>(), kf);
   EXPECT_DOUBLE_EQ(j["extrapolation"]["k_coarse_m2"].get<double>(), kc);
@@ -485,9 +485,62 @@ TEST(Permeability, RichardsonFromTheCoarseMesh) {
   // A random packing's error is linear in h: k0 = (r k_h - k_rh) / (r - 1).
   info["extrapolation"]["order"] = 1;
   std::ofstream(dir.path / "case.json") << info.dump();
-  const auto linear = nlohmann::json::parse(permeability_results(dir.path));
+  const auto linear = to_json(permeability_results(dir.path));
   EXPECT_NEAR(linear["permeability"]["m2"].get<double>(), 2 * kf - kc, 1e-15);
   EXPECT_EQ(linear["extrapolation"]["order"], 1);
+}
+
+// results.json has one writer (to_json) and one reader (permeability_result_from_json): the reader gives back
+// what the writer wrote, with every optional part there (extrapolation, tensor, references, warnings) and without.
+TEST(Permeability, ResultsJsonReadsBackAsWritten) {
+  TempDir dir;
+  fake_case(dir.path);
+  fake_run(dir.path, 2.0e-6, "(3.2 0.1 -0.2)", 3.0);
+  const auto plain = permeability_results(dir.path);
+  EXPECT_FALSE(plain.extrapolation);
+  EXPECT_TRUE(plain.zick_homsy);
+  EXPECT_EQ(permeability_result_from_json(nlohmann::json::parse(results_text(plain))), plain);
+
+  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}, {"order", 1}};
+  info["runs"] = {{{"folder", "."}, {"direction", "x"}}, {{"folder", "flow_y"}, {"direction", "y"}}, {{"folder", "flow_z"}, {"direction", "z"}}};
+  info["sauter_diameter"] = 0.5;
+  info["packing_bulk_porosity"] = 0.3;  // far from the box's 0.4: a warning
+  info["scene"] = {{"packing", {{"count", 10}}}};
+  info["sample"] = {{"index", 1}, {"of", 2}};
+  info["spheres"] = {{"tile", 7}};
+  info.erase("lattice");
+  std::ofstream(dir.path / "case.json") << info.dump();
+  fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0, true);
+  fake_run(dir.path / "flow_y", 2.0e-6, "(0 3.0 0)", 3.0);
+  fake_run(dir.path / "flow_z", 2.0e-6, "(0 0 2.8)", 3.0);
+  std::ofstream(dir.path / "constant/polyMesh/boundary", std::ios::app)
+      << "y_min { nFaces 4; }\ny_max { nFaces 4; }\nz_min { nFaces 4; }\nz_max { nFaces 4; }\n";
+  const auto full = permeability_results(dir.path);
+  ASSERT_TRUE(full.extrapolation && full.tensor_m2 && full.kozeny_carman && full.spheres_in_box);
+  EXPECT_FALSE(full.warnings.empty());
+  EXPECT_EQ(full.runs.size(), 4u);
+  const auto back = permeability_result_from_json(nlohmann::json::parse(results_text(full)));
+  EXPECT_EQ(back, full);
+  EXPECT_EQ(results_text(back), results_text(full));
+  // What porepack permeability prints comes from the result, and says what it holds.
+  const auto lines = summary_lines(full);
+  EXPECT_THAT(lines.front(), ::testing::StartsWith("permeability along x: k = "));
+  EXPECT_THAT(lines, ::testing::Contains(::testing::StartsWith("tensor (m^2):")));
+  EXPECT_THAT(notes(full), ::testing::Contains(::testing::StartsWith("warning: the sample box's porosity as packed")));
+}
+
+// A results.json that is not one porepack wrote is an InputError that names it; a missing one is none.
+TEST(Permeability, ReadResultsNamesAFileItCannotRead) {
+  TempDir dir;
+  EXPECT_FALSE(read_results(dir.path / "results.json"));
+  std::ofstream(dir.path / "results.json") << "{\"case\": 1}";
+  try {
+    read_results(dir.path / "results.json");
+    FAIL() << "no error";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr((dir.path / "results.json").string()));
+  }
 }
 
 TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
@@ -495,7 +548,7 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   fake_case(dir.path);
   // The box of 8 m^3 at porosity 0.4 has 4.8 m^3 of solid; fluid of 3.0 leaves 5.0 (+4%): no warning.
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
-  auto j = nlohmann::json::parse(permeability_results(dir.path));
+  auto j = to_json(permeability_results(dir.path));
   EXPECT_NEAR(j["mesh"]["solid_volume_vs_spheres"].get<double>(), 5.0 / 4.8 - 1, 1e-12);
   EXPECT_TRUE(j["warnings"].empty());
   // The sphere lost (fluid fills the box), and the case says it was 3 cells across.
@@ -503,7 +556,7 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
   info["mesh"]["small_spheres"] = {{"count", 1}, {"under_cells_across", 4.0}, {"smallest_cells_across", 3.0}, {"sphere_volume_share", 1.0}};
   std::ofstream(dir.path / "case.json") << info.dump();
-  j = nlohmann::json::parse(permeability_results(dir.path));
+  j = to_json(permeability_results(dir.path));
   EXPECT_DOUBLE_EQ(j["mesh"]["solid_volume_vs_spheres"].get<double>(), -1.0);
   ASSERT_EQ(j["warnings"].size(), 2u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("-100.0% off"));
@@ -514,7 +567,7 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   std::ofstream(dir.path / "case.json") << info.dump();
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
   fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 8.0 - 4.8 * 1.12);
-  j = nlohmann::json::parse(permeability_results(dir.path));
+  j = to_json(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("the coarse/ mesh of the extrapolation is +12.0% off"));
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("more than 10%"));
@@ -524,7 +577,7 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   info["extrapolation"]["mesh"]["small_spheres"] = {
       {"count", 2}, {"under_cells_across", 4.0}, {"smallest_cells_across", 2.5}, {"sphere_volume_share", 0.001}};
   std::ofstream(dir.path / "case.json") << info.dump();
-  j = nlohmann::json::parse(permeability_results(dir.path));
+  j = to_json(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("2 of the box's spheres are under 4 surface cells across on the coarse/"));
 }
@@ -536,10 +589,10 @@ TEST(Permeability, WarnsOfABoxWhosePorosityIsFarFromThePackings) {
   auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
   info["packing_bulk_porosity"] = 0.39;  // the box is 0.4: as the boxes measured, no warning
   std::ofstream(dir.path / "case.json") << info.dump();
-  EXPECT_TRUE(nlohmann::json::parse(permeability_results(dir.path))["warnings"].empty());
+  EXPECT_TRUE(to_json(permeability_results(dir.path))["warnings"].empty());
   info["packing_bulk_porosity"] = 0.31;
   std::ofstream(dir.path / "case.json") << info.dump();
-  const auto j = nlohmann::json::parse(permeability_results(dir.path));
+  const auto j = to_json(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("0.4000, is +0.0900 off the packing's bulk porosity 0.3100"));
 }
@@ -590,9 +643,14 @@ TEST(Permeability, ASampleSetGivesEachBoxAndTheMedium) {
   const auto folders = sample_folders(dir.path);
   ASSERT_EQ(folders, (std::vector<std::string>{"sample_1", "sample_2"}));
   EXPECT_TRUE(sample_folders(dir.path / "sample_1").empty());  // a box alone is a case of one box
-  std::vector<std::string> texts;
-  for (const auto& f : folders) texts.push_back(permeability_results(dir.path / f));
-  const auto j = nlohmann::json::parse(sample_set_results(dir.path, folders, texts));
+  std::vector<PermeabilityResult> boxes;
+  for (const auto& f : folders) boxes.push_back(permeability_results(dir.path / f));
+  const auto set = sample_set_results(dir.path, folders, boxes);
+  const auto j = to_json(set);
+  // results.json's one reader gives back what its one writer wrote.
+  EXPECT_EQ(sample_set_result_from_json(nlohmann::json::parse(results_text(set))), set);
+  const auto again = sample_set_result_from_json(j);
+  EXPECT_EQ(to_json(again), j);
   const double k1 = 1e-6 * 0.4 / 2e-6, k2 = 1e-6 * 0.6 / 2e-6;  // nu U_s / grad, U_s = integral / volume 8
   EXPECT_NEAR(j["samples"][0]["k_m2"].get<double>(), k1, 1e-15);
   EXPECT_NEAR(j["samples"][1]["k_m2"].get<double>(), k2, 1e-15);
@@ -601,7 +659,7 @@ TEST(Permeability, ASampleSetGivesEachBoxAndTheMedium) {
   EXPECT_EQ(j["medium"]["samples"], 2);
   EXPECT_TRUE(j["medium"]["mesh_error"]["fine_minus_extrapolated"].is_null());
   // A case of one box has its medium too, without a standard error.
-  const auto single = nlohmann::json::parse(texts[0]);
+  const auto single = to_json(boxes[0]);
   EXPECT_EQ(single["medium"]["samples"], 1);
   EXPECT_TRUE(single["medium"]["k_standard_error"].is_null());
 }
