@@ -11,6 +11,7 @@
 #include "io/packing_csv.hpp"
 #include "io/packing_vtp.hpp"
 #include "io/slices_png.hpp"
+#include "pipeline/pack_stage.hpp"
 
 namespace porepack::app {
 namespace fs = std::filesystem;
@@ -41,7 +42,7 @@ int run_analyze(const AnalyzeOptions& opt) {
   info.scene_json = scene::to_json(sc);
   if (const auto& c = sc.correlation) info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt};
 
-  const auto m = measure_for_scene(packing, sc);
+  const auto m = pipeline::measure_for_scene(packing, sc);
   if (!out) {
     fmt::print("{}", io::stats_json(m, info));
     return 0;
@@ -49,7 +50,8 @@ int run_analyze(const AnalyzeOptions& opt) {
   common::write_file(out->path() / "scene.toml", scene::to_toml(sc, {fmt::format("analysis of {}", csv.string())}));
   io::write_measurement_files(out->path(), m, info);
   out->commit();
-  print_summary(m, info);
+  print_lines(pipeline::summary_lines(m, info), stdout);
+  print_lines(pipeline::summary_warnings(m, info), stderr);
   fmt::print("wrote {}/stats.json and its CSV files\n", out->target().string());
   return 0;
 }
@@ -61,7 +63,7 @@ int run_slices(const SlicesOptions& opt) {
   POREPACK_CHECK(opt.width >= 16 && opt.width <= 20000, common::UsageError, "--width must be in [16, 20000] pixels, got {}", opt.width);
   const fs::path target = opt.output.empty() ? fs::path(opt.input.string() + "-slices") : opt.output;
   io::OutputDir out(target, opt.force, {opt.input, opt.scene});
-  const auto m = measure_for_scene(packing, loaded.scene);
+  const auto m = pipeline::measure_for_scene(packing, loaded.scene);
   double r_lo = packing.spheres[0].radius, r_hi = r_lo;
   for (const auto& s : packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);
   std::vector<double> heights;

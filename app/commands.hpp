@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of `porepack`. Each returns the process exit code; errors are thrown as
 // common::Error subclasses and turned into exit codes by main.
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -49,17 +50,8 @@ int run_analyze(const AnalyzeOptions& options);
 /// `porepack slices DIR|packing.csv`: horizontal slices as PNG pictures (the paper's Fig. 14).
 int run_slices(const SlicesOptions& options);
 
-/// Measures with the scene's [analysis] settings; a window that does not fit is an InputError naming
-/// [analysis] margin.
-analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene);
-/// The scene's analysis settings, with the correlation of ln r switched on for a correlated scene (lags
-/// up to 4 correlation lengths or half the period, fits to 2 lengths).
-analysis::AnalysisSpec analysis_spec_for(const scene::Scene& scene);
-/// The same with other analysis settings than the scene's (e.g. adding the radius correlation).
-analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene,
-                                         const analysis::AnalysisSpec& spec);
-/// The human-readable summary printed at the end of pack and analyze.
-void print_summary(const analysis::Measurements& m, const io::RunInfo& info);
+/// Prints each line (stderr after flushing stdout, so that both keep their order in one log).
+void print_lines(const std::vector<std::string>& lines, std::FILE* to);
 
 }  // namespace porepack::app
 

@@ -1,0 +1,257 @@
+#include "pipeline/pack_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "analysis/calibration.hpp"
+#include "analysis/radius_correlation.hpp"
+#include "common/error.hpp"
+#include "common/file_output.hpp"
+#include "common/machine.hpp"
+#include "common/progress.hpp"
+#include "io/packing_csv.hpp"
+#include "io/packing_vtp.hpp"
+#include "packer/initial_placement.hpp"
+#include "packer/lattice.hpp"
+
+namespace porepack::pipeline {
+namespace {
+
+// The bulk window is measured after the packing, but a packing whose spheres could not fill it even at a porosity
+// of kLoosestPorosity is refused before the rearrangement, not after it (issue 15: margin = 1000 failed after 1.76 s
+// of 1.9 s).
+constexpr double kLoosestPorosity = 0.7;
+
+// The porosity profile's slabs at most: 10^7 (issue 15: profile_bin = 1e-9 ended in bad_alloc after 72 s).
+constexpr double kMaxProfileSlabs = 1e7;
+
+// Solid volume lost to lock-up shrinks above which pack warns: a uniform packing at the rcp preset
+// lost 0.01%, one at initial_porosity 0.35 5%, the correlated_flow tutorial 10% (docs/algorithm.md).
+constexpr double kVolumeLostWarning = 0.01;
+
+void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, const scene::Scene& sc) {
+  double solid = 0, sum_d = 0, d_max = 0;
+  for (const auto& s : placed.spheres) {
+    solid += 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+    sum_d += 2 * s.radius;
+    d_max = std::max(d_max, 2 * s.radius);
+  }
+  if (placed.spheres.empty()) return;
+  const double d = sum_d / static_cast<double>(placed.spheres.size());
+  // The placement itself (rearrange = false) is as loose as phi_0.
+  const double loosest = std::max(kLoosestPorosity, sc.packing.initial_porosity);
+  const double thickest = solid / (placed.domain.size_x * placed.domain.size_y * (1 - loosest)) + d_max;
+  const double slabs = thickest / (sc.analysis.profile_bin * d);
+  if (slabs > kMaxProfileSlabs)
+    throw common::InputError(fmt::format("{}: [analysis] profile_bin = {} mean diameters cuts a packing up to {:.3g} mean diameters thick "
+                                         "into up to {:.3g} slabs, more than the {:g} a profile may have; give at least {:.3g}",
+                                         sc.source, sc.analysis.profile_bin, thickest / d, slabs, kMaxProfileSlabs,
+                                         thickest / d / kMaxProfileSlabs));
+  if (thickest > 2 * sc.analysis.margin * d) return;
+  throw common::InputError(fmt::format(
+      "{}: {} spheres in a {} x {} m domain pack at most {:.3g} mean diameters thick (at a porosity of {}), too thin for a bulk window "
+      "with [analysis] margin = {} (it needs more than {} mean diameters); lower [analysis] margin or pack more spheres "
+      "([packing] count)",
+      sc.source, placed.spheres.size(), placed.domain.size_x, placed.domain.size_y, thickest / d, loosest, sc.analysis.margin,
+      2 * sc.analysis.margin));
+}
+
+// The porosity index for [packing] target_porosity, from pilots (analysis/calibration.hpp), recorded in `info`.
+void calibrate(scene::Scene& sc, io::RunInfo& info, const PackLog& log) {
+  log.say(fmt::format("  calibrating the porosity index for target porosity {} on {}-sphere pilots", *sc.packing.target_porosity,
+                      sc.packing.pilot_count));
+  const analysis::PilotSpec pilots{*sc.packing.target_porosity, sc.packing.pilot_count, sc.packing.initial_porosity, sc.packing.seed,
+                                   sc.rearrangement(), sc.analysis};
+  const auto cal = analysis::calibrate_porosity_index(pilots, sc.size_distribution(), [&log](const analysis::Pilot& pilot) {
+    log.say(fmt::format("  pilot: I = {:>4}  porosity {:.4f}", pilot.porosity_index, pilot.porosity));
+  });
+  sc.packing.porosity_index = cal.porosity_index;
+  io::RunInfo::Calibration c{cal.target, {}, cal.porosity_index};
+  for (const auto& pilot : cal.pilots) c.pilots.emplace_back(pilot.porosity_index, pilot.porosity);
+  info.calibration = c;
+  log.say(fmt::format("  chose porosity_index = {} (pilot porosity {:.4f})", cal.porosity_index, cal.pilot_porosity));
+}
+
+PackedScene pack(scene::Scene sc, const PackLog& log) {
+  PackedScene out;
+  auto& info = out.info;
+  common::Stopwatch clock;
+  if (sc.packing.target_porosity && sc.packing.rearrange) {
+    calibrate(sc, info, log);
+    info.timings["calibration"] = clock.seconds();
+    clock = {};
+  }
+  const auto correlated = sc.correlated_radii();
+  packer::CorrelationReport field_report;
+  auto& packing = out.packing;
+  packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr, &field_report);
+  const auto analysis_spec = analysis_spec_for(sc);
+  if (correlated) {
+    const auto& f = correlated->field;
+    info.correlation = io::RunInfo::Correlation{field_report, f.length_x, f.length_y, f.length_z, std::nullopt};
+    // The correlation as placed, before gravity acts on it.
+    const double d = 2 * sc.size_distribution().moment(1);  // expected mean diameter
+    const analysis::Slab initial_window{sc.analysis.margin * d, packing.domain.height - sc.analysis.margin * d};
+    if (initial_window.thickness() > 0)
+      info.correlation->initial = analysis::radius_correlation(packing, initial_window, d, analysis_spec.correlation_max_lag,
+                                                               analysis_spec.correlation_fit_x, analysis_spec.correlation_fit_z);
+    log.say(fmt::format("  correlated radii: field {} x {} x {} nodes (embedded in {} along z), {:.2f} s", field_report.nodes_x,
+                        field_report.nodes_y, field_report.nodes_z, field_report.embedded_nz, field_report.seconds));
+    if (std::abs(field_report.z_stretch - 1) > 0.1)
+      log.warn(fmt::format("warning: the correlated radii drawn have a mean volume {:.3g} times the distribution's, as a domain only "
+                           "{:.3g} correlation lengths wide allows; to keep [packing] count at phi_0 the initial depth, and l_cz with "
+                           "it, were stretched by {:.3g}. Give [domain] height instead of [packing] count to keep l_cz exact.",
+                           field_report.z_stretch, sc.domain.size_x / f.length_x, field_report.z_stretch));
+  }
+  info.timings["placement"] = clock.seconds();
+  info.stage = "initial_placement";
+  refuse_a_packing_too_thin_for_its_window(packing, sc);
+  info.initial_porosity_eq_3_3 = packer::initial_porosity_eq_3_3(packing);
+  if (sc.packing.rearrange) {
+    clock = {};
+    info.rearrangement = packer::rearrange(packing, sc.rearrangement());
+    info.timings["rearrangement"] = clock.seconds();
+    info.stage = "packed";
+  }
+  info.seed = sc.packing.seed;
+  info.domain = packing.domain;
+  info.scene_json = scene::to_json(sc);
+  if (!sc.packing.rearrange) log.warn("note: [packing] rearrange = false: this is the initial, overlapping placement of Sec. III.A");
+  out.measurements = analysis::measure(packing, analysis_spec, sc.size_distribution().median_radius());
+  out.scene = std::move(sc);
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> check_packing_memory(const scene::Scene& sc, double available_bytes) {
+  const auto dist = sc.size_distribution();
+  const double mean_volume = 4.0 / 3.0 * std::numbers::pi * dist.moment(3);
+  const double n = sc.packing.count ? static_cast<double>(*sc.packing.count)
+                                    : sc.domain.size_x * sc.domain.size_y * sc.domain.height.value_or(0) *
+                                          (1 - sc.packing.initial_porosity) / mean_volume;
+  const double bytes = n * kPackBytesPerSphere;
+  const std::string what = sc.packing.count ? "[packing] count" : "[domain] height (by Eq. 3.3)";
+  if (available_bytes > 0 && bytes > available_bytes)
+    throw common::InputError(fmt::format("{}: {} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md), "
+                                         "more than this machine's {:.3g} GB; pack fewer",
+                                         sc.source, n, what, bytes / 1e9, kPackBytesPerSphere, available_bytes / 1e9));
+  if (bytes <= common::kAnnouncedMemoryBytes) return std::nullopt;
+  return fmt::format("warning: {:.3g} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md)", n, what,
+                     bytes / 1e9, kPackBytesPerSphere);
+}
+
+PackedScene pack_scene(scene::Scene sc, const PackLog& log) {
+  const std::string source = sc.source;
+  try {
+    return pack(std::move(sc), log);
+  } catch (const common::SettingError& e) {
+    throw e.in(source);
+  }
+}
+
+void write_packed(const std::filesystem::path& dir, PackedScene& p) {
+  common::Stopwatch clock;
+  io::write_packing_csv(dir / "packing.csv", p.packing.spheres);
+  io::write_packing_vtp(dir / "packing.vtp", p.packing.spheres);
+  std::vector<std::string> notes = {
+      fmt::format("stage: {}; {} spheres; initial height Z = {} m{}", p.info.stage, p.packing.spheres.size(), p.packing.domain.height,
+                  p.scene.domain.height ? "" : " (from [packing] count by Eq. 3.3)")};
+  if (p.info.calibration) notes.push_back(fmt::format("target_porosity chose porosity_index = {}", p.scene.packing.porosity_index));
+  common::write_file(dir / "scene.toml", scene::to_toml(p.scene, notes));
+  p.info.timings["write"] = clock.seconds();
+  io::write_measurement_files(dir, p.measurements, p.info);
+}
+
+packer::Packing write_lattice(const std::filesystem::path& dir, const scene::Scene& sc) {
+  const auto kind = packer::lattice_kind_from(sc.packing.lattice);
+  auto packing = packer::lattice_packing(kind, *sc.sizes.median_radius, sc.packing.solid_fraction, sc.packing.lattice_cells);
+  io::write_packing_csv(dir / "packing.csv", packing.spheres);
+  io::write_packing_vtp(dir / "packing.vtp", packing.spheres);
+  common::write_file(dir / "scene.toml", scene::to_toml(sc, {fmt::format("a {} lattice of {} spheres", sc.packing.lattice, packing.spheres.size())}));
+  common::write_file(dir / "stats.json",
+                     fmt::format("{{\n  \"stage\": \"lattice\",\n  \"lattice\": \"{}\",\n  \"count\": {},\n  \"solid_fraction\": {},\n"
+                                 "  \"porosity\": {},\n  \"period\": [{}, {}, {}],\n  \"scene\": {}\n}}\n",
+                                 sc.packing.lattice, packing.spheres.size(), sc.packing.solid_fraction, 1 - sc.packing.solid_fraction,
+                                 packing.domain.size_x, packing.domain.size_y, packing.domain.height, scene::to_json(sc)));
+  return packing;
+}
+
+analysis::AnalysisSpec analysis_spec_for(const scene::Scene& sc) {
+  auto spec = sc.analysis;
+  if (const auto& c = sc.correlation) {
+    spec.correlation_max_lag =
+        std::min({0.5 * sc.domain.size_x, 0.5 * sc.domain.size_y, 4 * std::max({c->length_x, c->length_y, c->length_z})});
+    spec.correlation_fit_x = 2 * c->length_x;
+    spec.correlation_fit_z = 2 * c->length_z;
+  }
+  return spec;
+}
+
+analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene) {
+  try {
+    return analysis::measure(packing, analysis_spec_for(scene), scene.size_distribution().median_radius());
+  } catch (const common::SettingError& e) {
+    throw e.in(scene.source);
+  }
+}
+
+std::vector<std::string> summary_lines(const analysis::Measurements& m, const io::RunInfo& info) {
+  std::vector<std::string> out;
+  const auto& c = m.coordination;
+  out.push_back(fmt::format("spheres                 {}", m.count));
+  out.push_back(fmt::format("mean diameter           {:.6g} m (Sauter d32 {:.6g} m)", m.mean_diameter, m.sauter_diameter));
+  out.push_back(fmt::format("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters)", m.window.z_lo, m.window.z_hi,
+                            m.window.thickness() / m.mean_diameter));
+  out.push_back(fmt::format("porosity (bulk)         {:.5f}{}", m.porosity,
+                            info.calibration ? fmt::format(" (target {}, porosity_index {})", info.calibration->target,
+                                                           info.calibration->porosity_index)
+                                             : std::string()));
+  out.push_back(fmt::format("porosity (0 to top)     {:.5f}", m.porosity_whole));
+  out.push_back(fmt::format("coordination (bulk)     {:.4f} over {} spheres, tolerance {:g}", c.mean, c.spheres, m.contacts.tolerance));
+  out.push_back(fmt::format("max overlap             {:.4g} of the radii sum ({} overlapping pairs)", m.contacts.max_overlap_relative,
+                            m.contacts.overlapping_pairs));
+  if (const auto& r = info.rearrangement) {
+    std::string kinds;
+    for (const auto& [k, v] : r->registered) kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", v, k);
+    out.push_back(fmt::format("registered              {}", kinds));
+    out.push_back(fmt::format("rearrangement           {} moves, {} kicks, {} spheres shrunk ({:.3g}% of the volume)", r->moves, r->kicks,
+                              r->shrunk_spheres, 100 * r->volume_lost_fraction));
+    out.push_back(fmt::format("stability check         {} spheres break their rule{}", r->stability_violations,
+                              r->removed ? fmt::format(", {} spheres removed", r->removed) : std::string()));
+  }
+  if (const auto& rc = m.radius_correlation) {
+    // A fit is zero where none was possible (too few lags with rho > 0.02): say so, not "0 exp(-h / 0)".
+    auto fit = [](const analysis::RadiusCorrelation::Fit& f, const char* axis) {
+      return f.length > 0 ? fmt::format("{:.3g} exp(-h / {:.4g} m) along {}", f.amplitude, f.length, axis)
+                          : fmt::format("no exponential fit along {} (radius_correlation.csv has rho)", axis);
+    };
+    out.push_back(fmt::format("ln r correlation        {}, {}", fit(rc->fit_x, "x"), fit(rc->fit_z, "z")));
+    if (info.correlation && info.correlation->initial) {
+      const auto& i = *info.correlation->initial;
+      out.push_back(fmt::format("  as placed             {}, {}", fit(i.fit_x, "x"), fit(i.fit_z, "z")));
+    }
+  }
+  if (m.rdf) out.push_back(fmt::format("rdf                     {} bins to {:.3g} mean diameters", m.rdf->r.size(), m.rdf->max_used));
+  double total = 0;
+  for (const auto& [k, v] : info.timings) total += v;
+  for (const auto& [k, v] : m.timings) total += v;
+  out.push_back(fmt::format("time                    {:.3f} s", total));
+  return out;
+}
+
+std::vector<std::string> summary_warnings(const analysis::Measurements& m, const io::RunInfo& info) {
+  // Spheres shrunk on lock-up change the size distribution: the paper's runs lost under 0.9% of r_o
+  // (Sec. III.B); here a tenth of the solid volume was seen to go (docs/algorithm.md, "Kicks and lock-up").
+  if (const auto& r = info.rearrangement; r && r->volume_lost_fraction > kVolumeLostWarning)
+    return {fmt::format("warning: {} of the {} spheres were shrunk on lock-up, {:.3g}% of the solid volume: the packing's sizes are no "
+                        "longer the scene's. A higher [packing] initial_porosity locks fewer (a preset fixes it at 0.5: give stable_sites "
+                        "and porosity_index instead; docs/algorithm.md, \"Kicks and lock-up\")",
+                        r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction)};
+  return {};
+}
+
+}  // namespace porepack::pipeline

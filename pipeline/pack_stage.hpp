@@ -1,0 +1,63 @@
+#pragma once
+// The pack stage as a library: a scene's spheres placed (Sec. III.A), rearranged (Sec. III.B), measured, and
+// written to a pack output folder. `porepack pack` and `porepack run` print what it reports.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/measurements.hpp"
+#include "io/stats_json.hpp"
+#include "packer/packing.hpp"
+#include "scene/scene.hpp"
+
+namespace porepack::pipeline {
+
+/// Where the stage says how far it is: a line of progress (stdout) or a warning (stderr) as it happens.
+struct PackLog {
+  std::function<void(const std::string&)> say = [](const std::string&) {};
+  std::function<void(const std::string&)> warn = [](const std::string&) {};
+};
+
+/// A scene packed and measured.
+struct PackedScene {
+  scene::Scene scene;                 ///< as resolved, with the porosity index target_porosity chose
+  packer::Packing packing;
+  io::RunInfo info;
+  analysis::Measurements measurements;
+};
+
+/// Peak memory of a packing per sphere (bytes), rounded up from docs/performance.md's 127 to 149 at 10^6.
+inline constexpr double kPackBytesPerSphere = 150;
+
+/// What packing the scene will need in memory, from the scene, before anything is drawn: an InputError naming
+/// [packing] count (or [domain] height) above `available_bytes` (0: unknown); a warning above
+/// common::kAnnouncedMemoryBytes.
+std::optional<std::string> check_packing_memory(const scene::Scene& scene, double available_bytes);
+
+/// Places the scene's spheres, calibrating the porosity index first for [packing] target_porosity, and rearranges
+/// them unless [packing] rearrange = false; then measures them with the scene's [analysis]. A scene whose packing
+/// cannot fill its bulk window, or whose porosity profile would need too many slabs, is an InputError naming the
+/// [analysis] key, raised before the rearrangement. Setting errors name the scene's file.
+PackedScene pack_scene(scene::Scene scene, const PackLog& log = {});
+
+/// Writes packing.csv, packing.vtp, scene.toml (the resolved scene), stats.json and its CSVs into `dir`; the
+/// time it took joins packed.info's timings.
+void write_packed(const std::filesystem::path& dir, PackedScene& packed);
+
+/// A regular lattice ([packing] lattice): its spheres and exact porosity, written into `dir`.
+packer::Packing write_lattice(const std::filesystem::path& dir, const scene::Scene& scene);
+
+/// The scene's analysis settings, with the correlation of ln r switched on for a correlated scene (lags up to 4
+/// correlation lengths or half the period, fits to 2 lengths).
+analysis::AnalysisSpec analysis_spec_for(const scene::Scene& scene);
+/// Measures with analysis_spec_for(scene); a window that does not fit is an InputError naming [analysis] margin
+/// and the scene's file.
+analysis::Measurements measure_for_scene(const packer::Packing& packing, const scene::Scene& scene);
+
+/// The summary `porepack pack` and `analyze` print, line by line, and the warnings after it (stderr).
+std::vector<std::string> summary_lines(const analysis::Measurements& m, const io::RunInfo& info);
+std::vector<std::string> summary_warnings(const analysis::Measurements& m, const io::RunInfo& info);
+
+}  // namespace porepack::pipeline
