@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
+#include "tests/pipeline/small_scene.hpp"
 #include "io/packing_csv.hpp"
 
 namespace {
@@ -18,16 +19,7 @@ using ::testing::Contains;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-const char* kScene = R"(
-[domain]
-size = [2e-3, 2e-3]
-[sizes]
-distribution = "uniform"
-median_radius = 2.5e-4
-[packing]
-count = 300
-seed = 1
-)";
+const char* const kScene = porepack::testing::kSmallScene;
 
 scene::Scene scene_with(const std::vector<std::string>& sets = {}, const char* text = kScene) {
   return scene::parse_scene(text, "test.toml", sets);

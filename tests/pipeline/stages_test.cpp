@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
+#include "tests/pipeline/small_scene.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -18,18 +19,7 @@ using pipeline::StageKind;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-const char* kScene = R"(
-[domain]
-size = [2e-3, 2e-3]
-[sizes]
-distribution = "uniform"
-median_radius = 2.5e-4
-[packing]
-count = 300
-seed = 1
-[flow]
-accuracy = "draft"
-)";
+const char* const kScene = porepack::testing::kSmallScene;
 
 std::vector<Stage> stages(const std::vector<std::string>& sets = {}, int np = 1, const char* text = kScene) {
   const auto sc = scene::parse_scene(text, "test.toml", sets);
