@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/measurements.hpp"
-#include "foam_cases/run_cost.hpp"
+#include "foam_cases/case_plan.hpp"
 #include "io/packing_csv.hpp"
 #include "io/stats_json.hpp"
 #include "scene/scene.hpp"
@@ -72,13 +72,19 @@ int run_mesh(const MeshOptions& options);
 /// `porepack case DIR -o CASE`: a complete OpenFOAM case for the permeability.
 int run_case(const MeshOptions& options);
 
-/// What meshing a case will make and cost, from the estimate (docs/cell-estimate.md), before anything is written.
-struct CaseEstimate {
-  std::vector<std::optional<double>> box_cells;  ///< each box's cells, with coarse/'s; none where a mesh has no estimate
-  std::optional<foam_cases::RunCost> cost;       ///< all boxes, meshed one after another
+/// A case planned from `porepack mesh` or `case`'s options: the packing, the plan, the resolved scene its files echo.
+struct PlannedCase {
+  io::LoadedPacking loaded;
+  foam_cases::CasePlan plan;
+  std::string scene_toml;
 };
-/// The estimate for `porepack case` with these options (the packing must exist).
-CaseEstimate estimate_case(const MeshOptions& options);
+/// Loads the packing (its scene may differ in [mesh], [flow], [analysis] only) and plans its case; prints the
+/// plan's warnings.
+PlannedCase plan_for(const MeshOptions& options);
+
+/// The same on a case planned already (porepack run plans it once).
+int run_mesh(const MeshOptions& options, const PlannedCase& planned);
+int run_case(const MeshOptions& options, const PlannedCase& planned);
 
 struct PermeabilityOptions {
   std::filesystem::path case_dir;
@@ -87,11 +93,8 @@ struct PermeabilityOptions {
 /// `porepack permeability CASE`: k from the solved case, written to CASE/results.json.
 int run_permeability(const PermeabilityOptions& options);
 
-/// The resolved scene text without its comment lines: equal for scenes that make the same output.
-/// Sections named in `leave_out` (e.g. "mesh", "flow", which do not change a packing) are left out too.
-std::string scene_fingerprint(const std::string& resolved_toml, const std::vector<std::string>& leave_out = {});
-/// True (and a line printed) when `reuse` is set and `dir` holds an output whose scene.toml has the
-/// same fingerprint as `resolved_toml`.
+/// True (and a line printed) when `reuse` is set and `dir` holds an output made from the scene `resolved_toml`
+/// ([mesh] and [flow] aside with `packing_only`).
 bool can_reuse(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, bool packing_only = false);
 
 }  // namespace porepack::app

@@ -2,6 +2,7 @@
 // Whole files written so that a full disk or a file-size limit is an error naming the file, never a
 // truncated file that a later step takes for complete (issue 15, faults).
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -15,6 +16,9 @@ void write_file(const std::filesystem::path& file, std::string_view text, bool e
 /// The same through a temporary file beside it (".NAME.tmp"), renamed over `file` once whole: a failed write leaves
 /// `file` as it was and no temporary.
 void write_file_atomically(const std::filesystem::path& file, std::string_view text);
+
+/// The whole text of `file`, or none if it cannot be opened.
+std::optional<std::string> read_text_file(const std::filesystem::path& file);
 
 /// The text of a failed write of `file` for an error message: the path and strerror(errno), and for a
 /// full disk or a file-size limit what the user can do about it.

@@ -21,6 +21,7 @@
 
 #include "common/error.hpp"
 #include "common/file_output.hpp"
+#include "scene/scene.hpp"
 
 namespace porepack::io {
 namespace fs = std::filesystem;
@@ -233,6 +234,11 @@ void OutputDir::commit() {
   }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);
+}
+
+bool made_from_scene(const std::filesystem::path& dir, const std::string& resolved_toml, const std::vector<std::string>& leave_out) {
+  const auto existing = common::read_text_file(dir / "scene.toml");
+  return existing && scene::same_scene_text(*existing, resolved_toml, leave_out);
 }
 
 }  // namespace porepack::io

@@ -60,4 +60,8 @@ std::optional<OutputRecord> read_output_record(const std::filesystem::path& fold
 /// holds files porepack did not write (named), or it holds one of `inputs`.
 std::string why_not_replaceable(const std::filesystem::path& folder, const std::vector<std::filesystem::path>& inputs);
 
+/// Whether `dir` holds an output made from the scene `resolved_toml`: its scene.toml gives the same keys and values,
+/// the sections in `leave_out` aside (scene::same_scene_text). `--reuse` keeps such an output.
+bool made_from_scene(const std::filesystem::path& dir, const std::string& resolved_toml, const std::vector<std::string>& leave_out = {});
+
 }  // namespace porepack::io

@@ -10,6 +10,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/error.hpp"
 #include "common/file_output.hpp"
@@ -93,6 +94,20 @@ LoadedPacking load_packing(const std::filesystem::path& input, const std::filesy
   packing.domain.height =
       sc.domain.height.value_or(out.solid_volume / (sc.domain.size_x * sc.domain.size_y * (1 - sc.packing.initial_porosity)));
   return out;
+}
+
+LoadedPacking load_packing_to_mesh(const std::filesystem::path& input, const std::filesystem::path& scene_file,
+                                   const std::vector<std::string>& overrides) {
+  auto loaded = load_packing(input, scene_file, overrides);
+  const auto made_with = loaded.csv.parent_path() / "scene.toml";
+  if (const auto text = common::read_text_file(made_with);
+      text && !scene::same_scene_text(*text, scene::to_toml(loaded.scene), {"mesh", "flow", "analysis"}))  // how it is meshed, solved, cut
+    throw common::InputError(fmt::format(
+        "{}{}{} describes another packing than the one in '{}' (made with {}): only [mesh], [flow] and [analysis] may differ here; pack "
+        "again to change the rest",
+        scene_file.empty() ? made_with.string() : scene_file.string(), overrides.empty() ? "" : " with --set ",
+        fmt::join(overrides, " --set "), loaded.csv.parent_path().string(), made_with.string()));
+  return loaded;
 }
 
 }  // namespace porepack::io

@@ -35,4 +35,10 @@ struct LoadedPacking {
 LoadedPacking load_packing(const std::filesystem::path& input, const std::filesystem::path& scene,
                            const std::vector<std::string>& overrides);
 
+/// load_packing for meshing and solving it (`porepack mesh`, `case`): the packing is made, so the scene given
+/// (`scene`, `overrides`) may differ from the scene.toml it was packed with in [mesh], [flow] and [analysis] only;
+/// another difference is an InputError that names both and says to pack again.
+LoadedPacking load_packing_to_mesh(const std::filesystem::path& input, const std::filesystem::path& scene,
+                                   const std::vector<std::string>& overrides);
+
 }  // namespace porepack::io

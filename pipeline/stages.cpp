@@ -85,17 +85,18 @@ bool flow_key_changes_mesh(const std::string& key) { return key == "flow.samples
 
 namespace {
 
-bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
-
 // The input that holds the fingerprint of stage NAME is "stage NAME".
 constexpr const char* kStageInput = "stage ";
 
-Inputs select(const Inputs& all, const std::function<bool(const std::string&)>& keep) {
-  Inputs out;
+// The inputs of `all` that `keep` keeps, added to `to`.
+Inputs select(const Inputs& all, const std::function<bool(const std::string&)>& keep, Inputs to = {}) {
   for (const auto& [k, v] : all)
-    if (keep(k)) out[k] = v;
-  return out;
+    if (keep(k)) to[k] = v;
+  return to;
 }
+
+bool is_mesh_key(const std::string& k) { return k.starts_with("mesh."); }
+bool is_flow_key(const std::string& k) { return k.starts_with("flow."); }
 
 }  // namespace
 
@@ -103,22 +104,19 @@ std::vector<Stage> stages_for(const scene::Scene& sc, bool flow_asked, int np, c
   const Inputs keys = scene_keys(sc);
   std::vector<Stage> out;
   Stage pack{StageKind::pack, "pack", kPackingFolder,
-             select(keys, [](const std::string& k) { return !starts_with(k, "mesh.") && !starts_with(k, "flow."); }), {}};
+             select(keys, [](const std::string& k) { return !is_mesh_key(k) && !is_flow_key(k); }), {}};
   pack.inputs["porepack"] = version;
   out.push_back(pack);
   const std::string after_pack = pack.fingerprint();
   if (!sc.has_flow) return out;
-  auto mesh_keys = select(keys, [](const std::string& k) { return starts_with(k, "mesh."); });
+  auto mesh_keys = select(keys, is_mesh_key);
   mesh_keys[std::string(kStageInput) + "pack"] = after_pack;
   mesh_keys["porepack"] = version;
   if (!flow_asked) {
     out.push_back({StageKind::surfaces, "surfaces", kSurfacesFolder, mesh_keys, {"pack"}});
     return out;
   }
-  Stage case_files{StageKind::case_files, "case", kCaseFolder, mesh_keys, {"pack"}};
-  for (const auto& [k, v] : keys)
-    if (starts_with(k, "flow.")) case_files.inputs[k] = v;
-  out.push_back(case_files);
+  out.push_back({StageKind::case_files, "case", kCaseFolder, select(keys, is_flow_key, mesh_keys), {"pack"}});
 
   const int boxes = std::max(1, sc.flow.samples);
   Stage permeability{StageKind::permeability, "permeability", kCaseFolder, {{"porepack", version}}, {"case"}};
@@ -127,12 +125,10 @@ std::vector<Stage> stages_for(const scene::Scene& sc, bool flow_asked, int np, c
     const std::string box = boxes == 1 ? std::string() : foam_cases::sample_folder(static_cast<std::size_t>(i));
     const std::string suffix = box.empty() ? std::string() : " " + box;
     const fs::path folder = box.empty() ? fs::path(kCaseFolder) : fs::path(kCaseFolder) / box;
-    Stage mesh{StageKind::mesh, "mesh" + suffix, folder, mesh_keys, {"pack"}};
-    for (const auto& [k, v] : keys)
-      if (flow_key_changes_mesh(k)) mesh.inputs[k] = v;
+    Stage mesh{StageKind::mesh, "mesh" + suffix, folder, select(keys, flow_key_changes_mesh, mesh_keys), {"pack"}};
     mesh.inputs["np"] = std::to_string(np);
     Stage solve{StageKind::solve, "solve" + suffix, folder, {}, {mesh.name, "case"}};
-    solve.inputs = select(keys, [](const std::string& k) { return starts_with(k, "flow."); });
+    solve.inputs = select(keys, is_flow_key);
     solve.inputs[kStageInput + mesh.name] = mesh.fingerprint();
     solve.inputs["np"] = std::to_string(np);
     solve.inputs["porepack"] = version;
@@ -159,7 +155,11 @@ void RunRecord::set(StageRecord r) {
 }
 
 void RunRecord::erase(const std::string& name) {
-  stages.erase(std::remove_if(stages.begin(), stages.end(), [&](const StageRecord& s) { return s.name == name; }), stages.end());
+  std::erase_if(stages, [&](const StageRecord& s) { return s.name == name; });
+}
+
+void RunRecord::keep_only(const std::vector<Stage>& kept) {
+  std::erase_if(stages, [&](const StageRecord& r) { return std::none_of(kept.begin(), kept.end(), [&](const Stage& s) { return s.name == r.name; }); });
 }
 
 RunRecord read_run_record(const fs::path& file) {
@@ -239,7 +239,7 @@ std::vector<std::pair<std::string, std::string>> differences(const Inputs& befor
     const std::string old_value = b == before.end() ? "(none)" : b->second;
     const std::string new_value = n == now.end() ? "(none)" : n->second;
     if (old_value == new_value) continue;
-    if (starts_with(k, kStageInput)) out.emplace_back(k, fmt::format("the {} stage's output changed", k.substr(std::strlen(kStageInput))));
+    if (k.starts_with(kStageInput)) out.emplace_back(k, fmt::format("the {} stage's output changed", k.substr(std::strlen(kStageInput))));
     else out.emplace_back(k, fmt::format("{}: {} -> {}", k, old_value, new_value));
   }
   return out;
@@ -260,7 +260,7 @@ std::vector<StagePlan> plan_run(const std::vector<Stage>& stages, const RunRecor
       if (rec->fingerprint != stage.fingerprint()) {
         // An input that is a stage's fingerprint is said as that stage running, where it runs.
         for (auto& [key, text] : differences(rec->inputs, stage.inputs))
-          if (!(starts_with(key, kStageInput) && running.count(key.substr(std::strlen(kStageInput))))) p.reasons.push_back(std::move(text));
+          if (!(key.starts_with(kStageInput) && running.count(key.substr(std::strlen(kStageInput))))) p.reasons.push_back(std::move(text));
       } else if (!complete(stage)) {
         p.reasons.push_back(fmt::format("its output in {}/ is not all there", stage.folder.string()));
       }
@@ -274,6 +274,17 @@ std::vector<StagePlan> plan_run(const std::vector<Stage>& stages, const RunRecor
     out.push_back(std::move(p));
   }
   return out;
+}
+
+void check_replaceable(const fs::path& root, const std::vector<StagePlan>& plan, const std::vector<fs::path>& inputs) {
+  std::error_code ec;
+  for (const auto& p : plan) {
+    if (!p.run || (p.stage.kind != StageKind::pack && p.stage.kind != StageKind::surfaces && p.stage.kind != StageKind::case_files)) continue;
+    const fs::path dir = root / p.stage.folder;
+    if (fs::exists(fs::symlink_status(dir, ec)))
+      if (const auto why = io::why_not_replaceable(dir, inputs); !why.empty())
+        throw common::InputError(fmt::format("the {} stage would replace {}, which porepack may not: {}", p.stage.name, dir.string(), why));
+  }
 }
 
 }  // namespace porepack::pipeline

@@ -82,6 +82,8 @@ struct RunRecord {
   void set(StageRecord r);
   /// Removes the record of `name`, if any.
   void erase(const std::string& name);
+  /// Removes the records of stages not in `stages` (a scene that no longer asks for them).
+  void keep_only(const std::vector<Stage>& stages);
 };
 
 /// Reads a run.json; a missing file is an empty record. One that is not what porepack writes is an
@@ -107,5 +109,9 @@ struct StagePlan {
 /// from the record's (the reasons name each input), its output is not all there, a stage it comes `after`
 /// runs, or `force`. The others are reused.
 std::vector<StagePlan> plan_run(const std::vector<Stage>& stages, const RunRecord& record, const OutputCheck& complete, bool force);
+
+/// Every stage folder of `root` that the plan's pack, surfaces and case stages will replace, checked before any
+/// work: one that porepack did not write, or that holds one of `inputs`, is an InputError naming the stage and why.
+void check_replaceable(const std::filesystem::path& root, const std::vector<StagePlan>& plan, const std::vector<std::filesystem::path>& inputs);
 
 }  // namespace porepack::pipeline

@@ -762,4 +762,16 @@ std::string to_json(const Scene& sc) {
   return os.str();
 }
 
+bool same_scene_text(const std::string& a, const std::string& b, const std::vector<std::string>& leave_out) {
+  toml::table ta, tb;
+  try {
+    ta = toml::parse(a, std::string_view("scene a"));
+    tb = toml::parse(b, std::string_view("scene b"));
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+  for (const auto& section : leave_out) ta.erase(section), tb.erase(section);
+  return ta == tb;
+}
+
 }  // namespace porepack::scene

@@ -157,4 +157,9 @@ std::string to_toml(const Scene& scene, const std::vector<std::string>& notes = 
 /// The resolved scene as JSON text (same content as to_toml), for embedding in stats.json.
 std::string to_json(const Scene& scene);
 
+/// Whether two scene texts (to_toml's, as echoed into an output) give the same keys and values, comments aside,
+/// with the sections named in `leave_out` ("mesh", "flow": those that do not change a packing) left out. A text
+/// that is not TOML is the same as no other.
+bool same_scene_text(const std::string& a, const std::string& b, const std::vector<std::string>& leave_out = {});
+
 }  // namespace porepack::scene
