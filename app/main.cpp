@@ -1,4 +1,5 @@
-// porepack: random packings of random-size spheres, measured.
+// porepack: random packings of random-size spheres, measured. A thin binary: it parses the options and hands
+// them to the libraries (pipeline/), which say what they do through a console log.
 //
 //   porepack run SCENE -o DIR [--np N] [--set section.key=value ...] [--dry-run] [--force] [--cluster]
 //   porepack pack SCENE -o DIR [--set section.key=value ...] [--force] [--quiet]
@@ -15,10 +16,13 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "app/commands.hpp"
 #include "common/error.hpp"
 #include "common/interrupt.hpp"
+#include "common/log.hpp"
 #include "common/progress.hpp"
+#include "pipeline/case_stage.hpp"
+#include "pipeline/pack_stage.hpp"
+#include "pipeline/run.hpp"
 
 int main(int argc, char** argv) {
   using namespace porepack;
@@ -28,7 +32,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   cli.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
 
-  app::RunOptions run;
+  pipeline::RunOptions run;
   auto* run_cmd = cli.add_subcommand("run", "every stage the scene asks for, from packing to permeability; a second run redoes only "
                                             "what changed (run.json records why)");
   run_cmd->add_option("scene", run.scene, "scene file (TOML)")->required();
@@ -39,7 +43,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--force", run.force, "run every stage again, even those whose output is up to date");
   run_cmd->add_flag("--cluster", run.cluster, "write a case even if meshing it needs more memory than this machine has");
 
-  app::PackOptions pack;
+  pipeline::PackOptions pack;
   auto* pack_cmd = cli.add_subcommand("pack", "place the spheres of a scene and measure them");
   pack_cmd->add_option("scene", pack.scene, "scene file (TOML)")->required();
   pack_cmd->add_option("-o,--output", pack.output, "output folder (created; must not exist or be empty)")->required();
@@ -47,7 +51,7 @@ int main(int argc, char** argv) {
   pack_cmd->add_flag("--force", pack.force, "replace an existing output folder");
   pack_cmd->add_flag("--reuse", pack.reuse, "keep an existing output folder packed from the same scene");
 
-  app::AnalyzeOptions an;
+  pipeline::AnalyzeOptions an;
   auto* an_cmd = cli.add_subcommand("analyze", "measure an existing packing (pack output folder or packing.csv)");
   an_cmd->add_option("input", an.input, "pack output folder or packing.csv")->required();
   an_cmd->add_option("--scene", an.scene, "scene for a packing.csv (default: scene.toml beside it)");
@@ -55,7 +59,7 @@ int main(int argc, char** argv) {
   an_cmd->add_option("--set", an.overrides, "override a scene key, e.g. analysis.margin=2 (repeatable)");
   an_cmd->add_flag("--force", an.force, "replace an existing output folder");
 
-  app::SlicesOptions sl;
+  pipeline::SlicesOptions sl;
   auto* sl_cmd = cli.add_subcommand("slices", "draw horizontal slices of a packing as PNG (the paper's Fig. 14)");
   sl_cmd->add_option("input", sl.input, "pack output folder or packing.csv")->required();
   sl_cmd->add_option("--scene", sl.scene, "scene for a packing.csv (default: scene.toml beside it)");
@@ -64,9 +68,9 @@ int main(int argc, char** argv) {
   sl_cmd->add_option("--width", sl.width, "pixels across the period X (default 800)");
   sl_cmd->add_flag("--force", sl.force, "replace an existing output folder");
 
-  app::MeshOptions me;
+  pipeline::MeshOptions me;
   auto* me_cmd = cli.add_subcommand("mesh", "sphere surfaces (STL, VTP) of a sample box of a packing, periodic images included");
-  app::MeshOptions ca;
+  pipeline::MeshOptions ca;
   auto* ca_cmd = cli.add_subcommand("case", "an OpenFOAM v1912 case that computes the permeability of a packing's pore space");
   for (auto [cmd, o] : {std::pair{me_cmd, &me}, std::pair{ca_cmd, &ca}}) {
     cmd->add_option("input", o->input, "pack output folder or packing.csv")->required();
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
     cmd->add_flag("--cluster", o->cluster,
                   "write it even if meshing it needs more memory than this machine has (for -np N on a cluster)");
   }
-  app::PermeabilityOptions pe;
+  pipeline::PermeabilityOptions pe;
   auto* pe_cmd = cli.add_subcommand("permeability", "the permeability of a solved case (after its Allrun) -> CASE/results.json");
   pe_cmd->add_option("case", pe.case_dir, "case folder written by `porepack case` and run")->required();
   pe_cmd->add_flag("--force", pe.force, "replace an existing results.json");
@@ -95,14 +99,16 @@ int main(int argc, char** argv) {
   }
   common::Progress::set_globally_enabled(!quiet);
   common::install_interrupt_handlers();
+  const auto log = common::console_log();
   try {
-    if (*run_cmd) return app::run_scene(run);
-    if (*pack_cmd) return app::run_pack(pack);
-    if (*sl_cmd) return app::run_slices(sl);
-    if (*me_cmd) return app::run_mesh(me);
-    if (*ca_cmd) return app::run_case(ca);
-    if (*pe_cmd) return app::run_permeability(pe);
-    return app::run_analyze(an);
+    if (*run_cmd) pipeline::run(run, log);
+    else if (*pack_cmd) pipeline::pack(pack, log);
+    else if (*sl_cmd) pipeline::draw_slices(sl, log);
+    else if (*me_cmd) pipeline::mesh(me, log);
+    else if (*ca_cmd) pipeline::make_case(ca, log);
+    else if (*pe_cmd) pipeline::write_permeability(pe, log);
+    else pipeline::analyze(an, log);
+    return 0;
   } catch (const common::Error& e) {
     fmt::print(stderr, "porepack: error: {}\n", e.what());
     return e.exit_code();

@@ -1,4 +1,4 @@
-add_library(porepack_common progress.cpp interrupt.cpp machine.cpp file_output.cpp subprocess.cpp)
+add_library(porepack_common progress.cpp interrupt.cpp machine.cpp file_output.cpp subprocess.cpp log.cpp)
 add_library(porepack::common ALIAS porepack_common)
 target_include_directories(porepack_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(porepack_common PUBLIC fmt::fmt)

@@ -139,7 +139,7 @@ void run_case_script(const fs::path& dir, const std::vector<std::string>& argv, 
 }
 
 void rewrite_case_keeping_meshes(const fs::path& root, const std::vector<StagePlan>& plan, const std::vector<fs::path>& inputs,
-                                 const std::function<void(const fs::path&)>& write_case, const RunLog& log) {
+                                 const std::function<void(const fs::path&)>& write_case, const common::Log& log) {
   const fs::path case_dir = root / kCaseFolder, previous = root / kPreviousCase;
   std::vector<const Stage*> kept;
   for (const auto& p : plan)
@@ -175,7 +175,7 @@ void rewrite_case_keeping_meshes(const fs::path& root, const std::vector<StagePl
 
 std::size_t execute(const fs::path& root, const std::vector<StagePlan>& plan, RunRecord& record,
                     const std::function<void(const StagePlan&)>& run_stage, const std::function<bool(const StagePlan&)>& stop_before,
-                    const RunLog& log) {
+                    const common::Log& log) {
   const fs::path record_file = root / kRunRecordFile;
   const auto to_run = static_cast<std::size_t>(std::count_if(plan.begin(), plan.end(), [](const StagePlan& p) { return p.run; }));
   std::size_t done = 0;

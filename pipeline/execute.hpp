@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/log.hpp"
 #include "foam_cases/case_report.hpp"
 #include "foam_cases/results.hpp"
 #include "pipeline/stages.hpp"
@@ -28,11 +29,6 @@ class RunLock {
   int fd_ = -1;
 };
 
-/// Where a run says what it does: a line on stdout, or a warning on stderr.
-struct RunLog {
-  std::function<void(const std::string&)> say = [](const std::string&) {};
-  std::function<void(const std::string&)> warn = [](const std::string&) {};
-};
 
 /// Runs `argv` (the case's Allrun or Allclean) in `dir`, its output passed through, stopped with porepack on
 /// Ctrl-C; every 10 s a line on stderr says which step's log grows, and simpleFoam's iteration and p residual.
@@ -44,7 +40,7 @@ void run_case_script(const std::filesystem::path& dir, const std::vector<std::st
 /// A case stopped half-way by a kill is replaced; `inputs` are the run's own files, which are never removed.
 void rewrite_case_keeping_meshes(const std::filesystem::path& root, const std::vector<StagePlan>& plan,
                                  const std::vector<std::filesystem::path>& inputs,
-                                 const std::function<void(const std::filesystem::path& case_dir)>& write_case, const RunLog& log);
+                                 const std::function<void(const std::filesystem::path& case_dir)>& write_case, const common::Log& log);
 
 /// The stages of `plan` that run, in order: `run_stage` does each; before a stage starts its record is removed
 /// from run.json (in `root`), and once it finished its record is written with how long it took. `stop_before`
@@ -52,7 +48,7 @@ void rewrite_case_keeping_meshes(const std::filesystem::path& root, const std::v
 /// Returns how many stages ran.
 std::size_t execute(const std::filesystem::path& root, const std::vector<StagePlan>& plan, RunRecord& record,
                     const std::function<void(const StagePlan&)>& run_stage, const std::function<bool(const StagePlan&)>& stop_before,
-                    const RunLog& log);
+                    const common::Log& log);
 
 /// The plan as `porepack run` prints it: each stage, run or reuse and why, a mesh stage's estimated cells (where
 /// the packing is there to estimate them: `estimate`), and the meshing cost.

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "analysis/calibration.hpp"
 #include "analysis/radius_correlation.hpp"
@@ -12,8 +13,10 @@
 #include "common/file_output.hpp"
 #include "common/machine.hpp"
 #include "common/progress.hpp"
+#include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
 #include "io/packing_vtp.hpp"
+#include "io/slices_png.hpp"
 #include "packer/initial_placement.hpp"
 #include "packer/lattice.hpp"
 
@@ -60,7 +63,7 @@ void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, con
 }
 
 // The porosity index for [packing] target_porosity, from pilots (analysis/calibration.hpp), recorded in `info`.
-void calibrate(scene::Scene& sc, io::RunInfo& info, const PackLog& log) {
+void calibrate(scene::Scene& sc, io::RunInfo& info, const common::Log& log) {
   log.say(fmt::format("  calibrating the porosity index for target porosity {} on {}-sphere pilots", *sc.packing.target_porosity,
                       sc.packing.pilot_count));
   const analysis::PilotSpec pilots{*sc.packing.target_porosity, sc.packing.pilot_count, sc.packing.initial_porosity, sc.packing.seed,
@@ -75,7 +78,7 @@ void calibrate(scene::Scene& sc, io::RunInfo& info, const PackLog& log) {
   log.say(fmt::format("  chose porosity_index = {} (pilot porosity {:.4f})", cal.porosity_index, cal.pilot_porosity));
 }
 
-PackedScene pack(scene::Scene sc, const PackLog& log) {
+PackedScene pack(scene::Scene sc, const common::Log& log) {
   PackedScene out;
   auto& info = out.info;
   common::Stopwatch clock;
@@ -144,7 +147,7 @@ std::optional<std::string> check_packing_memory(const scene::Scene& sc, double a
                      bytes / 1e9, kPackBytesPerSphere);
 }
 
-PackedScene pack_scene(scene::Scene sc, const PackLog& log) {
+PackedScene pack_scene(scene::Scene sc, const common::Log& log) {
   const std::string source = sc.source;
   try {
     return pack(std::move(sc), log);
@@ -252,6 +255,103 @@ std::vector<std::string> summary_warnings(const analysis::Measurements& m, const
                         "and porosity_index instead; docs/algorithm.md, \"Kicks and lock-up\")",
                         r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction)};
   return {};
+}
+
+bool reuse_output(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, const std::vector<std::string>& leave_out,
+                  const common::Log& log) {
+  if (!reuse || !io::made_from_scene(dir, resolved_toml, leave_out)) return false;
+  log.say(fmt::format("porepack: {} was made from the same scene: reused (--reuse)", dir.string()));
+  return true;
+}
+
+void pack(const PackOptions& opt, const common::Log& log) {
+  auto sc = scene::load_scene(opt.scene, opt.overrides);
+  if (reuse_output(opt.output, scene::to_toml(sc), opt.reuse, {"mesh", "flow"}, log)) return;
+  io::OutputDir out(opt.output, opt.force, {opt.scene});  // refuses an existing folder before any work
+  log.say(fmt::format("porepack pack {} -> {}", opt.scene.string(), out.target().string()));
+  const auto& p = sc.packing;
+  if (sc.is_lattice()) {
+    write_lattice(out.path(), sc);
+    out.commit();
+    log.say(fmt::format("  {} lattice, solid fraction c = {}, radius {} m, {} x {} x {} unit cells of side {:.6g} m", p.lattice, p.solid_fraction,
+                        *sc.sizes.median_radius, p.lattice_cells[0], p.lattice_cells[1], p.lattice_cells[2],
+                        packer::lattice_spacing(packer::lattice_kind_from(p.lattice), *sc.sizes.median_radius, p.solid_fraction)));
+    log.say(fmt::format("porosity {:.6f} (exact); wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json}}", 1 - p.solid_fraction,
+                        out.target().string()));
+    return;
+  }
+  // Say what this run is, MFEM-style, before it starts.
+  if (!opt.overrides.empty()) log.say(fmt::format("  overrides: --set {}", fmt::join(opt.overrides, " --set ")));
+  log.say(fmt::format("  domain {} x {} m, {}, phi_0 = {}, seed {}", sc.domain.size_x, sc.domain.size_y,
+                      p.count ? fmt::format("N = {}", *p.count) : fmt::format("Z = {} m", *sc.domain.height), p.initial_porosity, p.seed));
+  log.say(fmt::format("  sizes: {}{}{}", sc.sizes.distribution, sc.sizes.median_radius ? fmt::format(", r_o = {} m", *sc.sizes.median_radius) : "",
+                      sc.sizes.distribution == "lognormal" ? fmt::format(", sigma = {}, truncation = {}", sc.sizes.sigma, sc.sizes.truncation)
+                                                           : ""));
+  if (const auto w = check_packing_memory(sc, common::physical_memory_bytes())) log.warn(*w);
+  auto packed = pack_scene(std::move(sc), log);
+  write_packed(out.path(), packed);
+  out.commit();
+  log.say_lines(summary_lines(packed.measurements, packed.info));
+  log.warn_lines(summary_warnings(packed.measurements, packed.info));
+  log.say(fmt::format("wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json, porosity_profile.csv, coordination_by_radius.csv{}}}",
+                      out.target().string(), packed.measurements.rdf ? ", rdf.csv" : ""));
+}
+
+void analyze(const AnalyzeOptions& opt, const common::Log& log) {
+  common::Stopwatch clock;
+  // The packing is made: only how it is measured may change here. Any other key would be recorded in
+  // the scene echoed beside the measurements, as if it had made the packing.
+  for (const auto& o : opt.overrides)
+    if (!o.starts_with("analysis."))
+      throw common::UsageError(fmt::format("porepack analyze --set takes [analysis] keys only, got '{}'; pack again to change the "
+                                           "packing (porepack pack SCENE --set ...)",
+                                           o));
+  const auto loaded = io::load_packing(opt.input, opt.scene, opt.overrides);
+  const auto& sc = loaded.scene;
+  std::optional<io::OutputDir> out;
+  if (!opt.output.empty()) out.emplace(opt.output, opt.force, std::vector<std::filesystem::path>{opt.input, opt.scene});
+  io::RunInfo info;
+  info.timings["read"] = clock.seconds();
+  info.stage = "analyzed";
+  info.seed = sc.packing.seed;
+  info.domain = loaded.packing.domain;
+  info.initial_porosity_eq_3_3 = 1.0 - loaded.solid_volume / (sc.domain.size_x * sc.domain.size_y * loaded.packing.domain.height);
+  info.scene_json = scene::to_json(sc);
+  if (const auto& c = sc.correlation) info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt};
+  const auto m = measure_for_scene(loaded.packing, sc);
+  if (!out) {
+    std::string text = io::stats_json(m, info);
+    if (text.ends_with('\n')) text.pop_back();
+    log.say(text);
+    return;
+  }
+  common::write_file(out->path() / "scene.toml", scene::to_toml(sc, {fmt::format("analysis of {}", loaded.csv.string())}));
+  io::write_measurement_files(out->path(), m, info);
+  out->commit();
+  log.say_lines(summary_lines(m, info));
+  log.warn_lines(summary_warnings(m, info));
+  log.say(fmt::format("wrote {}/stats.json and its CSV files", out->target().string()));
+}
+
+void draw_slices(const SlicesOptions& opt, const common::Log& log) {
+  const auto loaded = io::load_packing(opt.input, opt.scene, {});
+  const auto& packing = loaded.packing;
+  POREPACK_CHECK(opt.every > 0, common::UsageError, "--every must be > 0, got {}", opt.every);
+  POREPACK_CHECK(opt.width >= 16 && opt.width <= 20000, common::UsageError, "--width must be in [16, 20000] pixels, got {}", opt.width);
+  const std::filesystem::path target = opt.output.empty() ? std::filesystem::path(opt.input.string() + "-slices") : opt.output;
+  io::OutputDir out(target, opt.force, {opt.input, opt.scene});
+  const auto m = measure_for_scene(packing, loaded.scene);
+  double r_lo = packing.spheres[0].radius, r_hi = r_lo;
+  for (const auto& s : packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);
+  std::vector<double> heights;
+  for (double z = m.window.z_lo; z <= m.window.z_hi; z += opt.every * 2 * r_hi) heights.push_back(z);
+  io::write_slices_png(out.path(), packing, heights, opt.width, r_lo, r_hi);
+  std::string index = "slice,z\n";
+  for (std::size_t k = 0; k < heights.size(); ++k) index += fmt::format("slice_{:03d}.png,{}\n", k, heights[k]);
+  common::write_file(out.path() / "slices.csv", index);
+  out.commit();
+  log.say(fmt::format("wrote {} slices {:.3g} m apart ({} largest diameters) into {}; colour: ln r from {:.4g} m (dark) to {:.4g} m (yellow)",
+                      heights.size(), opt.every * 2 * r_hi, opt.every, out.target().string(), r_lo, r_hi));
 }
 
 }  // namespace porepack::pipeline

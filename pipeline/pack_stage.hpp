@@ -2,23 +2,58 @@
 // The pack stage as a library: a scene's spheres placed (Sec. III.A), rearranged (Sec. III.B), measured, and
 // written to a pack output folder. `porepack pack` and `porepack run` print what it reports.
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/measurements.hpp"
+#include "common/log.hpp"
 #include "io/stats_json.hpp"
 #include "packer/packing.hpp"
 #include "scene/scene.hpp"
 
 namespace porepack::pipeline {
 
-/// Where the stage says how far it is: a line of progress (stdout) or a warning (stderr) as it happens.
-struct PackLog {
-  std::function<void(const std::string&)> say = [](const std::string&) {};
-  std::function<void(const std::string&)> warn = [](const std::string&) {};
+/// `porepack pack SCENE -o DIR`.
+struct PackOptions {
+  std::filesystem::path scene;
+  std::filesystem::path output;
+  std::vector<std::string> overrides;  ///< "section.key=value"
+  bool force = false;                  ///< replace an output porepack wrote
+  bool reuse = false;                  ///< keep an output packed from the same scene
 };
+
+/// `porepack analyze DIR|packing.csv`.
+struct AnalyzeOptions {
+  std::filesystem::path input;   ///< a pack output folder or a packing.csv
+  std::filesystem::path scene;   ///< scene for a bare packing.csv (default: scene.toml beside it)
+  std::filesystem::path output;  ///< empty: stats.json to the log
+  std::vector<std::string> overrides;  ///< [analysis] keys only
+  bool force = false;
+};
+
+/// `porepack slices DIR|packing.csv`.
+struct SlicesOptions {
+  std::filesystem::path input;   ///< a pack output folder or a packing.csv
+  std::filesystem::path scene;   ///< scene for a bare packing.csv
+  std::filesystem::path output;  ///< default: INPUT-slices
+  double every = 2.0;            ///< spacing of the slices in largest diameters
+  int width = 800;               ///< pixels across X
+  bool force = false;
+};
+
+/// Packs the scene into a new output folder, or keeps the one there with `reuse` if it was packed from the same
+/// scene; says what it does, then the summary, in `log`.
+void pack(const PackOptions& options, const common::Log& log);
+/// Measures an existing packing again (stats.json and its CSVs into `output`, or stats.json to the log).
+void analyze(const AnalyzeOptions& options, const common::Log& log);
+/// Horizontal slices of a packing as PNG pictures (the paper's Fig. 14).
+void draw_slices(const SlicesOptions& options, const common::Log& log);
+
+/// True (and a line in `log`) when `reuse` is set and `dir` holds an output made from the scene `resolved_toml`,
+/// the sections in `leave_out` aside.
+bool reuse_output(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, const std::vector<std::string>& leave_out,
+                  const common::Log& log);
 
 /// A scene packed and measured.
 struct PackedScene {
@@ -40,7 +75,7 @@ std::optional<std::string> check_packing_memory(const scene::Scene& scene, doubl
 /// them unless [packing] rearrange = false; then measures them with the scene's [analysis]. A scene whose packing
 /// cannot fill its bulk window, or whose porosity profile would need too many slabs, is an InputError naming the
 /// [analysis] key, raised before the rearrangement. Setting errors name the scene's file.
-PackedScene pack_scene(scene::Scene scene, const PackLog& log = {});
+PackedScene pack_scene(scene::Scene scene, const common::Log& log = {});
 
 /// Writes packing.csv, packing.vtp, scene.toml (the resolved scene), stats.json and its CSVs into `dir`; the
 /// time it took joins packed.info's timings.

@@ -39,5 +39,5 @@ target_compile_definitions(fuzz_corpus_tests PRIVATE POREPACK_FUZZ_CORPUS="${PRO
 # Each hard case bounds its own time; the timeout turns a hang into a failure (under the sanitizers too).
 porepack_test(hard_tests SOURCES hard/hard_cases_test.cpp LIBS porepack::fuzz_targets porepack::packer porepack::analysis GTest::gmock
               LABELS hard TIMEOUT 600)
-porepack_test(pipeline_tests SOURCES pipeline/stages_test.cpp pipeline/pack_stage_test.cpp LIBS porepack::pipeline porepack::common GTest::gmock LABELS unit)
+porepack_test(pipeline_tests SOURCES pipeline/stages_test.cpp pipeline/pack_stage_test.cpp pipeline/execute_test.cpp pipeline/case_stage_test.cpp LIBS porepack::pipeline porepack::common GTest::gmock LABELS unit)
 porepack_test(shellcheck_tests SOURCES scripts/shellcheck_test.cpp LIBS porepack::foam_cases porepack::packer nlohmann_json::nlohmann_json LABELS unit)

@@ -1,11 +1,14 @@
 // The case planned from a scene and a packing (foam_cases/case_plan.hpp): boxes, meshes, flow, refusals.
 #include "foam_cases/case_plan.hpp"
 
+#include "foam_cases/case_report.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
 #include "packer/lattice.hpp"
+#include <fmt/format.h>
 
 namespace {
 using namespace porepack;
@@ -107,6 +110,58 @@ TEST(CasePlan, FlowAndMeshFromTheScene) {
   EXPECT_EQ(m.facet_size, 1);
   EXPECT_EQ(m.contact_tolerance, 1e-5);
   EXPECT_EQ(m.snap_iterations, scene::kPackingSnapIterations);
+}
+
+// What porepack says of a planned case (foam_cases/case_report.hpp), checked against the plan it reports.
+TEST(CaseReport, ThreeDigitsIsAnEstimatesPrecision) {
+  EXPECT_EQ(foam_cases::three_digits(987), "987");
+  EXPECT_EQ(foam_cases::three_digits(104'567), "105000");
+  EXPECT_EQ(foam_cases::three_digits(1'234'567), "1230000");
+}
+
+TEST(CaseReport, TheEstimateIsEachBoxsCellsWithCoarseAndTheCostOfAll) {
+  const auto p = foam_cases::plan_case(scene_with({"flow.samples=2", "flow.extrapolate=true", "mesh.cells_per_diameter=32"}), column(), "p.csv");
+  const auto e = foam_cases::estimate_case(p);
+  ASSERT_EQ(e.box_cells.size(), 2u);
+  ASSERT_TRUE(e.box_cells[0] && e.cost);
+  EXPECT_DOUBLE_EQ(*e.box_cells[0], *p.boxes[0].plan.estimated_cells + *p.boxes[0].coarse->estimated_cells);
+  EXPECT_DOUBLE_EQ(e.cost->cells, *e.box_cells[0] + *e.box_cells[1]);
+  EXPECT_THAT(foam_cases::cost_lines(p).front(), HasSubstr("for the 2 boxes, meshed one after another"));
+}
+
+TEST(CaseReport, ACaseBeyondThisMachineIsRefusedUnlessForACluster) {
+  const auto p = foam_cases::plan_case(scene_with(), column(), "p.csv");
+  const double needs = foam_cases::case_run_cost(p)->snappy_bytes;
+  EXPECT_NO_THROW(foam_cases::check_fits_machine(p, 2 * needs, false));
+  EXPECT_NO_THROW(foam_cases::check_fits_machine(p, 0, false)) << "memory unknown";
+  EXPECT_NO_THROW(foam_cases::check_fits_machine(p, needs / 2, true));
+  try {
+    foam_cases::check_fits_machine(p, needs / 2, false);
+    FAIL() << "not refused";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::AllOf(HasSubstr("[mesh] cells_per_diameter (now 16"), HasSubstr("--cluster")));
+  }
+  EXPECT_THAT(foam_cases::cost_warnings(p, needs / 2), ::testing::ElementsAre(HasSubstr("more than this machine's")));
+  EXPECT_TRUE(foam_cases::cost_warnings(p, 2 * needs).empty());
+}
+
+TEST(CaseReport, WarnsOfSpheresTheMeshBarelyResolvesWithTheResolutionThatWould) {
+  // Half the column's spheres shrunk to a tenth: at 16 cells per D they are under 4 cells across.
+  auto packing = column();
+  for (std::size_t i = 0; i < packing.spheres.size(); i += 2) packing.spheres[i].radius *= 0.1;
+  const auto p = foam_cases::plan_case(scene_with({"analysis.margin=1"}), packing, "p.csv");
+  const auto w = foam_cases::plan_warnings(p);
+  EXPECT_THAT(w, ::testing::Contains(::testing::AllOf(HasSubstr("under 4 surface cells across"), HasSubstr("[mesh] cells_per_diameter = "))));
+  EXPECT_TRUE(foam_cases::plan_warnings(foam_cases::plan_case(scene_with(), column(), "p.csv")).empty());
+}
+
+TEST(CaseReport, TheBoxLinesSayWhatThePlanHolds) {
+  const auto p = foam_cases::plan_case(scene_with(), column(), "p.csv");
+  const auto lines = foam_cases::box_lines(p.boxes[0].plan, meshing::build_surface(p.boxes[0].plan));
+  EXPECT_THAT(lines.front(), ::testing::StartsWith("  box 0.002 x 0.002 x 0.002 m from ("));
+  EXPECT_THAT(lines, ::testing::Contains(HasSubstr(fmt::format("snappyHexMesh will make about {} cells",
+                                                               foam_cases::three_digits(*p.boxes[0].plan.estimated_cells)))));
+  EXPECT_THAT(foam_cases::flow_lines(p, 0).front(), HasSubstr("accuracy \"draft\""));
 }
 
 }  // namespace

@@ -109,6 +109,27 @@ TEST_F(PackingCsv, LoadingSaysWhatToGiveWhenAFileIsMissing) {
   EXPECT_THAT(error(root_ / "p.csv", ""), HasSubstr("give --scene FILE"));
 }
 
+// porepack mesh and case take a packing with a scene that may change how it is meshed, solved and cut, not the packing.
+TEST_F(PackingCsv, ASceneToMeshWithMayChangeMeshFlowAndAnalysisOnly) {
+  fs::create_directories(root_ / "p");
+  write(root_ / "p/packing.csv", "x,y,z,r\n0.001,0.001,0.0005,0.0005\n");
+  const std::string made = "[domain]\nsize = [2e-3, 2e-3]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 5e-4\n[packing]\ncount = 1\n";
+  write(root_ / "p/scene.toml", scene::to_toml(scene::parse_scene(made, "made.toml")));
+  EXPECT_NO_THROW(load_packing_to_mesh(root_ / "p", "", {"mesh.cells_per_diameter=24", "flow.tolerance=1e-4", "analysis.margin=0.5"}));
+  try {
+    load_packing_to_mesh(root_ / "p", "", {"packing.seed=2"});
+    FAIL() << "another packing's scene was taken";
+  } catch (const common::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::AllOf(HasSubstr("--set packing.seed=2"), HasSubstr("describes another packing"), HasSubstr("pack again")));
+  }
+  // An output is made from a scene when its scene.toml gives the same keys, comments aside.
+  EXPECT_TRUE(made_from_scene(root_ / "p", "# another comment\n" + scene::to_toml(scene::parse_scene(made, "x.toml"))));
+  EXPECT_FALSE(made_from_scene(root_ / "p", scene::to_toml(scene::parse_scene(made, "x.toml", {"packing.seed=9"}))));
+  EXPECT_FALSE(made_from_scene(root_ / "none", made));
+  EXPECT_EQ(common::read_text_file(root_ / "p/packing.csv"), "x,y,z,r\n0.001,0.001,0.0005,0.0005\n");
+  EXPECT_FALSE(common::read_text_file(root_ / "none"));
+}
+
 TEST(WriteFile, AFullDiskNamesTheFileAndTheReason) {
   try {
     porepack::common::write_file("/dev/full", std::string(100, 'x'));

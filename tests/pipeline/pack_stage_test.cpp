@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
-#include "tests/pipeline/small_scene.hpp"
+#include "tests/pipeline/test_support.hpp"
 #include "io/packing_csv.hpp"
 
 namespace {
@@ -19,7 +19,7 @@ using ::testing::Contains;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-const char* const kScene = porepack::testing::kSmallScene;
+const char* const kScene = porepack::test_data::kSmallScene;
 
 scene::Scene scene_with(const std::vector<std::string>& sets = {}, const char* text = kScene) {
   return scene::parse_scene(text, "test.toml", sets);
@@ -68,7 +68,7 @@ TEST(PackStage, APackingTooThinForItsWindowIsRefusedNamingTheMargin) {
 
 TEST(PackStage, ThePlacementAloneSaysSo) {
   std::vector<std::string> warned;
-  const pipeline::PackLog log{[](const std::string&) {}, [&](const std::string& w) { warned.push_back(w); }};
+  const common::Log log{[](const std::string&) {}, [&](const std::string& w) { warned.push_back(w); }};
   const auto p = pipeline::pack_scene(scene_with({"packing.rearrange=false"}), log);
   EXPECT_EQ(p.info.stage, "initial_placement");
   EXPECT_FALSE(p.info.rearrangement);
@@ -94,17 +94,7 @@ TEST(PackStage, SummaryAndWarningsComeFromTheMeasurements) {
   EXPECT_THAT(pipeline::summary_warnings(p.measurements, p.info), Contains(HasSubstr("12 of the 300 spheres were shrunk on lock-up, 5%")));
 }
 
-class PackStageFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("porepack-pack-stage-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+using PackStageFiles = test_data::FolderTest;
 
 TEST_F(PackStageFiles, WritesThePackingItsSceneAndItsMeasurements) {
   auto p = pipeline::pack_scene(scene_with());

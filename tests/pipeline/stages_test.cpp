@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
-#include "tests/pipeline/small_scene.hpp"
+#include "tests/pipeline/test_support.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -19,7 +19,7 @@ using pipeline::StageKind;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-const char* const kScene = porepack::testing::kSmallScene;
+const char* const kScene = porepack::test_data::kSmallScene;
 
 std::vector<Stage> stages(const std::vector<std::string>& sets = {}, int np = 1, const char* text = kScene) {
   const auto sc = scene::parse_scene(text, "test.toml", sets);
@@ -191,15 +191,7 @@ TEST(Plan, ANewerPorepackRunsEverything) {
   EXPECT_THAT(plan[0].reasons, ElementsAre("porepack: 0.1.0 -> 0.2.0"));
 }
 
-class RunRecordFile : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("porepack-pipeline-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+using RunRecordFile = test_data::FolderTest;
 
 TEST_F(RunRecordFile, RoundTrips) {
   const auto s = stages();

@@ -378,6 +378,14 @@ TEST(Scene, MissingFileIsAnInputError) {
 
 // One list of keys (known_keys) for the parser, the echo and the reference: docs/scene-reference.md lists every
 // key of every section, in that order, and no other; the resolved echo writes no other.
+TEST(Scene, TwoScenesAreTheSameByTheirKeysNotTheirText) {
+  const std::string a = "# a comment\n[domain]\nsize = [2e-3, 2e-3]\n[mesh]\ncells_per_diameter = 16\n";
+  EXPECT_TRUE(same_scene_text(a, "[domain]\nsize = [0.002, 0.002]  # the same numbers\n[mesh]\ncells_per_diameter = 16\n"));
+  EXPECT_FALSE(same_scene_text(a, "[domain]\nsize = [2e-3, 2e-3]\n[mesh]\ncells_per_diameter = 24\n"));
+  EXPECT_TRUE(same_scene_text(a, "[domain]\nsize = [2e-3, 2e-3]\n[mesh]\ncells_per_diameter = 24\n", {"mesh"}));
+  EXPECT_FALSE(same_scene_text(a, "[domain\nsize = ")) << "not TOML";
+}
+
 TEST(SceneKeys, TheReferenceListsEveryKeyAndNoOther) {
   std::ifstream in(std::string(POREPACK_TEST_DATA) + "/../../docs/scene-reference.md");
   ASSERT_TRUE(in) << "docs/scene-reference.md";
