@@ -120,14 +120,11 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
   // The scene goes into case.json, beside the lattice's facts or the packing's (each box's Sauter diameter is
   // for the Kozeny-Carman estimate).
   if (sc.is_lattice())
-    p.facts["lattice"] = {{"kind", sc.packing.lattice},
-                          {"solid_fraction", sc.packing.solid_fraction},
-                          {"radius", *sc.sizes.median_radius},
-                          {"spacing", sc.domain.size_x / sc.packing.lattice_cells[0]},
-                          {"cells", sc.packing.lattice_cells}};
+    p.facts.lattice = LatticeFacts{sc.packing.lattice, sc.packing.solid_fraction, *sc.sizes.median_radius,
+                                   sc.domain.size_x / sc.packing.lattice_cells[0], sc.packing.lattice_cells};
   else
-    p.facts = {{"packing", csv.string()}, {"packing_bulk_porosity", p.bulk_porosity}};
-  p.facts["scene"] = nlohmann::json::parse(scene::to_json(sc));
+    p.facts.packing = csv.string(), p.facts.packing_bulk_porosity = p.bulk_porosity;
+  p.facts.scene = nlohmann::json::parse(scene::to_json(sc));
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     BoxPlan b;
     try {
@@ -146,8 +143,8 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
       throw e.in(sc.source);
     }
     b.facts = p.facts;
-    if (!sc.is_lattice()) b.facts["sauter_diameter"] = b.plan.sauter_diameter;
-    if (boxes.size() > 1) b.facts["sample"] = {{"index", i + 1}, {"of", boxes.size()}};
+    if (!sc.is_lattice()) b.facts.sauter_diameter = b.plan.sauter_diameter;
+    if (boxes.size() > 1) b.facts.sample = std::array<std::size_t, 2>{i + 1, boxes.size()};
     p.boxes.push_back(std::move(b));
   }
   return p;

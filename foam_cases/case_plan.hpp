@@ -7,8 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "foam_cases/case_info.hpp"
 #include "foam_cases/case_writer.hpp"
 #include "meshing/mesh_plan.hpp"
 #include "packer/initial_placement.hpp"
@@ -20,7 +19,7 @@ namespace porepack::foam_cases {
 struct BoxPlan {
   meshing::MeshPlan plan;
   std::optional<meshing::MeshPlan> coarse;  ///< [flow] extrapolate: the same box, cells twice as large
-  nlohmann::json facts;                     ///< what case.json says of the box beyond the mesh: the scene, the packing, the sample
+  CaseFacts facts;                          ///< what case.json says of the box beyond the mesh: the scene, the packing, the sample
   const meshing::MeshPlan* coarse_or_null() const { return coarse ? &*coarse : nullptr; }
 };
 
@@ -29,7 +28,7 @@ struct CasePlan {
   scene::Scene scene;          ///< the scene as the case records it: with [mesh] and [flow] (has_flow)
   std::vector<BoxPlan> boxes;  ///< one, or [flow] samples disjoint boxes from the bottom up
   double bulk_porosity = -1;   ///< of the packing's bulk window; -1 for a lattice
-  nlohmann::json facts;        ///< what every box's case.json, and a sample set's, says of the lattice or packing, and the scene
+  CaseFacts facts;             ///< what every box's case.json, and a sample set's, says of the lattice or packing, and the scene
   FlowSpec flow;
   /// Warnings about the plan that do not stop it (a box_z outside the bulk window, a coarse mesh below 16
   /// cells per D), in the order found.

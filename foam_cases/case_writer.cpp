@@ -1,5 +1,7 @@
 #include "foam_cases/case_writer.hpp"
 
+#include "foam_cases/case_info.hpp"
+
 #include <cerrno>
 #include <fnmatch.h>
 #include <cmath>
@@ -225,41 +227,18 @@ void write_flow_files(const fs::path& run, const FlowSpec& flow, const Vec3& uba
   write_text(run / "0.orig/p", std::string(templates::_0_orig_p));
 }
 
-nlohmann::json mesh_json(const meshing::MeshPlan& plan) {
-  return {{"background_cells", plan.cells},
-          {"background_cell", {plan.background_cell.x(), plan.background_cell.y(), plan.background_cell.z()}},
-          {"surface_cell", plan.surface_cell},
-          {"cells_per_diameter", plan.spec.cells_per_diameter},
-          {"refinement", plan.spec.refinement},
-          {"facet_size", plan.spec.facet_size},
-          {"snap_iterations", plan.spec.snap_iterations},
-          {"location_in_mesh", {plan.location.x(), plan.location.y(), plan.location.z()}},
-          {"clearance", plan.clearance},
-          {"estimated_cells", plan.estimated_cells ? nlohmann::json(std::llround(*plan.estimated_cells)) : nlohmann::json(nullptr)},
-          // The tile's spheres under kFewCellsAcross surface cells across (mesh_plan.hpp).
-          {"small_spheres",
-           {{"smallest_diameter", plan.small.smallest_diameter},
-            {"smallest_cells_across", plan.small.smallest_diameter / plan.surface_cell},
-            {"under_cells_across", meshing::kFewCellsAcross},
-            {"count", plan.small.few_cells},
-            {"sphere_volume_share", plan.small.solid_share}}}};
-}
 
 }  // namespace
 
 void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface, const FlowSpec& flow,
-                bool ascii_stl, const std::string& scene_toml, const std::string& extra_json, const meshing::MeshPlan* coarse) {
-  // The velocity that gives the Reynolds number asked for: U_s = Re mu / (rho D), and meanVelocityForce
-  // holds the mean over the fluid, U_s / porosity.
-  const double re = flow.run_reynolds();
-  const double u_superficial = re * flow.viscosity / (flow.density * plan.diameter);
-  const double u_interstitial = u_superficial / plan.porosity_treated();
+                bool ascii_stl, const std::string& scene_toml, const CaseFacts& facts, const meshing::MeshPlan* coarse) {
+  const auto info = case_info(plan, surface, flow, facts, coarse);
+  const double re = info.reynolds;
 
-  nlohmann::json runs = nlohmann::json::array();
   for (std::size_t k = 0; k < flow.directions.size(); ++k) {
     const int axis = flow.directions[k];
     Vec3 ubar = Vec3::Zero();
-    ubar[axis] = u_interstitial;
+    ubar[axis] = info.runs[k].ubar;
     write_flow_files(dir / run_folder(flow, k), flow, ubar);
     if (k == 0 && coarse) {
       write_flow_files(dir / "coarse", flow, ubar);
@@ -268,7 +247,6 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       write_text(dir / "coarse/system/topoSetDict.cut", std::string(templates::system_topoSetDict_cut));
       write_text(dir / "coarse/system/createPatchDict", create_patch_dict(*coarse));
     }
-    runs.push_back({{"folder", run_folder(flow, k)}, {"direction", kAxes[axis]}, {"ubar", u_interstitial}});
   }
   write_text(dir / "system/blockMeshDict", block_mesh_dict(plan));
   write_text(dir / "system/snappyHexMeshDict", snappy_dict(plan));
@@ -282,37 +260,8 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   write_text(dir / "Allclean", allclean(flow, coarse != nullptr), true);
   write_text(dir / "scene.toml", scene_toml);
 
-  nlohmann::json j = nlohmann::json::parse(extra_json.empty() ? "{}" : extra_json);
+  write_text(dir / "case.json", to_json(info).dump(2) + "\n");
   const Vec3 size = plan.box.size();
-  j["box"] = {{"lo", {plan.box.lo.x(), plan.box.lo.y(), plan.box.lo.z()}},
-              {"hi", {plan.box.hi.x(), plan.box.hi.y(), plan.box.hi.z()}},
-              {"volume", plan.box.volume()}};
-  if (const auto& c = plan.face_clearance) {
-    // Distances (m) from the faces to the nearest sphere tangent plane or contact point (sample_box.hpp).
-    auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    j["box"]["face_clearance"] = {{"x", finite(c->faces[0])}, {"y", finite(c->faces[1])}, {"z", finite(c->faces[2])},
-                                  {"tiling_gap", finite(c->tiling_gap)}, {"surface_cells", finite(c->overall() / plan.surface_cell)}};
-  }
-  j["diameter"] = plan.diameter;
-  j["fluid"] = {{"viscosity", flow.viscosity}, {"density", flow.density}, {"nu", flow.nu()}};
-  j["regime"] = flow.creeping() ? "creeping" : "inertial";
-  j["reynolds"] = re;
-  j["superficial_velocity"] = u_superficial;
-  j["tolerance"] = flow.tolerance;
-  j["max_iterations"] = flow.max_iterations;
-  j["runs"] = runs;
-  j["mesh"] = mesh_json(plan);
-  j["mesh"]["triangles"] = surface.triangles.size();
-  if (coarse) j["extrapolation"] = {{"folder", "coarse"}, {"mesh", mesh_json(*coarse)}, {"order", flow.extrapolation_order}};
-  j["spheres"] = {{"tile", plan.tile.spheres.size()}, {"in_surface", plan.spheres.size()}, {"bridges", plan.bridges.size()}};
-  j["contacts"] = {{"treatment", meshing::to_string(plan.spec.contacts)},
-                   {"change", plan.spec.contacts == meshing::ContactTreatment::exact ? 0.0 : plan.spec.contact_change},
-                   {"pairs", plan.tile.contacts},
-                   {"solid_volume_packed", plan.tile.solid_volume_packed},
-                   {"solid_volume_treated", plan.tile.solid_volume_treated},
-                   {"solid_volume_change", plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1}};
-  j["porosity"] = {{"box_packed", plan.porosity_packed()}, {"box_treated", plan.porosity_treated()}};
-  write_text(dir / "case.json", j.dump(2) + "\n");
 
   const std::string along = flow.directions.size() == 3 ? std::string("x (here), y (flow_y/) and z (flow_z/)")
                                                          : std::string(kAxes[flow.directions[0]]);
@@ -338,7 +287,7 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
 }
 
 void write_sample_set(const fs::path& dir, const std::vector<std::string>& samples, const FlowSpec& flow, const std::string& scene_toml,
-                      const nlohmann::json& set_json) {
+                      const CaseFacts& facts) {
   std::string names;
   for (const auto& s : samples) names += (names.empty() ? "" : " ") + s;
   write_text(dir / "Allrun",
@@ -347,10 +296,7 @@ void write_sample_set(const fs::path& dir, const std::vector<std::string>& sampl
              true);
   write_text(dir / "Allclean", fill(templates::sample_set_Allclean, {{"boxes", names}}), true);
   write_text(dir / "scene.toml", scene_toml);
-  nlohmann::json j = set_json;
-  j["samples"] = samples;
-  j["flow"] = {{"directions", flow.directions.size()}, {"tolerance", flow.tolerance}};
-  write_text(dir / "case.json", j.dump(2) + "\n");
+  write_text(dir / "case.json", to_json(SampleSetInfo{facts, samples, flow.directions.size(), flow.tolerance}).dump(2) + "\n");
   write_text(dir / "README.md", fmt::format(
       "# OpenFOAM cases of {0} sample boxes, written by porepack\n\n"
       "{0} disjoint boxes cut from one packing's bulk window, one above the other with equal gaps ([flow] samples = {0}). "

@@ -9,11 +9,12 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 
 #include "meshing/mesh_plan.hpp"
 
 namespace porepack::foam_cases {
+
+struct CaseFacts;  // case_info.hpp
 
 /// The flow the scene asks for ([flow]), made absolute.
 struct FlowSpec {
@@ -55,17 +56,17 @@ void move_mesh(const std::filesystem::path& from, const std::filesystem::path& t
 
 /// Writes a complete case into `dir` (which must exist and be empty): system/, constant/ (with
 /// triSurface/spheres.stl), 0.orig/, Allrun, Allclean, run_functions, README.md, case.json (what
-/// `porepack permeability` needs) and scene.toml. `case_json` is merged into case.json.
+/// `porepack permeability` needs: case_info.hpp, with `facts`) and scene.toml.
 /// With `coarse` (the same box meshed half as finely), a sub-case coarse/ is written too, and Allrun
 /// solves it after the fine one, on the same STL: `porepack permeability` then extrapolates k to h -> 0.
 void write_case(const std::filesystem::path& dir, const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface,
-                const FlowSpec& flow, bool ascii_stl, const std::string& scene_toml, const std::string& extra_json,
+                const FlowSpec& flow, bool ascii_stl, const std::string& scene_toml, const CaseFacts& facts,
                 const meshing::MeshPlan* coarse = nullptr);
 
 /// Writes the top of a set of sample boxes ([flow] samples > 1) into `dir`, whose `samples` folders
 /// write_case has filled: Allrun (each box's Allrun in turn, on N ranks, a finished box kept; or only the
-/// boxes named), Allclean, README.md, scene.toml and case.json (`set_json` with the folders under "samples").
+/// boxes named), Allclean, README.md, scene.toml and case.json (SampleSetInfo: `facts` and the folders).
 void write_sample_set(const std::filesystem::path& dir, const std::vector<std::string>& samples, const FlowSpec& flow,
-                      const std::string& scene_toml, const nlohmann::json& set_json);
+                      const std::string& scene_toml, const CaseFacts& facts);
 
 }  // namespace porepack::foam_cases

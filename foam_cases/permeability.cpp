@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "foam_cases/case_info.hpp"
 #include "foam_cases/medium.hpp"
 #include "foam_cases/results.hpp"
 #include "meshing/sample_box.hpp"
@@ -152,9 +153,9 @@ PermeabilityResult permeability_results(const fs::path& case_dir) {
 
 namespace {
 PermeabilityResult results_of(const fs::path& case_dir) {
-  const json info = json::parse(read_file(case_dir / "case.json", "is this a case `porepack case` wrote?"));
-  const double nu = info.at("fluid").at("nu"), mu = info.at("fluid").at("viscosity"), rho = info.at("fluid").at("density");
-  const double v_box = info.at("box").at("volume"), D = info.at("diameter");
+  const CaseInfo info = case_info_from_json(json::parse(read_file(case_dir / "case.json", "is this a case `porepack case` wrote?")));
+  const double nu = info.nu(), mu = info.viscosity, rho = info.density;
+  const double v_box = info.box_volume, D = info.diameter;
 
   // The mesh's patches: constant/polyMesh/boundary, or each rank's where Allrun -np N left the mesh decomposed.
   std::vector<std::string> boundaries;
@@ -187,9 +188,8 @@ PermeabilityResult results_of(const fs::path& case_dir) {
   if (std::regex_search(snappy, m, std::regex(R"(Finished meshing with (\d+) illegal faces)"))) illegal_faces = std::stol(m[1]);
 
   std::vector<Run> runs;
-  for (const auto& r : info.at("runs")) {
-    const std::string folder = r.at("folder");
-    runs.push_back(read_run(case_dir / folder, folder, r.at("direction")));
+  for (const auto& r : info.runs) {
+    runs.push_back(read_run(case_dir / r.folder, r.folder, r.direction));
     const std::string dir = runs.back().direction;
     const long faces = std::min(faces_on(dir + "_min"), faces_on(dir + "_max"));
     if (faces == 0)
@@ -215,15 +215,14 @@ PermeabilityResult results_of(const fs::path& case_dir) {
   const double k_fine = tensor[first.axis][first.axis];
   double k = k_fine;
   double coarse_fluid_volume = 0;  // m^3; 0 without extrapolation
-  if (info.contains("extrapolation")) {
+  if (info.coarse) {
     // Richardson: k(h) = k0 + C h^p on the fine mesh (h) and the coarse one (r h); cases written before
     // the order was recorded used p = 2.
-    const auto& ex = info["extrapolation"];
-    const int p = ex.value("order", 2);
-    const Run c = read_run(case_dir / ex.at("folder").get<std::string>(), ex.at("folder"), first.direction);
+    const int p = info.extrapolation_order;
+    const Run c = read_run(case_dir / "coarse", "coarse", first.direction);
     const double kc = nu * (c.integral[c.axis] / v_box) / c.gradient;
     coarse_fluid_volume = c.fluid_volume;
-    const double r = ex.at("mesh").at("surface_cell").get<double>() / info.at("mesh").at("surface_cell").get<double>();
+    const double r = info.coarse->surface_cell / info.mesh.surface_cell;
     const double rp = std::pow(r, p);
     k = (rp * k_fine - kc) / (rp - 1);
     out.extrapolation = ExtrapolationResult{k_fine, kc, r, p, k, k_fine / k - 1, c.cells, c.iterations, c.converged, std::nullopt};
@@ -235,10 +234,8 @@ PermeabilityResult results_of(const fs::path& case_dir) {
   out.diameter = D;
   out.direction = first.direction;
   if (runs.size() == 3) out.tensor_m2 = tensor;
-  out.porosity = {first.fluid_volume / v_box, info.at("porosity").at("box_packed"), info.at("porosity").at("box_treated"),
-                  info.contains("packing_bulk_porosity") ? std::optional<double>(info["packing_bulk_porosity"].get<double>()) : std::nullopt};
-  out.mesh = {first.cells,   regions,   info.at("mesh").at("cells_per_diameter"), info.at("mesh").at("surface_cell"), failed_checks,
-              cells_cut, illegal_faces, 0.0};
+  out.porosity = {first.fluid_volume / v_box, info.porosity_packed, info.porosity_treated, info.facts.packing_bulk_porosity};
+  out.mesh = {first.cells, regions, info.mesh.cells_per_diameter, info.mesh.surface_cell, failed_checks, cells_cut, illegal_faces, 0.0};
   // Meshes that do not resolve the spheres (docs/meshing.md, "Small spheres"): said in results.json
   // and by porepack permeability, with the k kept, since it is what the mesh gives.
   auto& warnings = out.warnings;
@@ -251,14 +248,13 @@ PermeabilityResult results_of(const fs::path& case_dir) {
                                      "raise [mesh] cells_per_diameter",
                                      which, 100 * c, 100 * kSolidVolumeWarning));
   };
-  auto check_small = [&](const json& mesh, const std::string& which) {
-    if (const auto& small = mesh.value("small_spheres", json::object()); small.value("count", 0) > 0)
+  auto check_small = [&](const MeshInfo& mesh, const std::string& which) {
+    if (mesh.small_spheres > 0)
       warnings.push_back(fmt::format("{} of the box's spheres are under {:g} surface cells across on {}, the smallest {:.3g}; they hold "
                                      "{:.3g}% of the sphere volume: meshed as lumps or lost (docs/meshing.md, \"Small spheres\"; "
                                      "porepack case said what cells_per_diameter puts them at {:g})",
-                                     small["count"].get<long>(), small["under_cells_across"].get<double>(), which,
-                                     small["smallest_cells_across"].get<double>(), 100 * small["sphere_volume_share"].get<double>(),
-                                     small["under_cells_across"].get<double>()));
+                                     mesh.small_spheres, meshing::kFewCellsAcross, which, mesh.smallest_diameter / mesh.surface_cell,
+                                     100 * mesh.small_spheres_volume_share, meshing::kFewCellsAcross));
   };
   // A run the residuals stopped while k still moved: its k is that far from the converged one (a random
   // packing's 32-cell mesh at draft's 1e-3 stopped with k moving 1.9% over its last tenth, 2026-12-17).
@@ -268,7 +264,7 @@ PermeabilityResult results_of(const fs::path& case_dir) {
                                      "([flow] tolerance{}, or max_iterations): it is that far from converged; a tighter tolerance "
                                      "(standard's 1e-4), and enough iterations, converge it",
                                      r.folder, 100 * r.k_change_last_tenth,
-                                     info.contains("tolerance") ? fmt::format(" = {:g}", info["tolerance"].get<double>()) : std::string()));
+                                     info.tolerance ? fmt::format(" = {:g}", *info.tolerance) : std::string()));
   if (const auto& bulk = out.porosity.packing_bulk; bulk && !meshing::stands_for_packing(out.porosity.box_packed, *bulk))
     warnings.push_back(fmt::format("the sample box's porosity as packed, {:.4f}, is {:+.4f} off the packing's bulk porosity {:.4f} (more "
                                    "than {:g}): the box does not stand for the packing, and k is that box's (docs/meshing.md, \"A box "
@@ -277,11 +273,11 @@ PermeabilityResult results_of(const fs::path& case_dir) {
                                    out.porosity.box_packed, out.porosity.box_packed - *bulk, *bulk, meshing::kBoxPorosityWarning));
   out.mesh.solid_volume_vs_spheres = solid_change(first.fluid_volume);
   check_solid(first.fluid_volume, "the mesh");
-  check_small(info.at("mesh"), "the mesh");
+  check_small(info.mesh, "the mesh");
   if (coarse_fluid_volume > 0) {
     out.extrapolation->coarse_solid_volume_vs_spheres = solid_change(coarse_fluid_volume);
     check_solid(coarse_fluid_volume, "the coarse/ mesh of the extrapolation");
-    check_small(info.at("extrapolation").at("mesh"), "the coarse/ mesh of the extrapolation");
+    check_small(*info.coarse, "the coarse/ mesh of the extrapolation");
   }
   for (const auto& r : runs) out.converged = out.converged && r.converged, out.iterations += r.iterations;
   for (const auto& r : runs)
@@ -292,27 +288,26 @@ PermeabilityResult results_of(const fs::path& case_dir) {
   if (out.extrapolation && !out.extrapolation->coarse_converged)
     warnings.push_back("simpleFoam in coarse/ (the extrapolation's mesh) stopped at [flow] max_iterations before the residuals reached "
                        "[flow] tolerance: the extrapolated k takes that run's last iterate");
-  out.regime = info.at("regime");
-  out.contacts = info.at("contacts");
+  out.regime = info.regime;
+  out.contacts = contacts_json(info);
 
   const bool creeping = out.regime == "creeping";
-  if (creeping && info.contains("lattice")) {
-    const auto& lat = info["lattice"];
-    const double c = lat.at("solid_fraction"), a = lat.at("radius");
-    if (lat.at("kind") == "sc")
+  if (const auto& lat = info.facts.lattice; creeping && lat) {
+    const double c = lat->solid_fraction, a = lat->radius;
+    if (lat->kind == "sc")
       if (const double zh = zick_homsy_k_over_a2(c); zh > 0)
         out.zick_homsy = ZickHomsyReference{zh, zh * a * a, k / (zh * a * a) - 1, k_fine / (zh * a * a) - 1};
   }
-  if (creeping && info.contains("sauter_diameter")) {
-    const double d32 = info["sauter_diameter"], eps = out.porosity.box_packed;
+  if (creeping && info.facts.sauter_diameter) {
+    const double d32 = *info.facts.sauter_diameter, eps = out.porosity.box_packed;
     const double kc = d32 * d32 * eps * eps * eps / (180 * (1 - eps) * (1 - eps));
     out.kozeny_carman = KozenyCarmanReference{kc, k / kc, d32, eps};
   }
-  if (info.contains("spheres")) out.spheres_in_box = info["spheres"].at("tile").get<long>();
-  if (info.contains("box")) out.box = info["box"];
-  if (info.contains("sample")) out.sample = info["sample"];
+  out.spheres_in_box = static_cast<long>(info.spheres[0]);
+  out.box = box_json(info);
+  if (const auto& s = info.facts.sample) out.sample = {{"index", (*s)[0]}, {"of", (*s)[1]}};
   out.medium = medium_permeability({box_permeability(out, ".")});
-  if (info.contains("scene")) out.scene = info["scene"];
+  out.scene = info.facts.scene;
   return out;
 }
 
@@ -321,21 +316,17 @@ PermeabilityResult results_of(const fs::path& case_dir) {
 std::vector<std::string> sample_folders(const fs::path& case_dir) {
   const fs::path file = case_dir / "case.json";
   if (!fs::exists(file)) return {};
-  json info;
   try {
-    info = json::parse(read_file(file, "not a case porepack wrote"));
+    const json info = json::parse(read_file(file, "not a case porepack wrote"));
+    return info.contains("samples") ? sample_set_info_from_json(info).samples : std::vector<std::string>{};
   } catch (const json::exception& e) {
     throw corrupt_case_json(file, e);
   }
-  std::vector<std::string> out;
-  if (info.contains("samples"))
-    for (const auto& f : info["samples"]) out.push_back(f.get<std::string>());
-  return out;
 }
 
 SampleSetResult sample_set_results(const fs::path& set_dir, const std::vector<std::string>& folders,
                                    const std::vector<PermeabilityResult>& box_results) {
-  const json info = json::parse(read_file(set_dir / "case.json", "not a case porepack wrote"));
+  const auto info = sample_set_info_from_json(json::parse(read_file(set_dir / "case.json", "not a case porepack wrote")));
   SampleSetResult out;
   out.case_dir = fs::absolute(set_dir).lexically_normal().string();
   std::vector<BoxPermeability> boxes;
@@ -346,8 +337,8 @@ SampleSetResult sample_set_results(const fs::path& set_dir, const std::vector<st
     for (const auto& w : r.warnings) out.warnings.push_back(folders[i] + ": " + w);
   }
   out.medium = medium_permeability(boxes);
-  if (info.contains("packing_bulk_porosity")) out.porosity_packing_bulk = info["packing_bulk_porosity"].get<double>();
-  if (info.contains("scene")) out.scene = info["scene"];
+  out.porosity_packing_bulk = info.facts.packing_bulk_porosity;
+  out.scene = info.facts.scene;
   return out;
 }
 

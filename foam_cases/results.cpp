@@ -5,16 +5,15 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "foam_cases/json_fields.hpp"
 
 namespace porepack::foam_cases {
 namespace {
 
 using nlohmann::json;
 
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-std::optional<double> number_or_none(const json& j, const char* key) {
-  return j.contains(key) && !j.at(key).is_null() ? std::optional<double>(j.at(key).get<double>()) : std::nullopt;
-}
+using json_fields::number_or_none;
+using json_fields::optional_number;
 json echoed(const json& j, const char* key) { return j.contains(key) ? j.at(key) : json(); }
 
 json medium_json(const MediumPermeability& m) {

@@ -99,7 +99,7 @@ void write_case(const MeshOptions& opt, const PlannedCase& planned, const common
     log.say_lines(foam_cases::flow_lines(plan, i));
     const fs::path dir = box_folder(out->path(), planned, i);
     fs::create_directories(dir);
-    foam_cases::write_case(dir, b.plan, surface, plan.flow, plan.scene.mesh.stl == "ascii", planned.scene_toml, b.facts.dump(),
+    foam_cases::write_case(dir, b.plan, surface, plan.flow, plan.scene.mesh.stl == "ascii", planned.scene_toml, b.facts,
                            b.coarse_or_null());
     if (several) folders.push_back(foam_cases::sample_folder(i));
   }

@@ -34,7 +34,7 @@ TEST(CasePlan, ALatticeIsMeshedInItsPeriod) {
   EXPECT_NEAR(p.boxes[0].plan.box.size().x(), lat.domain.size_x, 1e-15);
   EXPECT_NEAR(p.boxes[0].plan.box.size().z(), lat.domain.height, 1e-15);
   EXPECT_EQ(p.bulk_porosity, -1);
-  EXPECT_EQ(p.facts["lattice"]["kind"], "sc");
+  EXPECT_EQ(p.facts.lattice->kind, "sc");
   EXPECT_FALSE(p.boxes[0].coarse) << "draft does not extrapolate";
   EXPECT_TRUE(p.warnings.empty());
 }
@@ -50,8 +50,8 @@ TEST(CasePlan, OneBoxOfAPackingIsACubeInTheBulkWindow) {
   EXPECT_LE(box.hi.z(), top - 2 * D + 1e-12);
   EXPECT_NEAR(box.lo.z() + box.hi.z(), top, 1e-9) << "centred in the bulk window";
   EXPECT_NEAR(p.bulk_porosity, 1 - 0.5235987755982988, 1e-6);
-  EXPECT_EQ(p.facts["packing"], "p/packing.csv");
-  EXPECT_EQ(p.boxes[0].facts["scene"]["flow"]["accuracy"], "draft");
+  EXPECT_EQ(p.facts.packing, "p/packing.csv");
+  EXPECT_EQ(p.boxes[0].facts.scene["flow"]["accuracy"], "draft");
   EXPECT_EQ(p.boxes[0].plan.spec.cells_per_diameter, 16);
 }
 
@@ -60,8 +60,7 @@ TEST(CasePlan, SamplesAreDisjointCubesStackedInTheBulkWindow) {
   ASSERT_EQ(p.boxes.size(), 2u);
   EXPECT_LE(p.boxes[0].plan.box.hi.z(), p.boxes[1].plan.box.lo.z() + 1e-12);
   for (const auto& b : p.boxes) EXPECT_NEAR(b.plan.box.size().z(), 4 * 2 * kRadius, 1e-12);
-  EXPECT_EQ(p.boxes[1].facts["sample"]["index"], 2);
-  EXPECT_EQ(p.boxes[1].facts["sample"]["of"], 2);
+  EXPECT_EQ(p.boxes[1].facts.sample, (std::array<std::size_t, 2>{2, 2}));
 }
 
 // Why plan_case refuses the column with these overrides, or "accepted".

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include "common/error.hpp"
+#include "foam_cases/case_info.hpp"
 #include "foam_cases/case_writer.hpp"
 #include "foam_cases/medium.hpp"
 #include "foam_cases/permeability.hpp"
@@ -50,7 +51,9 @@ TEST(CaseWriter, WritesACompleteCase) {
   TempDir dir;
   const auto plan = sc_plan();
   FlowSpec flow;
-  write_case(dir.path, plan, meshing::build_surface(plan), flow, false, "# scene\n", R"({"lattice": {"kind": "sc"}})");
+  CaseFacts facts;
+  facts.lattice = LatticeFacts{"sc", 0.343, 1e-4, 2.3e-4, {1, 1, 1}};
+  write_case(dir.path, plan, meshing::build_surface(plan), flow, false, "# scene\n", facts);
   for (const char* f : {"system/blockMeshDict", "system/snappyHexMeshDict", "system/controlDict", "system/fvSchemes", "system/fvSolution",
                         "system/decomposeParDict", "constant/transportProperties", "constant/turbulenceProperties", "constant/fvOptions",
                         "constant/triSurface/spheres.stl", "0.orig/U", "0.orig/p", "Allrun", "Allclean", "run_functions", "README.md",
@@ -118,7 +121,7 @@ TEST(CaseWriter, AFewBrokenCellsAreCutOutAndManyStopAllrun) {
   };
   for (const auto& c : {Case{"", 0, 0}, Case{skewed, 0, 0}, Case{inverted, 2, 0}, Case{folded, 10, 0}, Case{wrong, 1, 0}, Case{inverted, 11, 1}}) {
     TempDir dir;
-    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {});
     EXPECT_THAT(slurp(dir.path / "run_functions"), ::testing::HasSubstr("\n  checkPoreMesh\n"));
     const int rc = check_pore_mesh_with_stubs(dir.path, c.broken, c.bad);
     EXPECT_EQ(rc, c.rc) << c.broken << slurp(dir.path / "stub.out");
@@ -131,7 +134,7 @@ TEST(CaseWriter, AFewBrokenCellsAreCutOutAndManyStopAllrun) {
   }
   // A cut that leaves the mesh broken stops Allrun.
   TempDir dir;
-  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {});
   EXPECT_EQ(check_pore_mesh_with_stubs(dir.path, wrong, 1, true), 1);
   EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("broken cells are left after cutting"));
 }
@@ -162,7 +165,7 @@ TEST(CaseWriter, ADivergedSimplecRunIsRunAgainWithSimple) {
   const auto plan = sc_plan();
   for (const int np : {1, 2}) {
     TempDir dir;
-    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {});
     EXPECT_THAT(slurp(dir.path / "system/fvSolution"), ::testing::HasSubstr("#includeIfPresent \"fvSolution.retry\""));
     EXPECT_THAT(slurp(dir.path / "system/fvSolution.simple"), ::testing::HasSubstr("consistent no;"));
     EXPECT_THAT(slurp(dir.path / "Allclean"), ::testing::HasSubstr("system/fvSolution.retry"));
@@ -177,14 +180,14 @@ TEST(CaseWriter, ADivergedSimplecRunIsRunAgainWithSimple) {
   }
   {  // A run that converges at once keeps SIMPLEC, even where an earlier run left a retry file.
     TempDir dir;
-    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+    write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {});
     std::ofstream(dir.path / "system/fvSolution.retry") << "// stale\n";
     EXPECT_EQ(run_flow_with_stubs(dir.path, 1, StubFlow::converges), 0) << slurp(dir.path / "stub.out");
     EXPECT_FALSE(fs::exists(dir.path / "system/fvSolution.retry"));
     EXPECT_FALSE(fs::exists(dir.path / "log.simpleFoam.simplec"));
   }
   TempDir dir;
-  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {});
   EXPECT_EQ(run_flow_with_stubs(dir.path, 1, StubFlow::diverges), 1);
   EXPECT_THAT(slurp(dir.path / "stub.out"), ::testing::HasSubstr("diverged with SIMPLEC and again with under-relaxed SIMPLE"));
 }
@@ -193,7 +196,7 @@ TEST(CaseWriter, ADivergedSimplecRunIsRunAgainWithSimple) {
 TEST(CaseWriter, AllrunRefusesAMissingOrBadRankCount) {
   TempDir dir;
   const auto plan = sc_plan();
-  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}");
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {});
   for (const auto& [args, message] : {std::pair{"-np", "-np needs a number of MPI ranks"}, std::pair{"-np 0", "positive integer, got '0'"},
                                       std::pair{"-np two", "positive integer, got 'two'"}, std::pair{"-n 2", "unknown option '-n'"}}) {
     const std::string cmd = "cd " + dir.path.string() + " && timeout 20 ./Allrun " + args + " >out.txt 2>&1";
@@ -210,7 +213,7 @@ TEST(CaseWriter, AllrunRefusesAMissingOrBadRankCount) {
 TEST(CaseWriter, AllrunMeshesAndSolvesAsTwoPhasesAndAllcleanFlowKeepsTheMesh) {
   TempDir dir;
   const auto plan = sc_plan();
-  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}", &plan);
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {}, &plan);
   const fs::path bin = dir.path / "stub-bin";
   fs::create_directories(bin);
   auto stub = [&](const std::string& name, const std::string& body) {
@@ -261,7 +264,7 @@ TEST(CaseWriter, MoveMeshTakesTheMeshAndItsLogsOnly) {
   const auto plan = sc_plan();
   for (const auto* d : {&from.path, &to.path}) {
     fs::create_directories(*d);
-    write_case(*d, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", "{}", &plan);
+    write_case(*d, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", {}, &plan);
   }
   for (const char* f : {"constant/polyMesh/owner", "processor0/constant/polyMesh/owner", "log.snappyHexMesh", "log.checkMesh.cut",
                         "coarse/constant/polyMesh/owner", "coarse/log.blockMesh", "log.simpleFoam", "results.json"}) {
@@ -292,7 +295,7 @@ TEST(CaseWriter, InertiaOnlyWhenReynoldsMatters) {
   EXPECT_FALSE(f.creeping());
   TempDir dir;
   const auto plan = sc_plan();
-  write_case(dir.path, plan, meshing::build_surface(plan), f, true, "", "");
+  write_case(dir.path, plan, meshing::build_surface(plan), f, true, "", {});
   EXPECT_THAT(slurp(dir.path / "system/fvSchemes"), ::testing::HasSubstr("linearUpwind"));
   EXPECT_EQ(slurp(dir.path / "constant/triSurface/spheres.stl").rfind("solid spheres", 0), 0u);  // ASCII on request
 }
@@ -302,7 +305,7 @@ TEST(CaseWriter, TensorHasThreeRuns) {
   const auto plan = sc_plan();
   FlowSpec f;
   f.directions = {0, 1, 2};
-  write_case(dir.path, plan, meshing::build_surface(plan), f, false, "", "");
+  write_case(dir.path, plan, meshing::build_surface(plan), f, false, "", {});
   EXPECT_TRUE(fs::exists(dir.path / "flow_y/constant/fvOptions"));
   EXPECT_THAT(slurp(dir.path / "flow_z/constant/fvOptions"), ::testing::HasSubstr("Ubar            (0 0 "));
   EXPECT_THAT(slurp(dir.path / "Allrun"), ::testing::HasSubstr("cd flow_z"));
@@ -321,16 +324,65 @@ void fake_run(const fs::path& d, double gradient, const std::string& integral, d
   if (finished) log << "\nEnd\n\n";
 }
 
+void write_info(const fs::path& d, const CaseInfo& info) { std::ofstream(d / "case.json") << to_json(info).dump(); }
+
+// The case.json of a lattice box of 8 m^3 at porosity 0.4, D = 0.5 m, 12 cells per D.
+CaseInfo fake_info() {
+  CaseInfo c;
+  c.facts.lattice = LatticeFacts{"sc", 0.343, 0.5, 2, {1, 1, 1}};
+  c.box_hi = {2, 2, 2};
+  c.box_volume = 8.0;
+  c.diameter = 0.5;
+  c.viscosity = 1e-3, c.density = 1000;
+  c.regime = "creeping";
+  c.runs = {{".", "x", 1.0}};
+  c.mesh.cells_per_diameter = 12, c.mesh.surface_cell = 0.04;
+  c.contacts = "exact";
+  c.porosity_packed = c.porosity_treated = 0.4;
+  return c;
+}
+
+// case.json changed by `edit`.
+void edit_info(const fs::path& d, const std::function<void(CaseInfo&)>& edit) {
+  auto info = case_info_from_json(nlohmann::json::parse(slurp(d / "case.json")));
+  edit(info);
+  write_info(d, info);
+}
+
 void fake_case(const fs::path& d) {
   fs::create_directories(d / "constant/polyMesh");
   std::ofstream(d / "constant/polyMesh/boundary") << "6\n(\n    x_min\n    {\n        type cyclic;\n        nFaces 12;\n        startFace 1;\n    }\n"
                                                      "    x_max\n    {\n        type cyclic;\n        nFaces 12;\n        startFace 13;\n    }\n)\n";
   std::ofstream(d / "log.checkMesh") << "    Number of regions: 1 (OK).\n\nFailed 1 mesh checks.\n";
   std::ofstream(d / "log.snappyHexMesh") << "Finished meshing with 3 illegal faces (concave, zero area or negative cell pyramid volume)\n";
-  std::ofstream(d / "case.json") << R"({"fluid": {"nu": 1e-6, "viscosity": 1e-3, "density": 1000}, "box": {"volume": 8.0},
-    "diameter": 0.5, "runs": [{"folder": ".", "direction": "x"}], "porosity": {"box_packed": 0.4, "box_treated": 0.4},
-    "mesh": {"cells_per_diameter": 12, "surface_cell": 0.04}, "regime": "creeping", "contacts": {"treatment": "exact"},
-    "lattice": {"kind": "sc", "solid_fraction": 0.343, "radius": 0.5}})";
+  write_info(d, fake_info());
+}
+
+// case.json has one writer (to_json) and one reader (case_info_from_json): what a real plan writes reads back the
+// same, and a case.json of an earlier porepack, without the keys added since, reads with their defaults.
+TEST(CaseInfo, CaseJsonReadsBackAsWritten) {
+  const auto plan = sc_plan();
+  FlowSpec flow;
+  flow.directions = {0, 1, 2};
+  CaseFacts facts;
+  facts.packing = "p/packing.csv", facts.packing_bulk_porosity = 0.41, facts.sauter_diameter = 5e-4;
+  facts.sample = std::array<std::size_t, 2>{2, 3};
+  facts.scene = {{"flow", {{"accuracy", "draft"}}}};
+  const auto info = case_info(plan, meshing::build_surface(plan), flow, facts, &plan);
+  ASSERT_EQ(info.runs.size(), 3u);
+  ASSERT_TRUE(info.coarse && info.mesh.triangles);
+  EXPECT_EQ(case_info_from_json(nlohmann::json::parse(to_json(info).dump(2))), info);
+  const SampleSetInfo set{facts, {"sample_1", "sample_2"}, 3, 1e-4};
+  EXPECT_EQ(sample_set_info_from_json(to_json(set)), set);
+
+  auto old = to_json(info);
+  old["extrapolation"].erase("order");
+  old.erase("tolerance");
+  old["mesh"].erase("small_spheres");
+  const auto back = case_info_from_json(old);
+  EXPECT_EQ(back.extrapolation_order, 2) << "cases written before the order was recorded used 2";
+  EXPECT_FALSE(back.tolerance);
+  EXPECT_EQ(back.mesh.small_spheres, 0);
 }
 
 TEST(Permeability, KFromTheLogAndTheFlowRate) {
@@ -427,7 +479,7 @@ TEST(Permeability, ADivergedRunIsAnError) {
   }
   // The guard is in every case's controlDict, and runFlow fails the Allrun on it.
   const auto plan = sc_plan();
-  write_case(dir.path / "c", plan, meshing::build_surface(plan), FlowSpec{}, false, "", "");
+  write_case(dir.path / "c", plan, meshing::build_surface(plan), FlowSpec{}, false, "", {});
   EXPECT_THAT(slurp(dir.path / "c/system/controlDict"), ::testing::HasSubstr("type            equationInitialResidual;"));
   EXPECT_THAT(slurp(dir.path / "c/run_functions"), ::testing::HasSubstr("diverging condition satisfied"));
 }
@@ -471,9 +523,10 @@ TEST(Permeability, NoPercolationIsAnError) {
 TEST(Permeability, RichardsonFromTheCoarseMesh) {
   TempDir dir;
   fake_case(dir.path);
-  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
-  info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}};  // cells twice as large
-  std::ofstream(dir.path / "case.json") << info.dump();
+  auto info = fake_info();
+  info.coarse = info.mesh;
+  info.coarse->surface_cell = 0.08;  // cells twice as large
+  write_info(dir.path, info);
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
   fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0);
   const auto j = to_json(permeability_results(dir.path));
@@ -481,10 +534,10 @@ TEST(Permeability, RichardsonFromTheCoarseMesh) {
   EXPECT_DOUBLE_EQ(j["extrapolation"]["k_fine_m2"].get<double>(), kf);
   EXPECT_DOUBLE_EQ(j["extrapolation"]["k_coarse_m2"].get<double>(), kc);
   EXPECT_NEAR(j["permeability"]["m2"].get<double>(), (4 * kf - kc) / 3, 1e-15);
-  EXPECT_EQ(j["extrapolation"]["order"], 2);  // cases written before the order was recorded
+  EXPECT_EQ(j["extrapolation"]["order"], 2);
   // A random packing's error is linear in h: k0 = (r k_h - k_rh) / (r - 1).
-  info["extrapolation"]["order"] = 1;
-  std::ofstream(dir.path / "case.json") << info.dump();
+  info.extrapolation_order = 1;
+  write_info(dir.path, info);
   const auto linear = to_json(permeability_results(dir.path));
   EXPECT_NEAR(linear["permeability"]["m2"].get<double>(), 2 * kf - kc, 1e-15);
   EXPECT_EQ(linear["extrapolation"]["order"], 1);
@@ -501,16 +554,18 @@ TEST(Permeability, ResultsJsonReadsBackAsWritten) {
   EXPECT_TRUE(plain.zick_homsy);
   EXPECT_EQ(permeability_result_from_json(nlohmann::json::parse(results_text(plain))), plain);
 
-  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
-  info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}, {"order", 1}};
-  info["runs"] = {{{"folder", "."}, {"direction", "x"}}, {{"folder", "flow_y"}, {"direction", "y"}}, {{"folder", "flow_z"}, {"direction", "z"}}};
-  info["sauter_diameter"] = 0.5;
-  info["packing_bulk_porosity"] = 0.3;  // far from the box's 0.4: a warning
-  info["scene"] = {{"packing", {{"count", 10}}}};
-  info["sample"] = {{"index", 1}, {"of", 2}};
-  info["spheres"] = {{"tile", 7}};
-  info.erase("lattice");
-  std::ofstream(dir.path / "case.json") << info.dump();
+  auto info = fake_info();
+  info.coarse = info.mesh;
+  info.coarse->surface_cell = 0.08;
+  info.extrapolation_order = 1;
+  info.runs = {{".", "x", 1.0}, {"flow_y", "y", 1.0}, {"flow_z", "z", 1.0}};
+  info.facts.lattice.reset();
+  info.facts.sauter_diameter = 0.5;
+  info.facts.packing_bulk_porosity = 0.3;  // far from the box's 0.4: a warning
+  info.facts.scene = {{"packing", {{"count", 10}}}};
+  info.facts.sample = std::array<std::size_t, 2>{1, 2};
+  info.spheres = {7, 20, 0};
+  write_info(dir.path, info);
   fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0, true);
   fake_run(dir.path / "flow_y", 2.0e-6, "(0 3.0 0)", 3.0);
   fake_run(dir.path / "flow_z", 2.0e-6, "(0 0 2.8)", 3.0);
@@ -553,18 +608,19 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   EXPECT_TRUE(j["warnings"].empty());
   // The sphere lost (fluid fills the box), and the case says it was 3 cells across.
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 8.0);
-  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
-  info["mesh"]["small_spheres"] = {{"count", 1}, {"under_cells_across", 4.0}, {"smallest_cells_across", 3.0}, {"sphere_volume_share", 1.0}};
-  std::ofstream(dir.path / "case.json") << info.dump();
+  auto info = fake_info();
+  info.mesh.small_spheres = 1, info.mesh.smallest_diameter = 3 * info.mesh.surface_cell, info.mesh.small_spheres_volume_share = 1.0;
+  write_info(dir.path, info);
   j = to_json(permeability_results(dir.path));
   EXPECT_DOUBLE_EQ(j["mesh"]["solid_volume_vs_spheres"].get<double>(), -1.0);
   ASSERT_EQ(j["warnings"].size(), 2u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("-100.0% off"));
   EXPECT_THAT(j["warnings"][1].get<std::string>(), ::testing::HasSubstr("1 of the box's spheres are under 4 surface cells across on the mesh"));
   // The coarse mesh of an extrapolation is checked too: 12 % more solid there.
-  info["mesh"].erase("small_spheres");
-  info["extrapolation"] = {{"folder", "coarse"}, {"mesh", {{"surface_cell", 0.08}}}};
-  std::ofstream(dir.path / "case.json") << info.dump();
+  info.mesh.small_spheres = 0;
+  info.coarse = info.mesh;
+  info.coarse->surface_cell = 0.08;
+  write_info(dir.path, info);
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
   fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 8.0 - 4.8 * 1.12);
   j = to_json(permeability_results(dir.path));
@@ -574,9 +630,8 @@ TEST(Permeability, WarnsOfAMeshThatDoesNotResolveTheSpheres) {
   EXPECT_NEAR(j["extrapolation"]["coarse_solid_volume_vs_spheres"].get<double>(), 0.12, 1e-12);
   // Small spheres on coarse/ only: named as coarse/'s.
   fake_run(dir.path / "coarse", 2.0e-6, "(4.0 0 0)", 3.0);
-  info["extrapolation"]["mesh"]["small_spheres"] = {
-      {"count", 2}, {"under_cells_across", 4.0}, {"smallest_cells_across", 2.5}, {"sphere_volume_share", 0.001}};
-  std::ofstream(dir.path / "case.json") << info.dump();
+  info.coarse->small_spheres = 2, info.coarse->smallest_diameter = 2.5 * 0.08, info.coarse->small_spheres_volume_share = 0.001;
+  write_info(dir.path, info);
   j = to_json(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("2 of the box's spheres are under 4 surface cells across on the coarse/"));
@@ -586,12 +641,9 @@ TEST(Permeability, WarnsOfABoxWhosePorosityIsFarFromThePackings) {
   TempDir dir;
   fake_case(dir.path);
   fake_run(dir.path, 2.0e-6, "(3.2 0 0)", 3.0);
-  auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
-  info["packing_bulk_porosity"] = 0.39;  // the box is 0.4: as the boxes measured, no warning
-  std::ofstream(dir.path / "case.json") << info.dump();
+  edit_info(dir.path, [](CaseInfo& c) { c.facts.packing_bulk_porosity = 0.39; });  // the box is 0.4: as the boxes measured, no warning
   EXPECT_TRUE(to_json(permeability_results(dir.path))["warnings"].empty());
-  info["packing_bulk_porosity"] = 0.31;
-  std::ofstream(dir.path / "case.json") << info.dump();
+  edit_info(dir.path, [](CaseInfo& c) { c.facts.packing_bulk_porosity = 0.31; });
   const auto j = to_json(permeability_results(dir.path));
   ASSERT_EQ(j["warnings"].size(), 1u);
   EXPECT_THAT(j["warnings"][0].get<std::string>(), ::testing::HasSubstr("0.4000, is +0.0900 off the packing's bulk porosity 0.3100"));
@@ -677,7 +729,7 @@ TEST(CaseWriter, SampleSetAllrunRunsEachBoxOnceAndResumes) {
     fs::permissions(dir.path / b / "Allclean", fs::perms::owner_all);
   }
   FlowSpec flow;
-  write_sample_set(dir.path, boxes, flow, "# scene\n", nlohmann::json::object());
+  write_sample_set(dir.path, boxes, flow, "# scene\n", {});
   const auto run = [&](const std::string& args) {
     const int status = std::system(("cd " + dir.path.string() + " && timeout 20 ./Allrun " + args + " >out.txt 2>&1").c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

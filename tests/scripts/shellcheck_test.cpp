@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "foam_cases/case_info.hpp"
 #include "foam_cases/case_writer.hpp"
 #include <nlohmann/json.hpp>
 
@@ -69,16 +70,16 @@ TEST_F(Shellcheck, TheScriptsOfEveryKindOfCase) {
   for (const auto& k : {Kind{"one", {}, false}, Kind{"coarse", {}, true}, Kind{"tensor", tensor, true}}) {
     const fs::path c = dir_ / k.name;
     fs::create_directories(c);
-    foam_cases::write_case(c, plan, surface, k.flow, false, "# scene\n", "{}", k.coarse ? &plan : nullptr);
+    foam_cases::write_case(c, plan, surface, k.flow, false, "# scene\n", {}, k.coarse ? &plan : nullptr);
     std::string out;
     EXPECT_EQ(shellcheck(c, "Allrun Allclean run_functions", &out), 0) << k.name << "\n" << out;
   }
   const fs::path set = dir_ / "set";
   for (const char* box : {"sample_1", "sample_2"}) {
     fs::create_directories(set / box);
-    foam_cases::write_case(set / box, plan, surface, {}, false, "# scene\n", "{}");
+    foam_cases::write_case(set / box, plan, surface, {}, false, "# scene\n", {});
   }
-  foam_cases::write_sample_set(set, {"sample_1", "sample_2"}, {}, "# scene\n", nlohmann::json::object());
+  foam_cases::write_sample_set(set, {"sample_1", "sample_2"}, {}, "# scene\n", {});
   std::string out;
   EXPECT_EQ(shellcheck(set, "Allrun Allclean", &out), 0) << out;
 }
