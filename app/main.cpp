@@ -8,6 +8,7 @@
 //   porepack mesh DIR|packing.csv -o SURF [--set mesh.key=value ...] [--force] [--reuse] [--cluster]
 //   porepack case DIR|packing.csv -o CASE [--set mesh.key=value --set flow.key=value ...] [--force] [--reuse] [--cluster]
 //   porepack permeability CASE [--force]
+//   porepack keys [SECTION]
 //
 // Exit codes: 0 success, 1 internal failure, 2 usage error, 3 bad input, 4 a program run for the user (OpenFOAM)
 // failed, 130 interrupted.
@@ -23,6 +24,7 @@
 #include "pipeline/case_stage.hpp"
 #include "pipeline/pack_stage.hpp"
 #include "pipeline/run.hpp"
+#include "scene/keys.hpp"
 
 int main(int argc, char** argv) {
   using namespace porepack;
@@ -84,13 +86,17 @@ int main(int argc, char** argv) {
     cmd->add_flag("--cluster", o->cluster,
                   "write it even if meshing it needs more memory than this machine has (for -np N on a cluster)");
   }
+  std::string keys_section;
+  auto* keys_cmd = cli.add_subcommand("keys", "the scene keys of a section (or all), with type, default, range, unit and meaning, as "
+                                              "a Markdown table (docs/scene-reference.md prints them)");
+  keys_cmd->add_option("section", keys_section, "domain, sizes, packing, correlation, analysis, mesh or flow (default: all)");
   pipeline::PermeabilityOptions pe;
   auto* pe_cmd = cli.add_subcommand("permeability", "the permeability of a solved case (after its Allrun) -> CASE/results.json");
   pe_cmd->add_option("case", pe.case_dir, "case folder written by `porepack case` and run")->required();
   pe_cmd->add_flag("--force", pe.force, "replace an existing results.json");
 
   // Where a user puts it: before the subcommand or after it (`porepack pack scene.toml -o p --quiet`).
-  for (auto* cmd : {run_cmd, pack_cmd, an_cmd, sl_cmd, me_cmd, ca_cmd, pe_cmd}) cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+  for (auto* cmd : {run_cmd, pack_cmd, an_cmd, sl_cmd, me_cmd, ca_cmd, pe_cmd, keys_cmd}) cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -101,7 +107,8 @@ int main(int argc, char** argv) {
   common::install_interrupt_handlers();
   const auto log = common::console_log();
   try {
-    if (*run_cmd) pipeline::run(run, log);
+    if (*keys_cmd) log.say(scene::keys_reference(keys_section));
+    else if (*run_cmd) pipeline::run(run, log);
     else if (*pack_cmd) pipeline::pack(pack, log);
     else if (*sl_cmd) pipeline::draw_slices(sl, log);
     else if (*me_cmd) pipeline::mesh(me, log);

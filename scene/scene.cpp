@@ -20,20 +20,15 @@
 namespace porepack::scene {
 
 const std::vector<SectionKeys>& known_keys() {
-  static const std::vector<SectionKeys> keys = {
-      {"domain", {"size", "height"}},
-      {"sizes", {"distribution", "median_radius", "sigma", "truncation", "table", "table_basis"}},
-      {"packing",
-       {"preset", "target_porosity", "pilot_count", "count", "initial_porosity", "porosity_index", "stable_sites", "max_moves", "seed",
-        "rearrange", "max_step", "small_radius", "bridging", "kicks_before_shrink", "shrink", "site_spread", "lattice", "solid_fraction",
-        "lattice_cells"}},
-      {"correlation", {"model", "lengths", "grid_spacing", "seed"}},
-      {"analysis", {"margin", "rdf", "rdf_max", "rdf_bin", "profile_bin", "contact_tolerance", "radius_class_edges"}},
-      {"mesh", {"box_z", "box_xy", "cells_per_diameter", "refinement", "contacts", "contact_change", "facet_size", "snap_iterations", "stl"}},
-      {"flow",
-       {"accuracy", "direction", "tensor", "viscosity", "density", "reynolds", "tolerance", "max_iterations", "extrapolate",
-        "extrapolation_order", "samples"}},
-  };
+  static const std::vector<SectionKeys> keys = [] {
+    std::vector<SectionKeys> out;
+    for (const auto& k : key_specs()) {
+      if (k.section.empty()) continue;  // the top level's description
+      if (out.empty() || out.back().section != k.section) out.push_back({k.section, {}});
+      out.back().keys.push_back(k.key);
+    }
+    return out;
+  }();
   return keys;
 }
 namespace {
@@ -143,6 +138,12 @@ class Locator {
   std::map<std::string, std::string> overrides_;
 };
 
+// What a key's range is, as an error message says it: "in (0, 1)", "> 0 (m)".
+std::string allowed_text(const KeySpec& spec) {
+  const bool interval = !spec.allowed.empty() && (spec.allowed[0] == '(' || spec.allowed[0] == '[');
+  return fmt::format("{}{}{}", interval ? "in " : "", spec.allowed, spec.unit.empty() ? "" : fmt::format(" ({})", spec.unit));
+}
+
 // Reads the keys of one section with their types and ranges, and rejects the keys it did not read.
 class SectionReader {
  public:
@@ -180,6 +181,26 @@ class SectionReader {
     else fail_type(key, "a number");
     if (!std::isfinite(v) || !ok(v)) fail(key, fmt::format("must be {}, got {}", range, describe(*n)));
     return v;
+  }
+  // A number in the range of the key's row of scene/keys.cpp; its default there where it is left out.
+  std::optional<double> number(const std::string& key) const {
+    const auto& spec = key_spec(name_, key);
+    return number(key, [&](double v) { return spec.range->contains(v); }, allowed_text(spec));
+  }
+  double number_or_default(const std::string& key) const { return number(key).value_or(std::get<double>(key_spec(name_, key).plain_default)); }
+  std::optional<std::int64_t> integer(const std::string& key) const {
+    const auto& r = *key_spec(name_, key).range;
+    // The largest int64 does not round-trip through a double: a range up to it is up to the largest.
+    const auto hi = r.hi >= 9.2e18 ? std::numeric_limits<std::int64_t>::max() : static_cast<std::int64_t>(r.hi);
+    return integer(key, static_cast<std::int64_t>(r.lo), hi);
+  }
+  std::int64_t integer_or_default(const std::string& key) const {
+    return integer(key).value_or(std::get<std::int64_t>(key_spec(name_, key).plain_default));
+  }
+  bool boolean_or_default(const std::string& key) const { return boolean(key).value_or(std::get<bool>(key_spec(name_, key).plain_default)); }
+  std::optional<std::string> choice(const std::string& key) const { return choice(key, key_spec(name_, key).choices); }
+  std::string choice_or_default(const std::string& key) const {
+    return choice(key).value_or(std::get<std::string>(key_spec(name_, key).plain_default));
   }
   std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
     const auto* n = node(key);
@@ -386,7 +407,6 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (!d->is_string()) throw InputError(fmt::format("{}: description: expected a string, got {}", loc.at("description", d), type_name(*d)));
     sc.description = d->as_string()->get();
   }
-  auto positive = [](double v) { return v > 0; };
 
   const toml::table* packing_table = section_table(root, "packing", loc);
   const bool lattice = packing_table && packing_table->get("lattice");
@@ -405,12 +425,12 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (!(size[0] > 0 && size[1] > 0)) domain.fail("size", fmt::format("both lengths must be > 0 (metres), got [{}, {}]", size[0], size[1]));
     sc.domain.size_x = size[0];
     sc.domain.size_y = size[1];
-    sc.domain.height = domain.number("height", positive, "> 0 (metres)");
+    sc.domain.height = domain.number("height");
   }
 
   // [sizes]
   const SectionReader sizes(section_table(root, "sizes", loc), "sizes", loc, keys_of("sizes"));
-  sc.sizes.distribution = sizes.choice("distribution", {"lognormal", "uniform", "table"}).value_or("lognormal");
+  sc.sizes.distribution = sizes.choice_or_default("distribution");
   if (lattice && sc.sizes.distribution != "uniform")
     throw InputError(fmt::format("{}: a lattice has one radius: [sizes] distribution must be \"uniform\" (with median_radius the "
                                  "sphere radius), got \"{}\"",
@@ -427,15 +447,16 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   only_for("table", {"table"});
   only_for("table_basis", {"table"});
   if (dist != "table") {
-    sc.sizes.median_radius = sizes.number("median_radius", positive, "> 0 (metres)");
+    sc.sizes.median_radius = sizes.number("median_radius");
     if (!sc.sizes.median_radius)
       throw InputError(fmt::format("{}: [sizes] median_radius (r_o, metres) is required for distribution = \"{}\"", source, dist));
   }
   if (dist == "lognormal") {
-    sc.sizes.sigma = sizes.number("sigma", [](double v) { return v >= 0 && v <= 2; }, "in [0, 2]").value_or(0.3);
-    sc.sizes.truncation = sizes.number("truncation", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(0.005);
+    sc.sizes.sigma = sizes.number_or_default("sigma");
+    sc.sizes.truncation = sizes.number_or_default("truncation");
   } else if (dist == "uniform") {
-    sc.sizes.sigma = 0;
+    sc.sizes.sigma = 0;  // a log-normal of no spread, cut where the table's default cuts it
+    sc.sizes.truncation = sizes.number_or_default("truncation");
   } else {
     const auto* n = sizes.node("table");
     if (!n) throw InputError(fmt::format("{}: [sizes] table = [[d, F], ...] is required for distribution = \"table\"", source));
@@ -453,7 +474,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       if (!d || !f) sizes.fail("table", fmt::format("row {} must be [diameter (m), cumulative fraction], got {}", k + 1, describe((*rows)[k])));
       sc.sizes.table.emplace_back(*d, *f);
     }
-    sc.sizes.table_basis = sizes.choice("table_basis", {"mass", "number"}).value_or("mass");
+    sc.sizes.table_basis = sizes.choice_or_default("table_basis");
     try {
       (void)sc.size_distribution();
     } catch (const std::invalid_argument& e) {
@@ -471,7 +492,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (lattice) {
     for (const auto& key : random_keys)
       if (packing.has(key)) packing.fail(key, "applies to random packings only, not to a lattice");
-    pk.lattice = *packing.choice("lattice", {"sc", "bcc", "fcc"});
+    pk.lattice = *packing.choice("lattice");
     const auto kind = packer::lattice_kind_from(pk.lattice);
     const double touching = packer::touching_solid_fraction(kind);
     const auto c = packing.number("solid_fraction", [&](double v) { return v > 0 && v <= touching; },
@@ -495,39 +516,41 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     for (const char* key : {"solid_fraction", "lattice_cells"})
       if (packing.has(key)) packing.fail(key, "applies only with lattice = \"sc\", \"bcc\" or \"fcc\"");
   }
-  pk.preset = packing.choice("preset", {"rcp", "rlp"}).value_or("");
-  double phi0 = 0.45;
-  int ns = 1, index = 1;
+  pk.preset = packing.choice("preset").value_or("");
+  // Without a preset or target_porosity: the key table's defaults.
+  double phi0 = std::get<double>(key_spec("packing", "initial_porosity").plain_default);
+  auto ns = std::get<std::int64_t>(key_spec("packing", "stable_sites").plain_default);
+  auto index = std::get<std::int64_t>(key_spec("packing", "porosity_index").plain_default);
   if (!pk.preset.empty()) {
     for (const char* key : {"initial_porosity", "stable_sites", "porosity_index"})
       if (packing.has(key)) packing.fail(key, fmt::format("is set by preset = \"{}\"; give one or the other", pk.preset));
     const auto p = preset_values(pk.preset);
     phi0 = p.initial_porosity, ns = p.stable_sites, index = p.porosity_index;
   }
-  pk.target_porosity = packing.number("target_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
+  pk.target_porosity = packing.number("target_porosity");
   if (pk.target_porosity) {
     if (!pk.preset.empty()) packing.fail("target_porosity", "cannot be combined with preset; give one or the other");
     if (packing.has("porosity_index")) packing.fail("porosity_index", "is chosen by target_porosity; give one or the other");
     phi0 = 0.50, ns = 20, index = 1;  // the calibration varies I over N_s = 20 sites (docs/algorithm.md)
   }
-  pk.pilot_count = static_cast<std::uint64_t>(packing.integer("pilot_count", 500, 10'000'000).value_or(4000));
+  pk.pilot_count = static_cast<std::uint64_t>(packing.integer_or_default("pilot_count"));
   if (packing.has("pilot_count") && !pk.target_porosity) packing.fail("pilot_count", "applies only with target_porosity");
-  if (auto c = packing.integer("count", 1, 1'000'000'000)) pk.count = static_cast<std::uint64_t>(*c);
-  pk.initial_porosity = packing.number("initial_porosity", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(phi0);
-  pk.stable_sites = static_cast<int>(packing.integer("stable_sites", 1, 1000).value_or(ns));
-  pk.porosity_index = static_cast<int>(packing.integer("porosity_index", 1, 1000).value_or(index));
-  pk.rearrange = packing.boolean("rearrange").value_or(true);
-  pk.max_step = packing.number("max_step", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] (units of r_o)").value_or(1.0);
-  pk.small_radius = packing.number("small_radius", [](double v) { return v >= 0 && v <= 100; }, "in [0, 100] (units of r_o)").value_or(0.2);
-  pk.bridging = packing.boolean("bridging").value_or(true);
-  pk.kicks_before_shrink = static_cast<int>(packing.integer("kicks_before_shrink", 1, 1'000'000).value_or(10));
-  pk.shrink = packing.number("shrink", [](double v) { return v > 0 && v < 1; }, "in (0, 1)").value_or(0.1);
-  pk.site_spread = packing.number("site_spread", [](double v) { return v >= 0 && v <= 100; }, "in [0, 100] (units of d_c)").value_or(1.0);
+  if (auto c = packing.integer("count")) pk.count = static_cast<std::uint64_t>(*c);
+  pk.initial_porosity = packing.number("initial_porosity").value_or(phi0);
+  pk.stable_sites = static_cast<int>(packing.integer("stable_sites").value_or(ns));
+  pk.porosity_index = static_cast<int>(packing.integer("porosity_index").value_or(index));
+  pk.rearrange = packing.boolean_or_default("rearrange");
+  pk.max_step = packing.number_or_default("max_step");
+  pk.small_radius = packing.number_or_default("small_radius");
+  pk.bridging = packing.boolean_or_default("bridging");
+  pk.kicks_before_shrink = static_cast<int>(packing.integer_or_default("kicks_before_shrink"));
+  pk.shrink = packing.number_or_default("shrink");
+  pk.site_spread = packing.number_or_default("site_spread");
   if (sc.packing.porosity_index > sc.packing.stable_sites)
     packing.fail(packing.has("porosity_index") ? "porosity_index" : "stable_sites",
                  fmt::format("porosity_index I = {} must be <= stable_sites N_s = {}", sc.packing.porosity_index, sc.packing.stable_sites));
-  sc.packing.max_moves = static_cast<int>(packing.integer("max_moves", 1, 100'000'000).value_or(100));
-  sc.packing.seed = static_cast<std::uint64_t>(packing.integer("seed", 0, std::numeric_limits<std::int64_t>::max()).value_or(1));
+  sc.packing.max_moves = static_cast<int>(packing.integer_or_default("max_moves"));
+  sc.packing.seed = static_cast<std::uint64_t>(packing.integer_or_default("seed"));
 
   if (lattice) pk.rearrange = false;
   if (!lattice && sc.domain.height.has_value() == sc.packing.count.has_value()) {
@@ -540,29 +563,29 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (const auto* table = section_table(root, "correlation", loc)) {
     const SectionReader co(table, "correlation", loc, keys_of("correlation"));
     CorrelationSection c;
-    c.model = co.choice("model", {"exponential"}).value_or("exponential");
+    c.model = co.choice_or_default("model");
     if (!co.has("lengths")) throw InputError(fmt::format("{}: [correlation] lengths = [l_cx, l_cy, l_cz] (metres) is required", source));
     const auto l = *co.numbers("lengths", 3);
     if (!(l[0] > 0 && l[1] > 0 && l[2] > 0)) co.fail("lengths", fmt::format("all three must be > 0 (metres), got [{}, {}, {}]", l[0], l[1], l[2]));
     c.length_x = l[0], c.length_y = l[1], c.length_z = l[2];
-    c.grid_spacing = co.number("grid_spacing", [](double v) { return v > 0; }, "> 0 (metres)");
-    if (auto seed = co.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) c.seed = static_cast<std::uint64_t>(*seed);
+    c.grid_spacing = co.number("grid_spacing");
+    if (auto seed = co.integer("seed")) c.seed = static_cast<std::uint64_t>(*seed);
     sc.correlation = c;
   }
 
   // [analysis]
   const SectionReader an(section_table(root, "analysis", loc), "analysis", loc, keys_of("analysis"));
   auto& a = sc.analysis;
-  a.margin = an.number("margin", [](double v) { return v >= 0 && v <= 1000; }, "in [0, 1000] mean diameters").value_or(3.0);
-  a.rdf = an.boolean("rdf").value_or(true);
-  a.rdf_max = an.number("rdf_max", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] mean diameters").value_or(5.0);
+  a.margin = an.number_or_default("margin");
+  a.rdf = an.boolean_or_default("rdf");
+  a.rdf_max = an.number_or_default("rdf_max");
   // At most 10^6 bins: g(r) needs far fewer, and 5 / 1e-9 of them grew to 24 GB (issue 15).
   a.rdf_bin = an.number("rdf_bin", [&](double v) { return v >= a.rdf_max * 1e-6 && v <= a.rdf_max; },
                         fmt::format("in [rdf_max / 10^6, rdf_max] = [{:.3g}, {}] mean diameters", a.rdf_max * 1e-6, a.rdf_max))
                   .value_or(0.02);
-  a.profile_bin = an.number("profile_bin", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] mean diameters").value_or(0.1);
+  a.profile_bin = an.number_or_default("profile_bin");
   a.contact_tolerance =
-      an.number("contact_tolerance", [](double v) { return v >= 0 && v < 0.1; }, "in [0, 0.1) (relative gap)").value_or(1e-6);
+      an.number_or_default("contact_tolerance");
   if (auto e = an.numbers("radius_class_edges", 0)) {
     if (e->size() < 2) an.fail("radius_class_edges", "needs at least two edges (metres)");
     for (std::size_t k = 0; k < e->size(); ++k) {
@@ -577,16 +600,16 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   sc.flow_section = root.get("flow") != nullptr;
   const SectionReader fl(section_table(root, "flow", loc), "flow", loc, keys_of("flow"));
   auto& f = sc.flow;
-  f.accuracy = fl.choice("accuracy", {"draft", "standard", "fine"}).value_or("standard");
+  f.accuracy = fl.choice_or_default("accuracy");
   const auto acc = accuracy_values(f.accuracy);
-  f.direction = fl.choice("direction", {"x", "y", "z"}).value_or("x");
-  f.tensor = fl.boolean("tensor").value_or(false);
+  f.direction = fl.choice_or_default("direction");
+  f.tensor = fl.boolean_or_default("tensor");
   if (f.tensor && fl.has("direction")) fl.fail("direction", "tensor = true runs all three directions; give one or the other");
-  f.viscosity = fl.number("viscosity", positive, "> 0 (Pa s)").value_or(1.0e-3);
-  f.density = fl.number("density", positive, "> 0 (kg/m^3)").value_or(1000);
-  f.reynolds = fl.number("reynolds", [](double v) { return v > 0 && v <= 100; }, "in (0, 100] (laminar, steady)");
-  f.tolerance = fl.number("tolerance", [](double v) { return v > 0 && v < 0.1; }, "in (0, 0.1)").value_or(acc.tolerance);
-  f.max_iterations = static_cast<int>(fl.integer("max_iterations", 10, 1'000'000).value_or(acc.max_iterations));
+  f.viscosity = fl.number_or_default("viscosity");
+  f.density = fl.number_or_default("density");
+  f.reynolds = fl.number("reynolds");
+  f.tolerance = fl.number("tolerance").value_or(acc.tolerance);
+  f.max_iterations = static_cast<int>(fl.integer("max_iterations").value_or(acc.max_iterations));
 
   // A sphere wider than the lateral period overlaps its own image across it, which no move can undo
   // (issue 15: domain.size = [1e-4, 1e-4] with 0.2 mm spheres packed to porosity -1.24).
@@ -615,14 +638,14 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                     sc.domain.size_x, sc.domain.size_y, (*xy)[0], (*xy)[1]));
     m.box_xy = std::array<double, 2>{(*xy)[0], (*xy)[1]};
   }
-  m.cells_per_diameter = me.number("cells_per_diameter", [](double v) { return v >= 2 && v <= kMaxCellsPerDiameter; }, fmt::format("in [2, {:g}]", kMaxCellsPerDiameter)).value_or(acc.cells_per_diameter);
-  m.refinement = static_cast<int>(me.integer("refinement", 0, 4).value_or(1));
-  m.contacts = me.choice("contacts", {"exact", "shrink", "enlarge", "bridge"}).value_or("exact");
-  m.contact_change = me.number("contact_change", [](double v) { return v > 0 && v < 0.5; }, "in (0, 0.5)").value_or(m.contacts == "bridge" ? 0.1 : 0.01);
+  m.cells_per_diameter = me.number("cells_per_diameter").value_or(acc.cells_per_diameter);
+  m.refinement = static_cast<int>(me.integer_or_default("refinement"));
+  m.contacts = me.choice_or_default("contacts");
+  m.contact_change = me.number("contact_change").value_or(m.contacts == "bridge" ? 0.1 : 0.01);
   if (me.has("contact_change") && m.contacts == "exact") me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
-  m.facet_size = me.number("facet_size", [](double v) { return v >= 0.1 && v <= 4; }, "in [0.1, 4] surface cells").value_or(kDefaultFacetSize);
-  m.snap_iterations = static_cast<int>(me.integer("snap_iterations", 1, 50).value_or(lattice ? kLatticeSnapIterations : kPackingSnapIterations));
-  m.stl = me.choice("stl", {"binary", "ascii"}).value_or("binary");
+  m.facet_size = me.number_or_default("facet_size");
+  m.snap_iterations = static_cast<int>(me.integer("snap_iterations").value_or(lattice ? kLatticeSnapIterations : kPackingSnapIterations));
+  m.stl = me.choice_or_default("stl");
 
   // Measured (docs/accuracy-cost.md): a lattice's k converges as h^2 from 16 cells per diameter, so the
   // extrapolation from 16 and 32 lands within 0.7% of Zick & Homsy; two random packings' k falls about
@@ -631,9 +654,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   f.extrapolate = fl.boolean("extrapolate").value_or(extrapolate_by_default(sc));
   if (f.extrapolate && f.tensor) fl.fail("extrapolate", "applies to one flow direction, not with tensor = true");
   // Measured: a lattice's error falls as h^2, two random packings' about as h (docs/accuracy-cost.md).
-  f.extrapolation_order = static_cast<int>(fl.integer("extrapolation_order", 1, 2).value_or(extrapolation_order_by_default(sc)));
+  f.extrapolation_order = static_cast<int>(fl.integer("extrapolation_order").value_or(extrapolation_order_by_default(sc)));
   if (fl.has("extrapolation_order") && !f.extrapolate) fl.fail("extrapolation_order", "applies only with extrapolate = true");
-  f.samples = static_cast<int>(fl.integer("samples", 1, kMaxSamples).value_or(1));
+  f.samples = static_cast<int>(fl.integer_or_default("samples"));
   if (f.samples > 1 && lattice) fl.fail("samples", "does not apply to a lattice: every box of it is the same period; give 1");
   if (f.samples > 1 && m.box_z)
     fl.fail("samples", "places its boxes in the bulk window itself, one above the other; [mesh] box_z places one box: give one or the other");

@@ -3,7 +3,7 @@
 //
 // Parsing is strict: an unknown section or key, a wrong type or a value out of range is a
 // common::InputError that names the file, line and key, quotes the value and says what is allowed.
-// Keys and their defaults are listed in docs/scene-reference.md.
+// Keys, their defaults, ranges and units are the table of scene/keys.hpp (printed in docs/scene-reference.md).
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -15,13 +15,12 @@
 #include "packer/initial_placement.hpp"
 #include "packer/rearrangement.hpp"
 #include "packer/size_distribution.hpp"
+#include "scene/keys.hpp"
 
 namespace porepack::scene {
 
-/// The largest [mesh] cells_per_diameter a scene may ask for.
-inline constexpr double kMaxCellsPerDiameter = 512;
-/// The most boxes [flow] samples may ask for.
-inline constexpr int kMaxSamples = 100;
+// The sections as parsed. Every field is set by parse_scene; the defaults of the keys left out are the key table's
+// (scene/keys.cpp), not these initialisers.
 
 /// [domain]: the periodic box of Sec. III.A.
 struct DomainSection {
@@ -31,40 +30,37 @@ struct DomainSection {
 
 /// [sizes]: the particle-size distribution.
 struct SizesSection {
-  std::string distribution = "lognormal";  ///< "lognormal" (Eq. 3.1), "uniform" or "table"
+  std::string distribution;               ///< "lognormal" (Eq. 3.1), "uniform" or "table"
   std::optional<double> median_radius;     ///< r_o (m), lognormal and uniform
-  double sigma = 0.3;                      ///< sigma, std of ln r (lognormal)
-  double truncation = 0.005;               ///< probability cut from each tail (lognormal)
+  double sigma = 0;                        ///< sigma, std of ln r (lognormal)
+  double truncation = 0;                   ///< probability cut from each tail (lognormal)
   std::vector<std::pair<double, double>> table;  ///< [[d (m), cumulative fraction], ...] (table)
-  std::string table_basis = "mass";        ///< "mass" (sieve curve) or "number" (table)
+  std::string table_basis;                 ///< "mass" (sieve curve) or "number" (table)
 };
 
 /// [packing]: placement (Eq. 3.3) and the rearrangement controls of Sec. III.B.
 struct PackingSection {
   std::string preset;                  ///< "", "rcp" or "rlp": sets initial_porosity, stable_sites, porosity_index
   std::optional<double> target_porosity;  ///< bulk porosity wanted: porosity_index is calibrated on pilot packings
-  std::uint64_t pilot_count = 4000;    ///< spheres in each pilot packing
+  std::uint64_t pilot_count = 0;       ///< spheres in each pilot packing
   std::optional<std::uint64_t> count;  ///< N; else spheres are added until Eq. 3.3 holds
-  double initial_porosity = 0.45;      ///< phi_0 (Eq. 3.3)
-  int porosity_index = 1;              ///< I, 1 <= I <= N_s
-  int stable_sites = 1;                ///< N_s
-  int max_moves = 100;                 ///< N_m
-  std::uint64_t seed = 1;              ///< seed of every random stream
-  bool rearrange = true;               ///< false: stop after the initial placement
-  double max_step = 1.0;               ///< O_t,m in units of r_o
-  double small_radius = 0.2;           ///< r_c in units of r_o
-  bool bridging = true;                ///< register bridged spheres
-  int kicks_before_shrink = 10;        ///< kicks before a sphere counts as locked in
-  double shrink = 0.1;                 ///< radius fraction lost per shrink
-  double site_spread = 1.0;            ///< offsets of the starting points of sites 2..N_s, in d_c
+  double initial_porosity = 0;         ///< phi_0 (Eq. 3.3)
+  int porosity_index = 0;              ///< I, 1 <= I <= N_s
+  int stable_sites = 0;                ///< N_s
+  int max_moves = 0;                   ///< N_m
+  std::uint64_t seed = 0;              ///< seed of every random stream
+  bool rearrange = false;              ///< false: stop after the initial placement
+  double max_step = 0;                 ///< O_t,m in units of r_o
+  double small_radius = 0;             ///< r_c in units of r_o
+  bool bridging = false;               ///< register bridged spheres
+  int kicks_before_shrink = 0;         ///< kicks before a sphere counts as locked in
+  double shrink = 0;                   ///< radius fraction lost per shrink
+  double site_spread = 0;              ///< offsets of the starting points of sites 2..N_s, in d_c
   std::string lattice;                 ///< "", "sc", "bcc" or "fcc": a regular lattice instead of a random packing
   double solid_fraction = 0;           ///< c of the lattice (1 - porosity)
   std::array<int, 3> lattice_cells{1, 1, 1};  ///< unit cells along x, y, z
 };
 
-/// Default [mesh] facet_size: triangle edges of two surface cells. Measured (docs/accuracy-cost.md,
-/// "snappyHexMesh's settings"): k within 0.4% of one cell's triangles, snappyHexMesh faster.
-inline constexpr double kDefaultFacetSize = 2.0;
 /// Default [mesh] snap_iterations (snappyHexMesh's nFeatureSnapIter): 3 for a packing, 10 for a lattice, whose
 /// presets were measured against Zick & Homsy with 10 (docs/accuracy-cost.md, "Snapping iterations").
 inline constexpr int kPackingSnapIterations = 3;
@@ -75,32 +71,32 @@ struct MeshSection {
   std::optional<std::pair<double, double>> box_z;  ///< [z0, z1] (m); default: centred in the bulk window
   std::optional<std::array<double, 2>> box_xy;  ///< lateral origin [x0, y0] (m); default: the clearest (meshing/sample_box.hpp)
   double cells_per_diameter = 0;       ///< surface cells per mean diameter; default from [flow] accuracy
-  int refinement = 1;                  ///< snappy surface refinement level
-  std::string contacts = "exact";      ///< "exact", "shrink", "enlarge", "bridge"
-  double contact_change = 0.01;        ///< radius fraction (shrink, enlarge) or bridge radius / smaller radius
-  double facet_size = kDefaultFacetSize;  ///< triangle edges in surface cells
-  int snap_iterations = kPackingSnapIterations;  ///< snappyHexMesh's snapping iterations (nFeatureSnapIter)
-  std::string stl = "binary";          ///< "binary" or "ascii"
+  int refinement = 0;                  ///< snappy surface refinement level
+  std::string contacts;                ///< "exact", "shrink", "enlarge", "bridge"
+  double contact_change = 0;           ///< radius fraction (shrink, enlarge) or bridge radius / smaller radius
+  double facet_size = 0;               ///< triangle edges in surface cells
+  int snap_iterations = 0;             ///< snappyHexMesh's snapping iterations (nFeatureSnapIter)
+  std::string stl;                     ///< "binary" or "ascii"
 };
 
 /// [flow]: the OpenFOAM permeability run (docs/flow.md).
 struct FlowSection {
-  std::string accuracy = "standard";   ///< "draft", "standard", "fine": mesh resolution and solver tolerance
-  std::string direction = "x";         ///< mean flow along "x", "y" or "z"
+  std::string accuracy;                ///< "draft", "standard", "fine": mesh resolution and solver tolerance
+  std::string direction;               ///< mean flow along "x", "y" or "z"
   bool tensor = false;                 ///< true: three runs (x, y, z) and the full permeability tensor
-  double viscosity = 1.0e-3;           ///< mu (Pa s), dynamic viscosity
-  double density = 1000;               ///< rho (kg/m^3)
+  double viscosity = 0;                ///< mu (Pa s), dynamic viscosity
+  double density = 0;                  ///< rho (kg/m^3)
   std::optional<double> reynolds;      ///< Re = rho U_s D / mu; absent: creeping (Stokes) flow
   double tolerance = 0;                ///< initial residual of p and U at which SIMPLE stops; default from accuracy
   int max_iterations = 0;              ///< SIMPLE iterations at most; default from accuracy
   bool extrapolate = false;            ///< also solve on a mesh half as fine and Richardson-extrapolate k
-  int extrapolation_order = 2;         ///< p of the error C h^p assumed: 2 for a lattice, 1 for a random packing (default)
-  int samples = 1;                     ///< K disjoint boxes of the packing, meshed and solved each: k of the medium and its standard error
+  int extrapolation_order = 0;         ///< p of the error C h^p assumed: 2 for a lattice, 1 for a random packing (default)
+  int samples = 0;                     ///< K disjoint boxes of the packing, meshed and solved each: k of the medium and its standard error
 };
 
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.
 struct CorrelationSection {
-  std::string model = "exponential";      ///< Eq. 3.2, C(h) = exp(-|h / l_c|)
+  std::string model;                      ///< Eq. 3.2, C(h) = exp(-|h / l_c|)
   double length_x = 0, length_y = 0, length_z = 0;  ///< lengths = [l_cx, l_cy, l_cz] (m)
   std::optional<double> grid_spacing;      ///< node spacing (m); default the median diameter 2 r_o
   std::optional<std::uint64_t> seed;       ///< the field's own seed; default [packing] seed
@@ -111,8 +107,8 @@ struct SectionKeys {
   std::string section;            ///< "domain", "sizes", ...
   std::vector<std::string> keys;  ///< every key the section accepts
 };
-/// Every section and key a scene may have: the parser accepts these and no other, the resolved echo writes no
-/// other, and docs/scene-reference.md lists exactly these (tests/scene). The top level has `description` only.
+/// Every section and key a scene may have (key_specs(), by section): the parser accepts these and no other, the
+/// resolved echo writes no other. The top level has `description` only.
 const std::vector<SectionKeys>& known_keys();
 
 /// A parsed, validated scene with every default filled in.

@@ -386,31 +386,50 @@ TEST(Scene, TwoScenesAreTheSameByTheirKeysNotTheirText) {
   EXPECT_FALSE(same_scene_text(a, "[domain\nsize = ")) << "not TOML";
 }
 
-TEST(SceneKeys, TheReferenceListsEveryKeyAndNoOther) {
+// docs/scene-reference.md's key tables are the key table printed (scripts/update_scene_reference.py writes them).
+TEST(SceneKeys, TheReferencePrintsTheKeyTable) {
   std::ifstream in(std::string(POREPACK_TEST_DATA) + "/../../docs/scene-reference.md");
   ASSERT_TRUE(in) << "docs/scene-reference.md";
-  std::vector<SectionKeys> documented;
-  std::vector<std::string> top;
-  std::string line, section;
+  std::map<std::string, std::string> tables;  // section ("" for the top level) -> its table on the page
+  std::string line, section = "-";
   while (std::getline(in, line)) {
-    if (line.rfind("## `[", 0) == 0) {
-      section = line.substr(5, line.find(']') - 5);
-      documented.push_back({section, {}});
-    } else if (line.rfind("## Top level", 0) == 0) {
-      section = "";
-    } else if (line.rfind("## ", 0) == 0) {
-      section = "-";  // prose sections hold no key rows
-    } else if (line.rfind("| `", 0) == 0 && section != "-") {
-      const std::string key = line.substr(3, line.find('`', 3) - 3);
-      (section.empty() ? top : documented.back().keys).push_back(key);
+    if (line.rfind("## `[", 0) == 0) section = line.substr(5, line.find(']') - 5);
+    else if (line.rfind("## Top level", 0) == 0) section = "";
+    else if (line.rfind("## ", 0) == 0) section = "-";
+    else if (line.rfind("|", 0) == 0 && section != "-") tables[section] += line + "\n";
+  }
+  EXPECT_EQ(tables[""], reference_table(""));
+  for (const auto& s : known_keys())
+    EXPECT_EQ(tables[s.section], reference_table(s.section)) << "[" << s.section << "]: run scripts/update_scene_reference.py";
+  EXPECT_EQ(tables.size(), known_keys().size() + 1);
+}
+
+// Every range of the key table is the parser's: a value on a closed end is taken, on an open end or outside refused.
+TEST(SceneKeys, TheTablesRangesAreWhatTheParserTakes) {
+  int probed = 0;
+  for (const auto& k : key_specs()) {
+    if (!k.range || k.section == "domain" || k.section == "correlation" || k.key == "porosity_index" || k.key == "count") continue;
+    const auto& r = *k.range;
+    std::vector<std::string> context;  // what makes the key apply
+    if (k.section == "sizes") context = {"sizes.distribution=\"lognormal\"", "sizes.median_radius=1e-4"};
+    if (k.key == "pilot_count") context = {"packing.target_porosity=0.4"};
+    if (k.key == "contact_change") context = {"mesh.contacts=\"shrink\""};
+    if (k.key == "extrapolation_order") context = {"flow.extrapolate=true"};
+    if (k.key == "stable_sites") context = {"packing.porosity_index=1"};
+    auto with = [&](double v) {
+      auto sets = context;
+      sets.push_back(fmt::format("{}.{}={}", k.section, k.key, k.type == "integer" ? fmt::format("{:.0f}", v) : fmt::format("{:.17g}", v)));
+      return sets;
+    };
+    auto refused = [&](double v) { return error_of(kMinimal, with(v)).find(fmt::format("[{}] {}: must be", k.section, k.key)) != std::string::npos; };
+    for (const auto& [end, open] : {std::pair{r.lo, r.lo_open}, std::pair{r.hi, r.hi_open}}) {
+      if (!std::isfinite(end) || std::abs(end) > 1e15) continue;
+      EXPECT_EQ(refused(end), open) << k.section << "." << k.key << " = " << end;
+      ++probed;
     }
+    EXPECT_TRUE(refused(r.lo - 1)) << k.section << "." << k.key;
   }
-  EXPECT_EQ(top, std::vector<std::string>{"description"});
-  ASSERT_EQ(documented.size(), known_keys().size());
-  for (std::size_t i = 0; i < documented.size(); ++i) {
-    EXPECT_EQ(documented[i].section, known_keys()[i].section);
-    EXPECT_EQ(documented[i].keys, known_keys()[i].keys) << "[" << known_keys()[i].section << "]";
-  }
+  EXPECT_GE(probed, 30);
 }
 
 TEST(SceneKeys, TheEchoWritesKnownKeysOnlyAndTheParserTakesThemAll) {
@@ -442,8 +461,8 @@ TEST(SceneKeys, TheEchoWritesKnownKeysOnlyAndTheParserTakesThemAll) {
         << s.section << "." << k;
 }
 
-// The defaults the reference states are the ones the parser fills in: each key whose default cell is a plain value
-// (a number, a quoted string, a boolean, an array) against the resolved echo of a scene that leaves it out.
+// The defaults the key table states are the ones the parser fills in: each key whose default is a plain value (a
+// number, a quoted string, a boolean, an array) against the resolved echo of a scene that leaves it out.
 TEST(SceneKeys, TheReferencesDefaultsAreTheParsers) {
   // The echoes of scenes that give as few keys as they can: a random packing with [mesh] and [flow], and a lattice.
   std::map<std::string, std::string> echoed;
@@ -476,24 +495,30 @@ TEST(SceneKeys, TheReferencesDefaultsAreTheParsers) {
     if (end && *end == '\0' && !doc.empty()) return std::abs(d - std::strtod(echo.c_str(), nullptr)) <= 1e-12 * std::abs(d);
     return doc == echo;
   };
-  std::ifstream in(std::string(POREPACK_TEST_DATA) + "/../../docs/scene-reference.md");
-  std::string line, section;
   int checked = 0;
-  while (std::getline(in, line)) {
-    if (line.rfind("## `[", 0) == 0) section = line.substr(5, line.find(']') - 5);
-    if (line.rfind("| `", 0) != 0 || section.empty()) continue;
-    std::vector<std::string> cells;
-    for (std::size_t at = 1, next; (next = line.find(" | ", at)) != std::string::npos; at = next + 3) cells.push_back(line.substr(at, next - at));
-    if (cells.size() < 3) continue;
-    const std::string key = cells[0].substr(2, cells[0].find('`', 2) - 2);
-    std::string def = cells[2];
+  for (const auto& k : key_specs()) {
+    if (k.section.empty()) continue;
+    std::string def = k.default_text;
     if (def.size() > 2 && def.front() == '`' && def.back() == '`') def = def.substr(1, def.size() - 2);
     const bool plain = def.find_first_of("(),;:") == std::string::npos && def.find(" or ") == std::string::npos &&
                        def.find("from") == std::string::npos && def.rfind("required", 0) != 0 && def != "—" && def != "none";
-    const auto e = echoed.find(section + "." + key);
+    const auto e = echoed.find(k.section + "." + k.key);
     if (!plain || e == echoed.end()) continue;
     ++checked;
-    EXPECT_TRUE(same(def, e->second)) << "[" << section << "] " << key << ": the reference says " << def << ", the parser " << e->second;
+    EXPECT_TRUE(same(def, e->second)) << "[" << k.section << "] " << k.key << ": the table says " << def << ", the parser " << e->second;
+    // The value the parser fills in is the one the row shows.
+    std::visit(
+        [&](const auto& v) {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::string>) {
+            EXPECT_EQ("\"" + v + "\"", def) << k.key;
+          } else if constexpr (std::is_same_v<V, bool>) {
+            EXPECT_EQ(v ? "true" : "false", def) << k.key;
+          } else if constexpr (!std::is_same_v<V, std::monostate>) {
+            EXPECT_TRUE(same(def, fmt::format("{}", v))) << k.key;
+          }
+        },
+        k.plain_default);
   }
   EXPECT_GE(checked, 25) << "too few defaults compared: has the reference's table changed shape?";
   RecordProperty("defaults_compared", checked);
