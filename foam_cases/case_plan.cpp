@@ -38,7 +38,7 @@ meshing::MeshSpec mesh_spec(const scene::Scene& sc) {
   meshing::MeshSpec spec;
   spec.cells_per_diameter = sc.mesh.cells_per_diameter;
   spec.refinement = sc.mesh.refinement;
-  spec.contacts = meshing::contact_treatment_from(sc.mesh.contacts);
+  spec.contacts = meshing::contact_treatment_from(scene::name_of(sc.mesh.contacts));
   spec.contact_change = sc.mesh.contact_change;
   spec.contact_tolerance = sc.analysis.contact_tolerance;
   spec.facet_size = sc.mesh.facet_size;
@@ -50,7 +50,7 @@ FlowSpec flow_spec(const scene::Scene& sc) {
   FlowSpec f;
   const auto& fl = sc.flow;
   if (fl.tensor) f.directions = {0, 1, 2};
-  else f.directions = {fl.direction == "x" ? 0 : fl.direction == "y" ? 1 : 2};
+  else f.directions = {static_cast<int>(fl.direction)};  // x, y, z: 0, 1, 2
   f.viscosity = fl.viscosity;
   f.density = fl.density;
   f.reynolds = fl.reynolds;
@@ -120,7 +120,7 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
   // The scene goes into case.json, beside the lattice's facts or the packing's (each box's Sauter diameter is
   // for the Kozeny-Carman estimate).
   if (sc.is_lattice())
-    p.facts.lattice = LatticeFacts{sc.packing.lattice, sc.packing.solid_fraction, *sc.sizes.median_radius,
+    p.facts.lattice = LatticeFacts{scene::name_of(*sc.packing.lattice), sc.packing.solid_fraction, *sc.sizes.median_radius,
                                    sc.domain.size_x / sc.packing.lattice_cells[0], sc.packing.lattice_cells};
   else
     p.facts.packing = csv.string(), p.facts.packing_bulk_porosity = p.bulk_porosity;

@@ -147,8 +147,8 @@ std::vector<std::string> flow_lines(const CasePlan& plan, std::size_t i) {
   if (i == 0)
     out.push_back(fmt::format("  flow: {} along {}, Re = {:g}, accuracy \"{}\" (residuals {:g}, at most {} iterations), mu = {:g} Pa s, "
                               "rho = {:g} kg/m^3",
-                              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : sc.flow.direction,
-                              flow.run_reynolds(), sc.flow.accuracy, flow.tolerance, flow.max_iterations, flow.viscosity, flow.density));
+                              flow.creeping() ? "creeping" : "inertial", sc.flow.tensor ? std::string("x, y and z") : scene::name_of(sc.flow.direction),
+                              flow.run_reynolds(), scene::name_of(sc.flow.accuracy), flow.tolerance, flow.max_iterations, flow.viscosity, flow.density));
   if (const auto& c = plan.boxes.at(i).coarse)
     out.push_back(fmt::format(
         "  extrapolated: also {} x {} x {} background cells ({:.4g} per D{}) in coarse/; k is taken to h -> 0 {}", c->cells[0], c->cells[1],

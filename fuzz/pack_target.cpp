@@ -156,7 +156,7 @@ PackOutcome pack_scene(const std::string& text) {
     return refused(e);
   }
   if (sc.is_lattice()) {
-    const auto p = packer::lattice_packing(packer::lattice_kind_from(sc.packing.lattice), *sc.sizes.median_radius,
+    const auto p = packer::lattice_packing(*sc.packing.lattice, *sc.sizes.median_radius,
                                            sc.packing.solid_fraction, sc.packing.lattice_cells);
     check_packing(p, true, text, false);
     return {"", p.spheres.size()};

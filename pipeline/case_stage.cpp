@@ -65,7 +65,7 @@ void write_surfaces(const MeshOptions& opt, const PlannedCase& planned, const co
   common::Stopwatch clock;
   auto out = open_output(opt, planned, log);
   if (!out) return;
-  const bool ascii = planned.plan.scene.mesh.stl == "ascii";
+  const bool ascii = planned.plan.scene.mesh.stl == scene::StlFormat::ascii;
   for (std::size_t i = 0; i < planned.plan.boxes.size(); ++i) {
     const auto surface = meshing::build_surface(planned.plan.boxes[i].plan);
     say_box(planned, i, surface, log);
@@ -99,7 +99,7 @@ void write_case(const MeshOptions& opt, const PlannedCase& planned, const common
     log.say_lines(foam_cases::flow_lines(plan, i));
     const fs::path dir = box_folder(out->path(), planned, i);
     fs::create_directories(dir);
-    foam_cases::write_case(dir, b.plan, surface, plan.flow, plan.scene.mesh.stl == "ascii", planned.scene_toml, b.facts,
+    foam_cases::write_case(dir, b.plan, surface, plan.flow, plan.scene.mesh.stl == scene::StlFormat::ascii, planned.scene_toml, b.facts,
                            b.coarse_or_null());
     if (several) folders.push_back(foam_cases::sample_folder(i));
   }

@@ -170,15 +170,15 @@ void write_packed(const std::filesystem::path& dir, PackedScene& p) {
 }
 
 packer::Packing write_lattice(const std::filesystem::path& dir, const scene::Scene& sc) {
-  const auto kind = packer::lattice_kind_from(sc.packing.lattice);
+  const auto kind = *sc.packing.lattice;
   auto packing = packer::lattice_packing(kind, *sc.sizes.median_radius, sc.packing.solid_fraction, sc.packing.lattice_cells);
   io::write_packing_csv(dir / "packing.csv", packing.spheres);
   io::write_packing_vtp(dir / "packing.vtp", packing.spheres);
-  common::write_file(dir / "scene.toml", scene::to_toml(sc, {fmt::format("a {} lattice of {} spheres", sc.packing.lattice, packing.spheres.size())}));
+  common::write_file(dir / "scene.toml", scene::to_toml(sc, {fmt::format("a {} lattice of {} spheres", scene::name_of(kind), packing.spheres.size())}));
   common::write_file(dir / "stats.json",
                      fmt::format("{{\n  \"stage\": \"lattice\",\n  \"lattice\": \"{}\",\n  \"count\": {},\n  \"solid_fraction\": {},\n"
                                  "  \"porosity\": {},\n  \"period\": [{}, {}, {}],\n  \"scene\": {}\n}}\n",
-                                 sc.packing.lattice, packing.spheres.size(), sc.packing.solid_fraction, 1 - sc.packing.solid_fraction,
+                                 scene::name_of(kind), packing.spheres.size(), sc.packing.solid_fraction, 1 - sc.packing.solid_fraction,
                                  packing.domain.size_x, packing.domain.size_y, packing.domain.height, scene::to_json(sc)));
   return packing;
 }
@@ -273,9 +273,10 @@ void pack(const PackOptions& opt, const common::Log& log) {
   if (sc.is_lattice()) {
     write_lattice(out.path(), sc);
     out.commit();
-    log.say(fmt::format("  {} lattice, solid fraction c = {}, radius {} m, {} x {} x {} unit cells of side {:.6g} m", p.lattice, p.solid_fraction,
+    log.say(fmt::format("  {} lattice, solid fraction c = {}, radius {} m, {} x {} x {} unit cells of side {:.6g} m", scene::name_of(*p.lattice),
+                        p.solid_fraction,
                         *sc.sizes.median_radius, p.lattice_cells[0], p.lattice_cells[1], p.lattice_cells[2],
-                        packer::lattice_spacing(packer::lattice_kind_from(p.lattice), *sc.sizes.median_radius, p.solid_fraction)));
+                        packer::lattice_spacing(*p.lattice, *sc.sizes.median_radius, p.solid_fraction)));
     log.say(fmt::format("porosity {:.6f} (exact); wrote {}/{{packing.csv, packing.vtp, scene.toml, stats.json}}", 1 - p.solid_fraction,
                         out.target().string()));
     return;
@@ -284,8 +285,8 @@ void pack(const PackOptions& opt, const common::Log& log) {
   if (!opt.overrides.empty()) log.say(fmt::format("  overrides: --set {}", fmt::join(opt.overrides, " --set ")));
   log.say(fmt::format("  domain {} x {} m, {}, phi_0 = {}, seed {}", sc.domain.size_x, sc.domain.size_y,
                       p.count ? fmt::format("N = {}", *p.count) : fmt::format("Z = {} m", *sc.domain.height), p.initial_porosity, p.seed));
-  log.say(fmt::format("  sizes: {}{}{}", sc.sizes.distribution, sc.sizes.median_radius ? fmt::format(", r_o = {} m", *sc.sizes.median_radius) : "",
-                      sc.sizes.distribution == "lognormal" ? fmt::format(", sigma = {}, truncation = {}", sc.sizes.sigma, sc.sizes.truncation)
+  log.say(fmt::format("  sizes: {}{}{}", scene::name_of(sc.sizes.distribution), sc.sizes.median_radius ? fmt::format(", r_o = {} m", *sc.sizes.median_radius) : "",
+                      sc.sizes.distribution == scene::Distribution::lognormal ? fmt::format(", sigma = {}, truncation = {}", sc.sizes.sigma, sc.sizes.truncation)
                                                            : ""));
   if (const auto w = check_packing_memory(sc, common::physical_memory_bytes())) log.warn(*w);
   auto packed = pack_scene(std::move(sc), log);

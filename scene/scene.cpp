@@ -48,7 +48,7 @@ const std::vector<std::string>& keys_of(const std::string& section) {
   throw std::logic_error("no scene section " + section);
 }
 
-struct Accuracy {
+struct AccuracyValues {
   double cells_per_diameter;
   double tolerance;
   int max_iterations;
@@ -56,7 +56,7 @@ struct Accuracy {
 
 // Measured in docs/accuracy-cost.md (bench/accuracy_cost.py): error against Zick & Homsy and against
 // the finest mesh, and wall time, for each preset.
-Accuracy accuracy_values(const std::string& name) {
+AccuracyValues accuracy_values(const std::string& name) {
   if (name == "draft") return {16, 1e-3, 3000};
   if (name == "fine") return {64, 1e-5, 10000};
   return {32, 1e-4, 6000};
@@ -202,6 +202,20 @@ class SectionReader {
   std::string choice_or_default(const std::string& key) const {
     return choice(key).value_or(std::get<std::string>(key_spec(name_, key).plain_default));
   }
+  // A choice as its enum (ChoiceKey<E> names the key: its choices are the enum's values in order).
+  template <class E>
+  std::optional<E> choice_of() const {
+    const auto& spec = key_spec(ChoiceKey<E>::section, ChoiceKey<E>::key);
+    const auto v = choice(spec.key);
+    if (!v) return std::nullopt;
+    return static_cast<E>(std::find(spec.choices.begin(), spec.choices.end(), *v) - spec.choices.begin());
+  }
+  template <class E>
+  E choice_of_or_default() const {
+    const auto& spec = key_spec(ChoiceKey<E>::section, ChoiceKey<E>::key);
+    const auto& d = std::get<std::string>(spec.plain_default);
+    return choice_of<E>().value_or(static_cast<E>(std::find(spec.choices.begin(), spec.choices.end(), d) - spec.choices.begin()));
+  }
   std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
     const auto* n = node(key);
     if (!n) return std::nullopt;
@@ -298,14 +312,14 @@ std::map<std::string, std::string> apply_overrides(toml::table& root, const std:
   return where;
 }
 
-struct Preset {
+struct PresetValues {
   double initial_porosity;
   int stable_sites, porosity_index;
 };
 
 // Measured (docs/validation.md): with phi_0 >= 0.45 the porosity index alone spans the range, from the
 // highest of N_s = 20 sites (RLP) to the lowest (RCP); lower phi_0 densifies only by shrinking spheres.
-Preset preset_values(const std::string& name) {
+PresetValues preset_values(const std::string& name) {
   if (name == "rlp") return {0.50, 20, 1};
   return {0.50, 20, 20};
 }
@@ -331,16 +345,16 @@ std::string toml_string(const std::string& s) {
 }  // namespace
 
 packer::SizeDistribution Scene::size_distribution() const {
-  if (sizes.distribution == "table") {
+  if (sizes.distribution == Distribution::table) {
     packer::TabulatedSizes t;
     for (const auto& [d, f] : sizes.table) {
       t.diameters.push_back(d);
       t.cumulative.push_back(f);
     }
-    t.mass_basis = sizes.table_basis == "mass";
+    t.mass_basis = sizes.table_basis == TableBasis::mass;
     return packer::SizeDistribution(t);
   }
-  const double sigma = sizes.distribution == "uniform" ? 0.0 : sizes.sigma;
+  const double sigma = sizes.distribution == Distribution::uniform ? 0.0 : sizes.sigma;
   return packer::SizeDistribution(packer::LognormalSizes{*sizes.median_radius, sigma, sizes.truncation});
 }
 
@@ -430,13 +444,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
   // [sizes]
   const SectionReader sizes(section_table(root, "sizes", loc), "sizes", loc, keys_of("sizes"));
-  sc.sizes.distribution = sizes.choice_or_default("distribution");
-  if (lattice && sc.sizes.distribution != "uniform")
+  sc.sizes.distribution = sizes.choice_of_or_default<Distribution>();
+  const std::string& dist = name_of(sc.sizes.distribution);
+  if (lattice && sc.sizes.distribution != Distribution::uniform)
     throw InputError(fmt::format("{}: a lattice has one radius: [sizes] distribution must be \"uniform\" (with median_radius the "
                                  "sphere radius), got \"{}\"",
                                  sizes.has("distribution") ? loc.at("sizes.distribution", sizes.node("distribution")) : source,
-                                 sc.sizes.distribution));
-  const std::string& dist = sc.sizes.distribution;
+                                 dist));
   auto only_for = [&](const std::string& key, const std::vector<std::string>& kinds) {
     if (sizes.has(key) && std::find(kinds.begin(), kinds.end(), dist) == kinds.end())
       sizes.fail(key, fmt::format("applies to distribution = \"{}\" only, not \"{}\"", fmt::join(kinds, "\" or \""), dist));
@@ -474,7 +488,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       if (!d || !f) sizes.fail("table", fmt::format("row {} must be [diameter (m), cumulative fraction], got {}", k + 1, describe((*rows)[k])));
       sc.sizes.table.emplace_back(*d, *f);
     }
-    sc.sizes.table_basis = sizes.choice_or_default("table_basis");
+    sc.sizes.table_basis = sizes.choice_of_or_default<TableBasis>();
     try {
       (void)sc.size_distribution();
     } catch (const std::invalid_argument& e) {
@@ -492,8 +506,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (lattice) {
     for (const auto& key : random_keys)
       if (packing.has(key)) packing.fail(key, "applies to random packings only, not to a lattice");
-    pk.lattice = *packing.choice("lattice");
-    const auto kind = packer::lattice_kind_from(pk.lattice);
+    pk.lattice = packing.choice_of<packer::LatticeKind>();
+    const auto kind = *pk.lattice;
     const double touching = packer::touching_solid_fraction(kind);
     const auto c = packing.number("solid_fraction", [&](double v) { return v > 0 && v <= touching; },
                                   fmt::format("in (0, {}] (touching spheres)", touching));
@@ -516,20 +530,20 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     for (const char* key : {"solid_fraction", "lattice_cells"})
       if (packing.has(key)) packing.fail(key, "applies only with lattice = \"sc\", \"bcc\" or \"fcc\"");
   }
-  pk.preset = packing.choice("preset").value_or("");
+  pk.preset = packing.choice_of<Preset>();
   // Without a preset or target_porosity: the key table's defaults.
   double phi0 = std::get<double>(key_spec("packing", "initial_porosity").plain_default);
   auto ns = std::get<std::int64_t>(key_spec("packing", "stable_sites").plain_default);
   auto index = std::get<std::int64_t>(key_spec("packing", "porosity_index").plain_default);
-  if (!pk.preset.empty()) {
+  if (pk.preset) {
     for (const char* key : {"initial_porosity", "stable_sites", "porosity_index"})
-      if (packing.has(key)) packing.fail(key, fmt::format("is set by preset = \"{}\"; give one or the other", pk.preset));
-    const auto p = preset_values(pk.preset);
+      if (packing.has(key)) packing.fail(key, fmt::format("is set by preset = \"{}\"; give one or the other", name_of(*pk.preset)));
+    const auto p = preset_values(name_of(*pk.preset));
     phi0 = p.initial_porosity, ns = p.stable_sites, index = p.porosity_index;
   }
   pk.target_porosity = packing.number("target_porosity");
   if (pk.target_porosity) {
-    if (!pk.preset.empty()) packing.fail("target_porosity", "cannot be combined with preset; give one or the other");
+    if (pk.preset) packing.fail("target_porosity", "cannot be combined with preset; give one or the other");
     if (packing.has("porosity_index")) packing.fail("porosity_index", "is chosen by target_porosity; give one or the other");
     phi0 = 0.50, ns = 20, index = 1;  // the calibration varies I over N_s = 20 sites (docs/algorithm.md)
   }
@@ -563,7 +577,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (const auto* table = section_table(root, "correlation", loc)) {
     const SectionReader co(table, "correlation", loc, keys_of("correlation"));
     CorrelationSection c;
-    c.model = co.choice_or_default("model");
+    c.model = co.choice_of_or_default<CorrelationModel>();
     if (!co.has("lengths")) throw InputError(fmt::format("{}: [correlation] lengths = [l_cx, l_cy, l_cz] (metres) is required", source));
     const auto l = *co.numbers("lengths", 3);
     if (!(l[0] > 0 && l[1] > 0 && l[2] > 0)) co.fail("lengths", fmt::format("all three must be > 0 (metres), got [{}, {}, {}]", l[0], l[1], l[2]));
@@ -600,9 +614,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   sc.flow_section = root.get("flow") != nullptr;
   const SectionReader fl(section_table(root, "flow", loc), "flow", loc, keys_of("flow"));
   auto& f = sc.flow;
-  f.accuracy = fl.choice_or_default("accuracy");
-  const auto acc = accuracy_values(f.accuracy);
-  f.direction = fl.choice_or_default("direction");
+  f.accuracy = fl.choice_of_or_default<Accuracy>();
+  const auto acc = accuracy_values(name_of(f.accuracy));
+  f.direction = fl.choice_of_or_default<Axis>();
   f.tensor = fl.boolean_or_default("tensor");
   if (f.tensor && fl.has("direction")) fl.fail("direction", "tensor = true runs all three directions; give one or the other");
   f.viscosity = fl.number_or_default("viscosity");
@@ -640,12 +654,12 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   m.cells_per_diameter = me.number("cells_per_diameter").value_or(acc.cells_per_diameter);
   m.refinement = static_cast<int>(me.integer_or_default("refinement"));
-  m.contacts = me.choice_or_default("contacts");
-  m.contact_change = me.number("contact_change").value_or(m.contacts == "bridge" ? 0.1 : 0.01);
-  if (me.has("contact_change") && m.contacts == "exact") me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
+  m.contacts = me.choice_of_or_default<Contacts>();
+  m.contact_change = me.number("contact_change").value_or(m.contacts == Contacts::bridge ? 0.1 : 0.01);
+  if (me.has("contact_change") && m.contacts == Contacts::exact) me.fail("contact_change", "applies to contacts = \"shrink\", \"enlarge\" or \"bridge\" only");
   m.facet_size = me.number_or_default("facet_size");
   m.snap_iterations = static_cast<int>(me.integer("snap_iterations").value_or(lattice ? kLatticeSnapIterations : kPackingSnapIterations));
-  m.stl = me.choice_or_default("stl");
+  m.stl = me.choice_of_or_default<StlFormat>();
 
   // Measured (docs/accuracy-cost.md): a lattice's k converges as h^2 from 16 cells per diameter, so the
   // extrapolation from 16 and 32 lands within 0.7% of Zick & Homsy; two random packings' k falls about
@@ -694,26 +708,26 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   }
 
   const auto& s = sc.sizes;
-  out += fmt::format("\n[sizes]\ndistribution = {}\n", toml_string(s.distribution));
+  out += fmt::format("\n[sizes]\ndistribution = {}\n", toml_string(name_of(s.distribution)));
   if (s.median_radius) out += fmt::format("median_radius = {}\n", toml_number(*s.median_radius));
-  if (s.distribution == "lognormal")
+  if (s.distribution == Distribution::lognormal)
     out += fmt::format("sigma = {}\ntruncation = {}\n", toml_number(s.sigma), toml_number(s.truncation));
-  if (s.distribution == "table") {
+  if (s.distribution == Distribution::table) {
     out += "table = [\n";
     for (const auto& [d, f] : s.table) out += fmt::format("  [{}, {}],\n", toml_number(d), toml_number(f));
-    out += fmt::format("]\ntable_basis = {}\n", toml_string(s.table_basis));
+    out += fmt::format("]\ntable_basis = {}\n", toml_string(name_of(s.table_basis)));
   }
 
   const auto& p = sc.packing;
   out += "\n[packing]\n";
   if (sc.is_lattice()) {
     out += fmt::format("lattice = {}  # period {} x {} x {} m\nsolid_fraction = {}\nlattice_cells = [{}, {}, {}]\nseed = {}\n",
-                       toml_string(p.lattice), sc.domain.size_x, sc.domain.size_y, *sc.domain.height, toml_number(p.solid_fraction),
+                       toml_string(name_of(*p.lattice)), sc.domain.size_x, sc.domain.size_y, *sc.domain.height, toml_number(p.solid_fraction),
                        p.lattice_cells[0], p.lattice_cells[1], p.lattice_cells[2], p.seed);
   } else {
   if (p.count) out += fmt::format("count = {}\n", *p.count);
-  if (!p.preset.empty()) {
-    out += fmt::format("preset = {}  # initial_porosity = {}, stable_sites = {}, porosity_index = {}\n", toml_string(p.preset),
+  if (p.preset) {
+    out += fmt::format("preset = {}  # initial_porosity = {}, stable_sites = {}, porosity_index = {}\n", toml_string(name_of(*p.preset)),
                        toml_number(p.initial_porosity), p.stable_sites, p.porosity_index);
   } else if (p.target_porosity) {
     out += fmt::format("target_porosity = {}  # porosity_index is calibrated on pilot packings\npilot_count = {}\n"
@@ -730,7 +744,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   }
 
   if (const auto& c = sc.correlation) {
-    out += fmt::format("\n[correlation]\nmodel = {}\nlengths = [{}, {}, {}]\n", toml_string(c->model), toml_number(c->length_x),
+    out += fmt::format("\n[correlation]\nmodel = {}\nlengths = [{}, {}, {}]\n", toml_string(name_of(c->model)), toml_number(c->length_x),
                        toml_number(c->length_y), toml_number(c->length_z));
     if (c->grid_spacing) out += fmt::format("grid_spacing = {}\n", toml_number(*c->grid_spacing));
     if (c->seed) out += fmt::format("seed = {}\n", *c->seed);
@@ -750,19 +764,19 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     // another accuracy later (porepack case --set flow.accuracy=fine), takes that preset's values.
     const auto& m = sc.mesh;
     const auto& f = sc.flow;
-    const auto acc = accuracy_values(f.accuracy);
+    const auto acc = accuracy_values(name_of(f.accuracy));
     const bool extrapolate_default = extrapolate_by_default(sc);
     out += "\n[mesh]\n";
     if (m.box_z) out += fmt::format("box_z = [{}, {}]\n", toml_number(m.box_z->first), toml_number(m.box_z->second));
     if (m.box_xy) out += fmt::format("box_xy = [{}, {}]\n", toml_number((*m.box_xy)[0]), toml_number((*m.box_xy)[1]));
     if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
-    out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(m.contacts));
-    if (m.contacts != "exact") out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));
-    out += fmt::format("facet_size = {}\nsnap_iterations = {}\nstl = {}\n", toml_number(m.facet_size), m.snap_iterations, toml_string(m.stl));
+    out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(name_of(m.contacts)));
+    if (m.contacts != Contacts::exact) out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));
+    out += fmt::format("facet_size = {}\nsnap_iterations = {}\nstl = {}\n", toml_number(m.facet_size), m.snap_iterations, toml_string(name_of(m.stl)));
     out += fmt::format("\n[flow]\naccuracy = {}  # cells_per_diameter = {}, tolerance = {}, max_iterations = {}, extrapolate = {}\n",
-                       toml_string(f.accuracy), toml_number(m.cells_per_diameter), toml_number(f.tolerance), f.max_iterations, f.extrapolate);
+                       toml_string(name_of(f.accuracy)), toml_number(m.cells_per_diameter), toml_number(f.tolerance), f.max_iterations, f.extrapolate);
     if (f.tensor) out += "tensor = true\n";
-    else if (f.direction != "x") out += fmt::format("direction = {}\n", toml_string(f.direction));  // x is the default
+    else if (f.direction != Axis::x) out += fmt::format("direction = {}\n", toml_string(name_of(f.direction)));  // x is the default
     out += fmt::format("viscosity = {}\ndensity = {}\n", toml_number(f.viscosity), toml_number(f.density));
     if (f.reynolds) out += fmt::format("reynolds = {}\n", toml_number(*f.reynolds));
     if (f.tolerance != acc.tolerance) out += fmt::format("tolerance = {}\n", toml_number(f.tolerance));

@@ -13,11 +13,41 @@
 
 #include "analysis/measurements.hpp"
 #include "packer/initial_placement.hpp"
+#include "packer/lattice.hpp"
 #include "packer/rearrangement.hpp"
 #include "packer/size_distribution.hpp"
 #include "scene/keys.hpp"
 
 namespace porepack::scene {
+
+/// The choices of the scene's string keys, in the order of their row's choices in the key table (scene/keys.cpp).
+enum class Distribution { lognormal, uniform, table };
+enum class TableBasis { mass, number };
+enum class Preset { rcp, rlp };
+enum class CorrelationModel { exponential };
+enum class Contacts { exact, shrink, enlarge, bridge };
+enum class StlFormat { binary, ascii };
+enum class Accuracy { draft, standard, fine };
+enum class Axis { x, y, z };
+
+/// The key whose choices an enum's values are.
+template <class E>
+struct ChoiceKey;
+template <> struct ChoiceKey<Distribution> { static constexpr const char* section = "sizes"; static constexpr const char* key = "distribution"; };
+template <> struct ChoiceKey<TableBasis> { static constexpr const char* section = "sizes"; static constexpr const char* key = "table_basis"; };
+template <> struct ChoiceKey<Preset> { static constexpr const char* section = "packing"; static constexpr const char* key = "preset"; };
+template <> struct ChoiceKey<packer::LatticeKind> { static constexpr const char* section = "packing"; static constexpr const char* key = "lattice"; };
+template <> struct ChoiceKey<CorrelationModel> { static constexpr const char* section = "correlation"; static constexpr const char* key = "model"; };
+template <> struct ChoiceKey<Contacts> { static constexpr const char* section = "mesh"; static constexpr const char* key = "contacts"; };
+template <> struct ChoiceKey<StlFormat> { static constexpr const char* section = "mesh"; static constexpr const char* key = "stl"; };
+template <> struct ChoiceKey<Accuracy> { static constexpr const char* section = "flow"; static constexpr const char* key = "accuracy"; };
+template <> struct ChoiceKey<Axis> { static constexpr const char* section = "flow"; static constexpr const char* key = "direction"; };
+
+/// The name a scene gives a choice: "lognormal", "draft", "x".
+template <class E>
+const std::string& name_of(E value) {
+  return key_spec(ChoiceKey<E>::section, ChoiceKey<E>::key).choices.at(static_cast<std::size_t>(value));
+}
 
 // The sections as parsed. Every field is set by parse_scene; the defaults of the keys left out are the key table's
 // (scene/keys.cpp), not these initialisers.
@@ -30,17 +60,17 @@ struct DomainSection {
 
 /// [sizes]: the particle-size distribution.
 struct SizesSection {
-  std::string distribution;               ///< "lognormal" (Eq. 3.1), "uniform" or "table"
+  Distribution distribution{};            ///< lognormal (Eq. 3.1), uniform or table
   std::optional<double> median_radius;     ///< r_o (m), lognormal and uniform
   double sigma = 0;                        ///< sigma, std of ln r (lognormal)
   double truncation = 0;                   ///< probability cut from each tail (lognormal)
   std::vector<std::pair<double, double>> table;  ///< [[d (m), cumulative fraction], ...] (table)
-  std::string table_basis;                 ///< "mass" (sieve curve) or "number" (table)
+  TableBasis table_basis{};                ///< mass (sieve curve) or number (table)
 };
 
 /// [packing]: placement (Eq. 3.3) and the rearrangement controls of Sec. III.B.
 struct PackingSection {
-  std::string preset;                  ///< "", "rcp" or "rlp": sets initial_porosity, stable_sites, porosity_index
+  std::optional<Preset> preset;        ///< rcp or rlp: sets initial_porosity, stable_sites, porosity_index
   std::optional<double> target_porosity;  ///< bulk porosity wanted: porosity_index is calibrated on pilot packings
   std::uint64_t pilot_count = 0;       ///< spheres in each pilot packing
   std::optional<std::uint64_t> count;  ///< N; else spheres are added until Eq. 3.3 holds
@@ -56,7 +86,7 @@ struct PackingSection {
   int kicks_before_shrink = 0;         ///< kicks before a sphere counts as locked in
   double shrink = 0;                   ///< radius fraction lost per shrink
   double site_spread = 0;              ///< offsets of the starting points of sites 2..N_s, in d_c
-  std::string lattice;                 ///< "", "sc", "bcc" or "fcc": a regular lattice instead of a random packing
+  std::optional<packer::LatticeKind> lattice;  ///< sc, bcc or fcc: a regular lattice instead of a random packing
   double solid_fraction = 0;           ///< c of the lattice (1 - porosity)
   std::array<int, 3> lattice_cells{1, 1, 1};  ///< unit cells along x, y, z
 };
@@ -72,17 +102,17 @@ struct MeshSection {
   std::optional<std::array<double, 2>> box_xy;  ///< lateral origin [x0, y0] (m); default: the clearest (meshing/sample_box.hpp)
   double cells_per_diameter = 0;       ///< surface cells per mean diameter; default from [flow] accuracy
   int refinement = 0;                  ///< snappy surface refinement level
-  std::string contacts;                ///< "exact", "shrink", "enlarge", "bridge"
+  Contacts contacts{};                 ///< exact, shrink, enlarge, bridge
   double contact_change = 0;           ///< radius fraction (shrink, enlarge) or bridge radius / smaller radius
   double facet_size = 0;               ///< triangle edges in surface cells
   int snap_iterations = 0;             ///< snappyHexMesh's snapping iterations (nFeatureSnapIter)
-  std::string stl;                     ///< "binary" or "ascii"
+  StlFormat stl{};                     ///< binary or ascii
 };
 
 /// [flow]: the OpenFOAM permeability run (docs/flow.md).
 struct FlowSection {
-  std::string accuracy;                ///< "draft", "standard", "fine": mesh resolution and solver tolerance
-  std::string direction;               ///< mean flow along "x", "y" or "z"
+  Accuracy accuracy{};                 ///< draft, standard, fine: mesh resolution and solver tolerance
+  Axis direction{};                    ///< mean flow along x, y or z
   bool tensor = false;                 ///< true: three runs (x, y, z) and the full permeability tensor
   double viscosity = 0;                ///< mu (Pa s), dynamic viscosity
   double density = 0;                  ///< rho (kg/m^3)
@@ -96,7 +126,7 @@ struct FlowSection {
 
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.
 struct CorrelationSection {
-  std::string model;                      ///< Eq. 3.2, C(h) = exp(-|h / l_c|)
+  CorrelationModel model{};               ///< Eq. 3.2, C(h) = exp(-|h / l_c|)
   double length_x = 0, length_y = 0, length_z = 0;  ///< lengths = [l_cx, l_cy, l_cz] (m)
   std::optional<double> grid_spacing;      ///< node spacing (m); default the median diameter 2 r_o
   std::optional<std::uint64_t> seed;       ///< the field's own seed; default [packing] seed
@@ -127,7 +157,7 @@ struct Scene {
   bool flow_section = false;           ///< the scene has a [flow] section: porepack run solves (else [mesh] alone: surfaces)
 
   /// True for a regular lattice ([packing] lattice): no random packing is made.
-  bool is_lattice() const { return !packing.lattice.empty(); }
+  bool is_lattice() const { return packing.lattice.has_value(); }
 
   /// The size distribution the scene describes.
   packer::SizeDistribution size_distribution() const;

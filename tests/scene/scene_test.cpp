@@ -46,7 +46,7 @@ TEST(Scene, DefaultsAreFilledIn) {
   EXPECT_EQ(s.domain.size_x, 1e-2);
   EXPECT_EQ(s.domain.size_y, 2e-2);
   EXPECT_FALSE(s.domain.height);
-  EXPECT_EQ(s.sizes.distribution, "lognormal");
+  EXPECT_EQ(s.sizes.distribution, Distribution::lognormal);
   EXPECT_EQ(s.sizes.sigma, 0.3);
   EXPECT_EQ(s.sizes.truncation, 0.005);
   EXPECT_EQ(*s.packing.count, 100u);
@@ -78,7 +78,7 @@ TEST(Scene, PresetsSetTheRearrangementControls) {
   EXPECT_THAT(error_of(kMinimal + "preset = \"dense\"\n"), HasSubstr("must be one of \"rcp\", \"rlp\""));
   // The echo keeps the preset and parses back to the same controls.
   const auto back = parse_scene(to_toml(rcp), "s.toml");
-  EXPECT_EQ(back.packing.preset, "rcp");
+  EXPECT_EQ(back.packing.preset, Preset::rcp);
   EXPECT_EQ(back.packing.stable_sites, rcp.packing.stable_sites);
 }
 
@@ -190,7 +190,7 @@ TEST(Scene, OverridesApplyBeforeValidation) {
   EXPECT_FALSE(s.analysis.rdf);
   EXPECT_EQ(s.packing.seed, 7u);
   // A bare word is a string.
-  EXPECT_EQ(parse_scene(kMinimal, "s.toml", {"sizes.distribution=uniform"}).sizes.distribution, "uniform");
+  EXPECT_EQ(parse_scene(kMinimal, "s.toml", {"sizes.distribution=uniform"}).sizes.distribution, Distribution::uniform);
 }
 
 TEST(Scene, BadOverridesNameTheOverride) {
@@ -264,7 +264,7 @@ TEST(Scene, LatticeSetsThePeriodAndRejectsRandomKeys) {
   // The echo parses back to the same lattice.
   const auto again = parse_scene(to_toml(s), "echo");
   EXPECT_EQ(again.domain.size_x, s.domain.size_x);
-  EXPECT_EQ(again.packing.lattice, "sc");
+  EXPECT_EQ(again.packing.lattice, packer::LatticeKind::sc);
 }
 
 TEST(Scene, FlowAccuracyPresetsSetMeshAndSolver) {
@@ -281,7 +281,7 @@ TEST(Scene, FlowAccuracyPresetsSetMeshAndSolver) {
   EXPECT_EQ(m.flow.tolerance, 1e-3);
   const auto again = parse_scene(to_toml(m), "echo");
   EXPECT_EQ(again.mesh.cells_per_diameter, 20);
-  EXPECT_EQ(again.flow.accuracy, "draft");
+  EXPECT_EQ(again.flow.accuracy, Accuracy::draft);
 }
 
 TEST(Scene, ExtrapolatedFrom32CellsPerDiameter) {
@@ -387,6 +387,25 @@ TEST(Scene, TwoScenesAreTheSameByTheirKeysNotTheirText) {
 }
 
 // docs/scene-reference.md's key tables are the key table printed (scripts/update_scene_reference.py writes them).
+// An enum's values are its key's choices in order, and a scene gives each by its name.
+TEST(SceneKeys, EachChoiceIsItsEnumsValue) {
+  EXPECT_EQ(name_of(Distribution::table), "table");
+  EXPECT_EQ(name_of(TableBasis::number), "number");
+  EXPECT_EQ(name_of(Preset::rlp), "rlp");
+  EXPECT_EQ(name_of(packer::LatticeKind::fcc), packer::to_string(packer::LatticeKind::fcc));
+  EXPECT_EQ(name_of(CorrelationModel::exponential), "exponential");
+  EXPECT_EQ(name_of(Contacts::bridge), "bridge");
+  EXPECT_EQ(name_of(StlFormat::ascii), "ascii");
+  EXPECT_EQ(name_of(Accuracy::fine), "fine");
+  EXPECT_EQ(name_of(Axis::z), "z");
+  const auto sc = parse_scene(kMinimal, "s.toml", {"flow.direction=\"z\"", "mesh.contacts=\"bridge\"", "mesh.stl=\"ascii\"", "flow.accuracy=\"fine\""});
+  EXPECT_EQ(sc.flow.direction, Axis::z);
+  EXPECT_EQ(sc.mesh.contacts, Contacts::bridge);
+  EXPECT_EQ(sc.mesh.stl, StlFormat::ascii);
+  EXPECT_EQ(sc.flow.accuracy, Accuracy::fine);
+  EXPECT_EQ(parse_scene(to_toml(sc), "echo").flow.direction, Axis::z);
+}
+
 TEST(SceneKeys, TheReferencePrintsTheKeyTable) {
   std::ifstream in(std::string(POREPACK_TEST_DATA) + "/../../docs/scene-reference.md");
   ASSERT_TRUE(in) << "docs/scene-reference.md";
