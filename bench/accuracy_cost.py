@@ -273,6 +273,21 @@ def series_section(d, prefix, cpds, title, intro):
 
 
 CYCLIC_MARK = " (cyclic pairs, serial meshing: measured before 2026-12-17)"
+# Where the measurements of earlier revisions' meshing go: the reference (DOC) holds this revision's only.
+HISTORY = ROOT / "docs" / "notes" / "accuracy-cost-history.md"
+EARLIER_MESHING = "### Against the meshing when issue 20 was filed"
+
+
+def place(out, history, mark, section):
+    """A section measured with this revision's meshing goes into the reference; one measured with an earlier
+    revision's (marked) into the history, with a line in the reference that says where it is."""
+    if not mark:
+        out += section
+        return
+    history += section
+    title = next(l for l in section if l.startswith("### "))[4:]
+    out += ["", f"### {title.replace(mark, '')}", "",
+            f"Not measured with this revision's meshing; the series measured before 2026-12-17 is in [{HISTORY.name}](notes/{HISTORY.name})."]
 
 
 def source(current, cyclic, keys):
@@ -310,6 +325,11 @@ def report(cache):
     import matplotlib.pyplot as plt
     current = cache.data
     cyclic = json.loads(CYCLIC.read_text()) if CYCLIC.exists() else {}
+    history = ["# Accuracy against time: measurements of earlier revisions", "",
+               "Made by `/usr/bin/python3 bench/accuracy_cost.py --report-only` beside [the reference](../accuracy-cost.md), "
+               "which holds this revision's measurements only. These series were meshed with an earlier revision's meshing "
+               "(cyclic pairs from the start, serial; or the snappyHexMesh settings of the day issue 20 was filed) and are "
+               "kept for what they showed then."]
     d, mark = source(current, cyclic, [f"sc c={c} cpd={cpd}" for c in ZH for cpd in SC_CPD])
     out = ["# Accuracy against time: the flow stage", "",
            "Made by `/usr/bin/python3 bench/accuracy_cost.py` from porepack's own cases (pack, case, Allrun, permeability), "
@@ -469,7 +489,9 @@ def report(cache):
         axes[1].set_ylabel("|k - k_finest| / k_finest (%)")
         axes[1].set_title("quick-start packing")
         if not mark:
-            out += comparison_section(current, cyclic)
+            history += comparison_section(current, cyclic)
+            out += ["", "How this meshing compares with the cyclic pairs of the meshing before 2026-12-17, on the same packing, is in "
+                        f"[{HISTORY.name}](notes/{HISTORY.name})."]
         std = d.get("random standard")
         if std and "results" in std:
             ex = std["results"]["extrapolation"]
@@ -477,16 +499,16 @@ def report(cache):
                         f"at 16 on the same triangles, extrapolated linearly in h): k = {k_of(std):.4g} m² from "
                         f"{ex['k_fine_m2']:.4g} (32) and {ex['k_coarse_m2']:.4g} (16); Allrun {std['allrun_wall']:.0f} s."]
         d2, mark2 = source(current, cyclic, [f"random seed=2 cpd={c}" for c in SEED2_CPD])
-        out += series_section(
+        place(out, history, mark2, series_section(
             d2, "random seed=2", SEED2_CPD, "A second packing" + mark2,
-            "The quick start's scene with `seed = 2`: another packing of the same spheres, meshed and solved the same way.")
+            "The quick start's scene with `seed = 2`: another packing of the same spheres, meshed and solved the same way."))
         d2, mark2 = source(current, cyclic, [f"lognormal cpd={c}" for c in LOGNORMAL_CPD])
-        out += series_section(
+        place(out, history, mark2, series_section(
             d2, "lognormal", LOGNORMAL_CPD, "A log-normal packing" + mark2,
             "The log-normal tutorial's scene (`tutorials/lognormal`: 500 spheres, σ = 0.5, rcp, a box five median diameters "
             "wide), meshed and solved the same way; cells per D count along the mean diameter (0.53 mm in the box), so the "
             "smallest spheres the size distribution allows (r = 0.28 r_o, 0.14 mm across) get about a quarter as many, 4 at 16 "
-            "cells per D; the box's smallest is 0.18 mm.")
+            "cells per D; the box's smallest is 0.18 mm."))
         d, mark = source(current, cyclic, ["random cpd=16"] + [f"random cpd=16 {t} {c}" for t, c in
                                                              (("shrink", 0.01), ("enlarge", 0.01), ("bridge", 0.1), ("bridge", 0.2))])
         out += ["", f"### Contact treatments{mark}", "",
@@ -507,7 +529,13 @@ def report(cache):
                                f"{100 * r['contacts']['solid_volume_change']:+.3f}% | {r['porosity']['mesh']:.4f} |")
     k16, k20 = current.get("random cpd=16", {}), current.get("random cpd=20", {})
     mesh_error_16 = abs(k_of(k16) / k_of(k20) - 1) if "results" in k16 and "results" in k20 else None
-    out += [""] + snappy_settings.section(mesh_error_16)
+    settings = snappy_settings.section(mesh_error_16)
+    if EARLIER_MESHING in settings:  # the comparison with the meshing of an earlier revision is history
+        start = settings.index(EARLIER_MESHING)
+        end = next((i for i in range(start + 1, len(settings)) if settings[i].startswith("### ")), len(settings))
+        history += [""] + settings[start:end]
+        settings = settings[:start] + settings[end:]
+    out += [""] + settings
     out += [""] + gmsh_route.section()
     FIGURES.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
@@ -517,7 +545,9 @@ def report(cache):
     if notes.exists():
         out += [notes.read_text()]
     DOC.write_text("\n".join(out) + "\n")
-    print(f"wrote {DOC}")
+    HISTORY.parent.mkdir(parents=True, exist_ok=True)
+    HISTORY.write_text("\n".join(history) + "\n")
+    print(f"wrote {DOC} and {HISTORY}")
 
 
 def main():
