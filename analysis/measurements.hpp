@@ -45,8 +45,8 @@ struct Measurements {
   std::map<std::string, double> timings;  ///< seconds per stage
 };
 
-/// Measures a packing. Throws std::invalid_argument when the bulk window is empty (the packing is
-/// thinner than two margins); the message says how thick it is and what margin would fit.
+/// Measures a packing. A bulk window that is empty (the packing is thinner than two margins) is a common::SettingError
+/// naming [analysis] margin; the message says how thick it is and what margin would fit.
 Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, double median_radius);
 
 }  // namespace porepack::analysis

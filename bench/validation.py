@@ -408,12 +408,8 @@ def write_report(cache):
            "measured in the bulk window (3 mean diameters from the floor and from the top, unless the table says",
            "otherwise), on overlap-free packings (every run's `max_overlap_relative` is below 1e-9 and its",
            "`stability_violations` is 0), with contact tolerance 1e-6 of the radii sum. Times are wall seconds on the",
-           "2-core development machine, one core used, by the revision that made each run (every run was made again",
-           "on 2026-12-15, on a day when the machine was slow: docs/performance.md, the conditions). Their stats.json",
-           "agree with the earlier runs' but for the times, max_overlap_relative by rounding (at most 1.1e-15; the",
-           "contact search's order changed on 2026-12-12) and one rlp run: rlp runs cached before the early stop of",
-           "descents (docs/algorithm.md) could differ by its one inexact case, and N = 300 000 did (porosity 0.4511 to",
-           "0.4513; the revisions of 2026-12-12 and 2026-12-15 give byte-identical packings for it).", "", intro]
+           "2-core development machine, one core used, measured on 2026-12-15, a day when the machine was slow",
+           "(docs/performance.md, the conditions); later revisions give byte-identical packings for these scenes.", "", intro]
     bad = [k for k, r in cache.data.items() if r["stats"]["max_overlap_relative"] > 1e-9 or r["stats"]["rearrangement"]["stability_violations"]]
     out.append(f"Runs checked: {len(cache.data)}; runs with an overlap above 1e-9 or a stability violation: {len(bad)}.\n")
     out.append("## Porosity against initial porosity and porosity index (Fig. 8)\n")

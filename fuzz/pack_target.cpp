@@ -161,9 +161,9 @@ PackOutcome pack_scene(const std::string& text) {
     check_packing(p, true, text, false);
     return {"", p.spheres.size()};
   }
-  // The libraries' refusals: common::Error (common::SettingError names the scene key), and std::invalid_argument, a
-  // precondition the scene parser is meant to have checked (the app reports it as an internal error).
-  // A Finding is neither, and goes through.
+  // The libraries' refusals of a scene are common::Error (common::SettingError names the scene key). A
+  // std::invalid_argument is a library precondition the scene parser should have refused first, so reaching one from a
+  // scene is a finding (porepack would report it as an internal error).
   packer::Packing packing;
   try {
     const auto correlated = sc.correlated_radii();
@@ -181,7 +181,7 @@ PackOutcome pack_scene(const std::string& text) {
   } catch (const common::Error& e) {
     return refused(e);
   } catch (const std::invalid_argument& e) {
-    return refused(e);
+    check(false, fmt::format("a library precondition, not a scene error: {}", e.what()), text);
   }
   if (show) fmt::print(stderr, "--- packed {} spheres\n", packing.spheres.size());
   return {"", packing.spheres.size()};

@@ -54,7 +54,8 @@ struct MeshPlan {
 };
 
 /// Plans the case for `spheres` (a packing; centres in x and y anywhere, they are wrapped) in `box`.
-/// Throws std::invalid_argument when the box holds no sphere or a sphere is too large for it.
+/// A box that holds no sphere, or a sphere too large for it, is a common::SettingError naming [mesh] box_z; a spec out
+/// of range (which the scene parser refuses first) is std::invalid_argument.
 MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, const MeshSpec& spec);
 
 /// About how many cells snappyHexMesh makes of the plan: every background cell whose centre is in the

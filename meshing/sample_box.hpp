@@ -30,7 +30,7 @@ struct PlacedSphere {
 /// box's period, which must be the packing's lateral period; z in [lo.z, hi.z)), each once.
 /// Along z the sample is made periodic with the box's height: the spheres cut by the top and bottom
 /// faces are replaced by the images of those across the other face (docs/meshing.md says what this
-/// costs). Throws std::invalid_argument if a sphere is wider than the box.
+/// costs). A sphere wider than the box is a common::SettingError naming [mesh] box_z.
 std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spheres, const Box& box);
 
 /// Every image (shifts -1..1 along each axis, periods the box's size) of the tile's spheres that meets
@@ -76,8 +76,8 @@ FaceClearance face_clearance(const std::vector<packer::Sphere>& spheres, const B
 /// FaceClearance::faces along x and y): lo.x and lo.y over the lateral period (whose size they must
 /// be) unless `xy` fixes them. The packing is periodic laterally, so every lateral origin samples it
 /// equally; the choice uses no mesh size, so every resolution of a scene meshes the same box. The
-/// height is the caller's: the clearest heights are loose seams (docs/meshing.md). Throws
-/// std::invalid_argument if no sphere centre lies in the box.
+/// height is the caller's: the clearest heights are loose seams (docs/meshing.md). No sphere centre in the box is a
+/// common::SettingError naming [mesh] box_z.
 std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& spheres, const Vec3& size,
                                            std::optional<std::array<double, 2>> xy, double z0, double near_gap = 0.05);
 
