@@ -42,6 +42,7 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   common::Stopwatch clock;
   m.porosity = slab_porosity(packing, m.window);
   m.porosity_whole = slab_porosity(packing, {0.0, m.top});
+  m.interior = stationary_interior(packing, d, m.window, m.top);
   m.profile = porosity_profile(packing, spec.profile_bin * d, m.top);
   m.timings["porosity"] = clock.seconds();
 

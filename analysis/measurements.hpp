@@ -36,6 +36,7 @@ struct Measurements {
   Slab window;                      ///< bulk window [margin D, top - margin D]
   double porosity = 0;              ///< porosity of the bulk window
   double porosity_whole = 0;        ///< porosity of [0, top]
+  Interior interior;                ///< the stationary interior and the loose top layer (analysis/porosity.hpp)
   std::vector<ProfileBin> profile;  ///< porosity against z
   Contacts contacts;
   Coordination coordination;

@@ -49,4 +49,44 @@ std::vector<ProfileBin> porosity_profile(const packer::Packing& packing, double 
   return out;
 }
 
+Interior stationary_interior(const packer::Packing& packing, double d, const Slab& window, double top) {
+  Interior out;
+  out.top = top;
+  // Whole slabs of 2 D from the bulk window's floor up to the top, in one pass over the spheres.
+  const double slab = kInteriorSlabDiameters * d;
+  const auto n = static_cast<std::size_t>(std::max(0.0, std::floor((top - window.z_lo) / slab)));
+  std::vector<double> solid(n, 0.0);
+  for (const auto& s : packing.spheres) {
+    const double lo = s.centre.z() - s.radius - window.z_lo, hi = s.centre.z() + s.radius - window.z_lo;
+    if (n == 0 || hi <= 0 || lo >= slab * static_cast<double>(n)) continue;
+    const auto first = static_cast<std::size_t>(std::max(0.0, lo / slab));
+    const auto last = std::min(n - 1, static_cast<std::size_t>(hi / slab));
+    for (std::size_t k = first; k <= last; ++k)
+      solid[k] += slab_solid_volume(s, {window.z_lo + slab * static_cast<double>(k), window.z_lo + slab * static_cast<double>(k + 1)});
+  }
+  const double area = packing.domain.size_x * packing.domain.size_y;
+  std::vector<ProfileBin> slabs;
+  for (std::size_t k = 0; k < n; ++k)
+    slabs.push_back({window.z_lo + slab * static_cast<double>(k), window.z_lo + slab * static_cast<double>(k + 1), 1 - solid[k] / (area * slab)});
+  out.window = window;
+  const double half = 0.5 * (window.z_lo + out.top);
+  std::vector<double> lower;
+  for (const auto& s : slabs)
+    if (s.z_hi <= half) lower.push_back(s.porosity);
+  if (!lower.empty()) {
+    std::nth_element(lower.begin(), lower.begin() + static_cast<std::ptrdiff_t>(lower.size() / 2), lower.end());
+    out.reference = lower[lower.size() / 2];
+    // The top layer: the run of slabs at the top that are each looser than the reference by more than the margin. Read
+    // from the top down, one loose slab deep in a narrow column (its slabs hold few spheres) does not end the interior.
+    double z = out.top;
+    for (auto s = slabs.rbegin(); s != slabs.rend() && s->porosity > out.reference + kInteriorLooserBy; ++s) z = s->z_lo;
+    out.window.z_hi = std::min(window.z_hi, z);
+  }
+  if (!(out.window.thickness() > 0)) out.window = window;  // the first slab is already loose: the bulk window stands
+  out.porosity = slab_porosity(packing, out.window);
+  if (lower.empty()) out.reference = out.porosity;
+  out.top_layer_porosity = out.window.z_hi < out.top ? slab_porosity(packing, {out.window.z_hi, out.top}) : 0.0;
+  return out;
+}
+
 }  // namespace porepack::analysis

@@ -31,4 +31,27 @@ struct ProfileBin {
 };
 std::vector<ProfileBin> porosity_profile(const packer::Packing& packing, double bin, double z_top);
 
+/// Slabs of the stationary-interior rule: 2 mean diameters thick; the top layer is the run of slabs at the top each more
+/// than 0.02 looser than the lower half's median (issue 18: rlp and correlated packings grow a loose top layer many
+/// diameters thick, which a bulk window 3 D below the top takes in).
+inline constexpr double kInteriorSlabDiameters = 2.0;
+inline constexpr double kInteriorLooserBy = 0.02;
+
+/// The packing's stationary interior and the loose top layer above it.
+struct Interior {
+  Slab window;                     ///< from `margin` D above the floor to where the interior ends (m)
+  double porosity = 0;             ///< of `window`
+  double reference = 0;            ///< the median porosity of the slabs in the lower half of [window.z_lo, top]
+  double top_layer_porosity = 0;   ///< of [window.z_hi, top]
+  double top_layer_thickness() const { return top - window.z_hi; }  ///< (m)
+  double top = 0;                  ///< the packing's top (m)
+};
+
+/// The stationary interior of a packing whose spheres have mean diameter `d` and reach `top` (m): slabs of
+/// kInteriorSlabDiameters D from `margin` D above the floor; the top layer is the run of slabs at the top each more than
+/// kInteriorLooserBy looser than the median of the slabs in the lower half, and the interior ends below it, at `margin` D
+/// below the top at the latest. `window` is the bulk window [margin D, top - margin D] (not empty). A packing too thin for a slab in its lower
+/// half keeps the bulk window, with its porosity as the reference.
+Interior stationary_interior(const packer::Packing& packing, double d, const Slab& window, double top);
+
 }  // namespace porepack::analysis

@@ -31,6 +31,17 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
   j["porosity"] = m.porosity;
   j["porosity_window"] = {m.window.z_lo, m.window.z_hi};
   j["porosity_whole"] = m.porosity_whole;
+  const auto& in = m.interior;
+  j["interior"] = {{"window", {in.window.z_lo, in.window.z_hi}},
+                   {"porosity", in.porosity},
+                   {"reference_slab_porosity", in.reference},
+                   {"rule", fmt::format("slabs of {:g} D from the bulk window's floor; the top layer is the run of slabs at the top each more than "
+                                        "{:g} looser than the lower half's median; the interior ends below it, at the bulk window's top at the "
+                                        "latest",
+                                        analysis::kInteriorSlabDiameters, analysis::kInteriorLooserBy)}};
+  j["top_layer"] = {{"thickness", in.top_layer_thickness()},
+                    {"thickness_diameters", in.top_layer_thickness() / m.mean_diameter},
+                    {"porosity", in.top_layer_porosity}};
   const auto& c = m.coordination;
   j["coordination_mean"] = c.mean;
   j["coordination_spheres"] = c.spheres;

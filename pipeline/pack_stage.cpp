@@ -35,6 +35,10 @@ constexpr double kMaxProfileSlabs = 1e7;
 // lost 0.01%, one at initial_porosity 0.35 5%, the correlated_flow tutorial 10% (docs/algorithm.md).
 constexpr double kVolumeLostWarning = 0.01;
 
+// The bulk window's porosity above the stationary interior's by more than this is said: 20 000 uniform rcp spheres have
+// the two equal (0.4006), rlp ones 0.4499 against 0.4325 (issue 18's table).
+constexpr double kTopLayerWarning = 0.005;
+
 void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, const scene::Scene& sc) {
   double solid = 0, sum_d = 0, d_max = 0;
   for (const auto& s : placed.spheres) {
@@ -214,6 +218,9 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
                                                            info.calibration->porosity_index)
                                              : std::string()));
   out.push_back(fmt::format("porosity (0 to top)     {:.5f}", m.porosity_whole));
+  out.push_back(fmt::format("porosity (interior)     {:.5f} below z = {:.6g} m; above it a top layer {:.3g} mean diameters thick at {:.4f}",
+                            m.interior.porosity, m.interior.window.z_hi, m.interior.top_layer_thickness() / m.mean_diameter,
+                            m.interior.top_layer_porosity));
   out.push_back(fmt::format("coordination (bulk)     {:.4f} over {} spheres, tolerance {:g}", c.mean, c.spheres, m.contacts.tolerance));
   out.push_back(fmt::format("max overlap             {:.4g} of the radii sum ({} overlapping pairs)", m.contacts.max_overlap_relative,
                             m.contacts.overlapping_pairs));
@@ -247,14 +254,22 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
 }
 
 std::vector<std::string> summary_warnings(const analysis::Measurements& m, const io::RunInfo& info) {
+  std::vector<std::string> out;
+  // A loose top layer that reaches into the bulk window biases its porosity, coordination and RDF (issue 18).
+  if (const auto& in = m.interior; m.porosity - in.porosity > kTopLayerWarning)
+    out.push_back(fmt::format("warning: the bulk window reaches into a loose top layer: the stationary interior (below z = {:.6g} m) has "
+                              "porosity {:.4f}, the bulk window {:.4f}; the top layer is {:.3g} mean diameters thick at {:.4f} (stats.json "
+                              "interior, top_layer). [analysis] margin = {:g} keeps it out of the bulk measures",
+                              in.window.z_hi, in.porosity, m.porosity, in.top_layer_thickness() / m.mean_diameter, in.top_layer_porosity,
+                              std::ceil(in.top_layer_thickness() / m.mean_diameter)));
   // Spheres shrunk on lock-up change the size distribution: the paper's runs lost under 0.9% of r_o
   // (Sec. III.B); here a tenth of the solid volume was seen to go (docs/algorithm.md, "Kicks and lock-up").
   if (const auto& r = info.rearrangement; r && r->volume_lost_fraction > kVolumeLostWarning)
-    return {fmt::format("warning: {} of the {} spheres were shrunk on lock-up, {:.3g}% of the solid volume: the packing's sizes are no "
+    out.push_back(fmt::format("warning: {} of the {} spheres were shrunk on lock-up, {:.3g}% of the solid volume: the packing's sizes are no "
                         "longer the scene's. A higher [packing] initial_porosity locks fewer (a preset fixes it at 0.5: give stable_sites "
                         "and porosity_index instead; docs/algorithm.md, \"Kicks and lock-up\")",
-                        r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction)};
-  return {};
+                        r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction));
+  return out;
 }
 
 bool reuse_output(const std::filesystem::path& dir, const std::string& resolved_toml, bool reuse, const std::vector<std::string>& leave_out,

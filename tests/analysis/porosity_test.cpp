@@ -98,5 +98,37 @@ TEST(PorosityProfile, LastSlabIsCutAtTheTop) {
   EXPECT_NEAR(profile.back().z_lo, 0.9, 1e-12);
 }
 
+// The stationary interior: a lattice is the same everywhere, so its interior is the bulk window; the same lattice
+// with every other sphere gone above 10 D has a loose top layer, and the interior ends at the first slab it reaches.
+TEST(Interior, ALooseTopLayerEndsTheInterior) {
+  const double r = 0.5, d = 1;
+  const auto lattice = cubic_lattice(4, 20, r);
+  const Slab bulk{3 * d, 20 * d - 3 * d};
+  const auto same = stationary_interior(lattice, d, bulk, 20 * d);
+  EXPECT_DOUBLE_EQ(same.window.z_lo, bulk.z_lo);
+  EXPECT_DOUBLE_EQ(same.window.z_hi, bulk.z_hi);
+  EXPECT_NEAR(same.porosity, 1 - pi / 6, 1e-12);
+  EXPECT_NEAR(same.reference, 1 - pi / 6, 1e-12);
+
+  Packing loose = lattice;
+  std::erase_if(loose.spheres, [&, k = 0](const Sphere& s) mutable { return s.centre.z() > 10 * d && (k++ % 2 == 0); });
+  const auto in = stationary_interior(loose, d, bulk, 20 * d);
+  EXPECT_DOUBLE_EQ(in.window.z_lo, 3 * d);
+  EXPECT_DOUBLE_EQ(in.window.z_hi, 9 * d) << "slabs of 2 D from 3 D: [9, 11] is the first to reach above 10 D";
+  EXPECT_NEAR(in.porosity, 1 - pi / 6, 1e-12);
+  EXPECT_NEAR(in.top_layer_thickness(), 11 * d, 1e-12);
+  EXPECT_GT(in.top_layer_porosity, 1 - pi / 6 + 0.15);
+  EXPECT_GT(slab_porosity(loose, bulk), in.porosity + 0.1) << "the bulk window takes in half of the loose layer";
+}
+
+// A packing with no slab in its lower half keeps the bulk window.
+TEST(Interior, AThinPackingKeepsTheBulkWindow) {
+  const auto lattice = cubic_lattice(4, 6, 0.5);  // one slab, [2.5, 4.5], above the lower half's top 4.25
+  const Slab bulk{2.5, 3.5};
+  const auto in = stationary_interior(lattice, 1, bulk, 6);
+  EXPECT_DOUBLE_EQ(in.window.z_hi, 3.5);
+  EXPECT_DOUBLE_EQ(in.reference, in.porosity);
+}
+
 }  // namespace
 }  // namespace porepack::analysis

@@ -92,6 +92,12 @@ TEST(PackStage, SummaryAndWarningsComeFromTheMeasurements) {
   p.info.rearrangement->volume_lost_fraction = 0.05;
   p.info.rearrangement->shrunk_spheres = 12;
   EXPECT_THAT(pipeline::summary_warnings(p.measurements, p.info), Contains(HasSubstr("12 of the 300 spheres were shrunk on lock-up, 5%")));
+  EXPECT_THAT(lines, Contains(StartsWith("porosity (interior)     ")));
+  // A bulk window that reaches into a loose top layer is said, with the margin that keeps it out.
+  p.measurements.interior.porosity = p.measurements.porosity - 0.03;
+  p.measurements.interior.window.z_hi = p.measurements.top - 5.5 * p.measurements.mean_diameter;
+  EXPECT_THAT(pipeline::summary_warnings(p.measurements, p.info),
+              Contains(::testing::AllOf(HasSubstr("reaches into a loose top layer"), HasSubstr("[analysis] margin = 6 keeps it out"))));
 }
 
 using PackStageFiles = test_data::FolderTest;
