@@ -187,6 +187,8 @@ def _experiments():
                     RANDOM_NP, False))
     # The standard preset as a user runs it: 32 cells per D, extrapolated linearly with a 16-cell mesh.
     out.append(("random standard", RANDOM_SCENE, ["flow.accuracy=standard"], RANDOM_NP, True))
+    # And the fine preset: 64 cells per D, extrapolated linearly with a 32-cell mesh.
+    out.append(("random fine", RANDOM_SCENE, ["flow.accuracy=fine"], RANDOM_NP, True))
     # A second packing at three resolutions, each mesh on its own.
     for cpd in SEED2_CPD:
         out.append((f"random seed=2 cpd={cpd}", SEED2_SCENE,
@@ -498,6 +500,13 @@ def report(cache):
             out += ["", f"The standard preset as a user runs it (`--set flow.accuracy=standard` alone: 32 cells per D, and coarse/ "
                         f"at 16 on the same triangles, extrapolated linearly in h): k = {k_of(std):.4g} m² from "
                         f"{ex['k_fine_m2']:.4g} (32) and {ex['k_coarse_m2']:.4g} (16); Allrun {std['allrun_wall']:.0f} s."]
+        fine = current.get("random fine")
+        if fine and "results" in fine:
+            ex = fine["results"]["extrapolation"]
+            out += ["", f"The fine preset (`--set flow.accuracy=fine`: 64 cells per D, {fine['results']['mesh']['cells']} cells, and "
+                        f"coarse/ at 32, extrapolated linearly in h, {RANDOM_NP} ranks): k = {k_of(fine):.4g} m² from "
+                        f"{ex['k_fine_m2']:.4g} (64) and {ex['k_coarse_m2']:.4g} (32); the whole run {fine['allrun_wall']:.0f} s"
+                        + (f" ({fine['command']})" if fine.get("command") else "") + "."]
         d2, mark2 = source(current, cyclic, [f"random seed=2 cpd={c}" for c in SEED2_CPD])
         place(out, history, mark2, series_section(
             d2, "random seed=2", SEED2_CPD, "A second packing" + mark2,

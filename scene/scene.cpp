@@ -199,9 +199,6 @@ class SectionReader {
   }
   bool boolean_or_default(const std::string& key) const { return boolean(key).value_or(std::get<bool>(key_spec(name_, key).plain_default)); }
   std::optional<std::string> choice(const std::string& key) const { return choice(key, key_spec(name_, key).choices); }
-  std::string choice_or_default(const std::string& key) const {
-    return choice(key).value_or(std::get<std::string>(key_spec(name_, key).plain_default));
-  }
   // A choice as its enum (ChoiceKey<E> names the key: its choices are the enum's values in order).
   template <class E>
   std::optional<E> choice_of() const {
