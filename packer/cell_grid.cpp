@@ -1,6 +1,7 @@
 #include "packer/cell_grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -16,7 +17,15 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
     throw std::invalid_argument(fmt::format("cell grid needs X, Y, min_edge > 0 and z_hi >= z_lo; got {}, {}, {}, [{}, {}]",
                                             size_x, size_y, min_edge, z_lo, z_hi));
   if (capacity >= kNone) throw std::invalid_argument("cell grid holds fewer than 2^32 - 1 spheres");
-  const auto walked = cells_along(size_x, size_y, z_hi - z_lo, min_edge);
+  // A sparse packing (a lattice far below touching, a few spheres in a wide period) would get cells by the million
+  // for each sphere: its cells grow until there are about 8 a sphere, which every query by range allows.
+  double edge = min_edge;
+  auto walked = cells_along(size_x, size_y, z_hi - z_lo, edge);
+  const double sparse = std::max(1e6, 8.0 * static_cast<double>(capacity));
+  if (walked[0] * walked[1] * walked[2] > sparse) {
+    edge = std::max(min_edge, std::cbrt(size_x * size_y * std::max(z_hi - z_lo, min_edge) / sparse));
+    walked = cells_along(size_x, size_y, z_hi - z_lo, edge);
+  }
   const double cells = walked[0] * walked[1] * walked[2];
   if (cells > 1e9) throw std::invalid_argument(fmt::format("cell grid of {:.3g} cells is too large", cells));
   nx_ = static_cast<int>(walked[0]);
@@ -24,7 +33,7 @@ CellGrid::CellGrid(double size_x, double size_y, double z_lo, double z_hi, doubl
   nz_ = static_cast<int>(walked[2]);
   ex_ = size_x / nx_;
   ey_ = size_y / ny_;
-  ez_ = min_edge;
+  ez_ = edge;
   head_.assign(static_cast<std::size_t>(cells), kNone);
   next_.assign(capacity, kNone);
   prev_.assign(capacity, kNone);

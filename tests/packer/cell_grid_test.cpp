@@ -88,6 +88,20 @@ TEST(CellGrid, CellEdgesAreAtLeastTheMinimum) {
   EXPECT_EQ(g.edge_z(), 1.1);
 }
 
+// A sparse packing (two spheres in a period 10^4 edges wide) gets cells of about 8 a sphere, at least 10^6 in all,
+// not 10^8 or more (the pack fuzzer's sparse lattice, fuzz/corpus/pack/regression-sparse-lattice-cell-grid), and its
+// queries stay right.
+TEST(CellGrid, ASparsePackingGetsLargerCells) {
+  const double X = 1e4, Y = 1e4;
+  const std::vector<Vec3> pts = {Vec3(1, 1, 1), Vec3(X - 0.5, 1, 1.2)};
+  CellGrid g(X, Y, 0, 500, 1, pts.size());
+  EXPECT_LE(double(g.cells_x()) * g.cells_y() * g.cells_z(), 1.1e6);  // 10^6 and the rounding of each axis
+  EXPECT_GE(g.edge_z(), 1.0);
+  for (std::uint32_t i = 0; i < pts.size(); ++i) g.insert(i, pts[i]);
+  for (const Vec3& q : {Vec3(0.2, 1, 1), Vec3(X - 0.2, 1.5, 1.1), Vec3(5000, 5000, 250)})
+    EXPECT_EQ(from_grid(g, pts, q, 2.0, X, Y), brute_force(pts, q, 2.0, X, Y));
+}
+
 TEST(CellGrid, PointOnThePeriodicCornerIsFoundFromEveryCorner) {
   const double X = 4, Y = 4;
   const std::vector<Vec3> pts = {Vec3(0, 0, 1), Vec3(std::nextafter(X, 0.0), std::nextafter(Y, 0.0), 1)};
