@@ -2,7 +2,7 @@
 
 #include <array>
 #include <cmath>
-#include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <vector>
@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/file_output.hpp"
 #include "foam_cases/case_info.hpp"
 #include "foam_cases/medium.hpp"
 #include "foam_cases/results.hpp"
@@ -31,11 +32,9 @@ constexpr double kDriftWarning = 0.005;
 constexpr double kSolidVolumeWarning = 0.10;
 
 std::string read_file(const fs::path& file, const std::string& what) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("'{}' not found: {}", file.string(), what));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::optional<std::string> text = common::read_text_file(file);
+  if (!text) throw InputError(fmt::format("'{}' not found: {}", file.string(), what));
+  return std::move(*text);
 }
 
 struct Run {
