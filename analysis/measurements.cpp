@@ -57,7 +57,10 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   if (spec.correlation_max_lag > 0) {
     clock = {};
     m.radius_correlation =
-        radius_correlation(packing, m.window, d, spec.correlation_max_lag, spec.correlation_fit_x, spec.correlation_fit_z);
+        radius_correlation(packing, m.interior.window, d, spec.correlation_max_lag, spec.correlation_fit_range);
+    if (spec.correlation_lengths[0] > 0)
+      m.radius_correlation_reference = field_reference(*m.radius_correlation, spec.correlation_lengths, packing.domain.size_x,
+                                                       packing.domain.size_y, m.interior.window.thickness(), spec.correlation_fit_range);
     m.timings["radius_correlation"] = clock.seconds();
   }
   if (spec.rdf) {

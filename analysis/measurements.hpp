@@ -1,5 +1,6 @@
 #pragma once
 // All measurements of Sec. IV on one packing, with the settings of the scene's [analysis] section.
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,7 +24,8 @@ struct AnalysisSpec {
   double contact_tolerance = 1e-6;  ///< relative gap that still counts as contact
   std::vector<double> radius_class_edges;  ///< m; empty: default_radius_class_edges
   double correlation_max_lag = 0;   ///< m; > 0: measure the correlation of ln r up to this lag
-  double correlation_fit_x = 0, correlation_fit_z = 0;  ///< m: lags its exponential fits reach
+  std::array<double, 3> correlation_fit_range{};  ///< m: lags its exponential fits along x, y and z reach
+  std::array<double, 3> correlation_lengths{};    ///< m: l_cx, l_cy, l_cz of the field, for its reference curve
 };
 
 /// What `measure` found. All lengths in metres unless named otherwise.
@@ -42,7 +44,8 @@ struct Measurements {
   Coordination coordination;
   std::uint64_t floor_contacts = 0;
   std::optional<Rdf> rdf;
-  std::optional<RadiusCorrelation> radius_correlation;
+  std::optional<RadiusCorrelation> radius_correlation;  ///< measured on the stationary interior
+  std::optional<FieldReference> radius_correlation_reference;  ///< what the field itself would give there
   std::map<std::string, double> timings;  ///< seconds per stage
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "packer/cell_grid.hpp"
 
@@ -27,72 +28,119 @@ RadiusCorrelation::Fit exponential_fit(const std::vector<double>& lag, const std
 }  // namespace
 
 double RadiusCorrelation::at(int axis, double h) const {
-  const auto& rho = axis == 0 ? along_x : along_z;
+  const auto& rho = along[static_cast<std::size_t>(axis)];
   const double x = h / unit;
   for (std::size_t k = 0; k + 1 < lag.size(); ++k)
     if (lag[k] <= x && x <= lag[k + 1]) return rho[k] + (x - lag[k]) / (lag[k + 1] - lag[k]) * (rho[k + 1] - rho[k]);
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-RadiusCorrelation radius_correlation(const packer::Packing& packing, Slab window, double d, double max_lag, double fit_x,
-                                     double fit_z) {
+RadiusCorrelation radius_correlation(const packer::Packing& packing, Slab window, double d, double max_lag,
+                                     std::array<double, 3> fit_range) {
   RadiusCorrelation out;
   out.unit = d;
   const double width = out.bin * d;
   const std::size_t nbins = static_cast<std::size_t>(std::max(0.0, std::floor(max_lag / width)));
   out.lag.resize(nbins);
   for (std::size_t k = 0; k < nbins; ++k) out.lag[k] = (static_cast<double>(k) + 0.5) * out.bin;
-  std::vector<double> sum_x(nbins, 0), sum_z(nbins, 0);
-  out.pairs_x.assign(nbins, 0);
-  out.pairs_z.assign(nbins, 0);
+  // Per axis and bin: sums of a + b, a^2 + b^2 and a b over the pairs (a, b) of ln r, shifted by the window's
+  // mean so that the sums do not cancel.
+  struct Sums {
+    double w = 0, s1 = 0, s2 = 0, cross = 0;
+  };
+  std::array<std::vector<Sums>, 3> sums;
+  for (std::size_t a = 0; a < 3; ++a) {
+    sums[a].assign(nbins, {});
+    out.pairs[a].assign(nbins, 0);
+  }
 
   packer::Packing inside;
   inside.domain = packing.domain;
-  double mu = 0;
-  for (const auto& s : packing.spheres) {
-    if (s.centre.z() < window.z_lo || s.centre.z() > window.z_hi) continue;
-    inside.spheres.push_back(s);
-    mu += std::log(s.radius);
+  for (const auto& s : packing.spheres)
+    if (s.centre.z() >= window.z_lo && s.centre.z() <= window.z_hi) inside.spheres.push_back(s);
+  if (inside.spheres.size() < 2 || nbins == 0) return out;
+  // Each sphere weighs its volume, relative to the largest's so that products stay far from underflow.
+  std::vector<double> value(inside.spheres.size()), weight(inside.spheres.size());
+  double r_max = 0, mu = 0;
+  for (const auto& s : inside.spheres) r_max = std::max(r_max, s.radius);
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const double q = inside.spheres[i].radius / r_max;
+    weight[i] = q * q * q;
+    mu += value[i] = std::log(inside.spheres[i].radius);
   }
-  const double n = static_cast<double>(inside.spheres.size());
-  if (n < 2 || nbins == 0) return out;
-  mu /= n;
-  double var = 0;  // two passes: nearly equal radii would cancel in m2 / n - mu^2
-  for (const auto& s : inside.spheres) var += (std::log(s.radius) - mu) * (std::log(s.radius) - mu);
-  var /= n;
+  mu /= static_cast<double>(value.size());
+  for (double& v : value) v -= mu;
   const auto grid = packer::CellGrid::for_packing(inside);
   const double half = 0.5 * d;  // half a mean diameter off the axis at most
   const std::size_t stride = std::max<std::size_t>(1, inside.spheres.size() / 50000);
   for (std::uint32_t i = 0; i < inside.spheres.size(); i += static_cast<std::uint32_t>(stride)) {
     const auto& a = inside.spheres[i];
-    const double la = std::log(a.radius);
-    // Pairs with the neighbour on the +x side (each unordered pair once), then on the +z side.
-    for (int axis : {0, 2}) {
+    // Pairs with the neighbour on the + side of each axis (each unordered pair once).
+    for (int axis = 0; axis < 3; ++axis) {
       packer::Vec3 lo = a.centre - packer::Vec3::Constant(half), hi = a.centre + packer::Vec3::Constant(half);
       lo[axis] = a.centre[axis];
       hi[axis] = a.centre[axis] + max_lag;
+      const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
+      const auto ax = static_cast<std::size_t>(axis);
       grid.for_each_in_box(lo, hi, [&](std::uint32_t j, const packer::Vec3& shift) {
         const packer::Vec3 sep = inside.spheres[j].centre + shift - a.centre;
-        const int o1 = axis == 0 ? 1 : 0, o2 = axis == 0 ? 2 : 1;
         if (!(sep[axis] > 0) || std::abs(sep[o1]) > half || std::abs(sep[o2]) > half) return;
         const auto k = static_cast<std::size_t>(sep[axis] / width);
         if (k >= nbins) return;
-        const double product = (la - mu) * (std::log(inside.spheres[j].radius) - mu);
-        if (axis == 0) sum_x[k] += product, ++out.pairs_x[k];
-        else sum_z[k] += product, ++out.pairs_z[k];
+        auto& b = sums[ax][k];
+        const double w = weight[i] * weight[j];
+        b.w += w;
+        b.s1 += w * (value[i] + value[j]);
+        b.s2 += w * (value[i] * value[i] + value[j] * value[j]);
+        b.cross += w * value[i] * value[j];
+        ++out.pairs[ax][k];
       });
     }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  out.along_x.resize(nbins);
-  out.along_z.resize(nbins);
-  for (std::size_t k = 0; k < nbins; ++k) {
-    out.along_x[k] = out.pairs_x[k] && var > 0 ? sum_x[k] / static_cast<double>(out.pairs_x[k]) / var : nan;
-    out.along_z[k] = out.pairs_z[k] && var > 0 ? sum_z[k] / static_cast<double>(out.pairs_z[k]) / var : nan;
+  for (std::size_t a = 0; a < 3; ++a) {
+    out.along[a].resize(nbins);
+    for (std::size_t k = 0; k < nbins; ++k) {
+      const auto& b = sums[a][k];
+      const double m = b.s1 / (2 * b.w), var = b.s2 / (2 * b.w) - m * m, cov = b.cross / b.w - m * m;
+      out.along[a][k] = out.pairs[a][k] > 1 && b.w > 0 && var > 1e-12 ? cov / var : nan;
+    }
+    out.fit[a] = exponential_fit(out.lag, out.along[a], out.pairs[a], d, fit_range[a]);
   }
-  out.fit_x = exponential_fit(out.lag, out.along_x, out.pairs_x, d, fit_x);
-  out.fit_z = exponential_fit(out.lag, out.along_z, out.pairs_z, d, fit_z);
   return out;
+}
+
+FieldReference field_reference(const RadiusCorrelation& measured, std::array<double, 3> l, double size_x, double size_y,
+                               double window_thickness, std::array<double, 3> fit_range) {
+  FieldReference ref;
+  // The periodised zero-lag value: the field is divided by it (packer/correlated_field.hpp).
+  double zero_lag = 0;
+  const int kx = static_cast<int>(std::ceil(30 * l[0] / size_x)), ky = static_cast<int>(std::ceil(30 * l[1] / size_y));
+  for (int i = -kx; i <= kx; ++i)
+    for (int j = -ky; j <= ky; ++j) zero_lag += std::exp(-std::hypot(i * size_x / l[0], j * size_y / l[1]));
+  auto covariance = [&](int axis, double h) {
+    double sum = 0;
+    for (int i = -kx; i <= kx; ++i)
+      for (int j = -ky; j <= ky; ++j) {
+        const double hx = i * size_x + (axis == 0 ? h : 0), hy = j * size_y + (axis == 1 ? h : 0), hz = axis == 2 ? h : 0;
+        sum += std::exp(-std::sqrt(hx * hx / (l[0] * l[0]) + hy * hy / (l[1] * l[1]) + hz * hz / (l[2] * l[2])));
+      }
+    return sum / zero_lag;
+  };
+  const double H = window_thickness, a = H / l[2];
+  if (!(H > 0)) return ref;
+  ref.mean_covariance =
+      4 * std::numbers::pi * l[0] * l[1] * l[2] * l[2] * (2 * a - 3 + (a + 3) * std::exp(-a)) / (size_x * size_y * H * H) / zero_lag;
+  const double cbar = std::min(ref.mean_covariance, 0.999);
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto ax = static_cast<std::size_t>(axis);
+    ref.along[ax].resize(measured.lag.size());
+    for (std::size_t k = 0; k < measured.lag.size(); ++k)
+      ref.along[ax][k] = (covariance(axis, measured.lag[k] * measured.unit) - cbar) / (1 - cbar);
+    ref.fit[ax] = exponential_fit(measured.lag, ref.along[ax], measured.pairs[ax], measured.unit, fit_range[ax]);
+    ref.rho_at_l[ax] = (covariance(axis, l[ax]) - cbar) / (1 - cbar);
+  }
+  return ref;
 }
 
 }  // namespace porepack::analysis

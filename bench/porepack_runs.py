@@ -51,11 +51,11 @@ class Cache:
         tmp.replace(self.path)
 
 
-def run(cache, key, scene, overrides, keep=(), rerun=False):
+def run(cache, key, scene, overrides, keep=(), rerun=False, digest=None, env=None):
     """Runs `porepack pack` unless `key` is cached; returns the cached record.
 
-    The record holds stats.json (without the echoed scene), the wall time, and the text of each file
-    named in `keep` (e.g. rdf.csv)."""
+    The record holds stats.json (without the echoed scene), the wall time, the text of each file
+    named in `keep` (e.g. rdf.csv), and what `digest(output_dir)` returns, under "digest"."""
     if key in cache.data and not rerun:
         return cache.data[key]
     work = pathlib.Path(tempfile.mkdtemp(prefix="porepack-bench-"))
@@ -65,7 +65,8 @@ def run(cache, key, scene, overrides, keep=(), rerun=False):
         for o in overrides:
             cmd += ["--set", o]
         start = time.perf_counter()
-        proc = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, capture_output=True, text=True)
+        proc = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, capture_output=True, text=True,
+                              env={**os.environ, **env} if env else None)
         wall = time.perf_counter() - start
         if proc.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
@@ -75,6 +76,8 @@ def run(cache, key, scene, overrides, keep=(), rerun=False):
                   "command": "porepack pack scene.toml " + " ".join(f"--set {o}" for o in overrides)}
         for name in keep:
             record[name] = (work / "out" / name).read_text()
+        if digest:
+            record["digest"] = digest(work / "out")
         cache.data[key] = record
         cache.save()
         return record

@@ -14,6 +14,8 @@
 namespace porepack::io {
 namespace {
 
+constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+
 using nlohmann::ordered_json;
 
 }  // namespace
@@ -76,6 +78,11 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
                           {"size_classes", r->size_classes},
                           {"removed_spheres", r->removed},
                           {"stability_violations", r->stability_violations}};
+    auto travel = [](const packer::RearrangementStats::Travel& t) {
+      return ordered_json{{"lateral_rms", t.lateral_rms}, {"vertical_mean", t.vertical_mean}, {"vertical_rms", t.vertical_rms}};
+    };
+    j["rearrangement"]["travel"] = {{"unit", "m"}, {"freeing", travel(r->freeing)}, {"descent", travel(r->descent)},
+                                    {"choice", travel(r->choice)}, {"total", travel(r->total)}};
   }
   if (const auto& cal = info.calibration) {
     ordered_json pilots = ordered_json::array();
@@ -89,22 +96,33 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
                       {"field", {{"nodes", {f.nodes_x, f.nodes_y, f.nodes_z}}, {"embedded_nodes_z", f.embedded_nz},
                                  {"embeddings_tried", f.embeddings_tried}, {"min_eigenvalue_ratio", f.min_eigenvalue},
                                  {"z_stretch", f.z_stretch}, {"seconds", f.seconds}}}};
+    const std::array<double, 3> lengths{co->length_x, co->length_y, co->length_z};
+    auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); };
     auto fits = [&](const analysis::RadiusCorrelation& r) {
-      auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); };
-      return ordered_json{{"x", {{"amplitude", r.fit_x.amplitude}, {"length", r.fit_x.length}, {"rho_at_l", num(r.at(0, co->length_x))}}},
-                          {"z", {{"amplitude", r.fit_z.amplitude}, {"length", r.fit_z.length}, {"rho_at_l", num(r.at(2, co->length_z))}}}};
+      ordered_json out;
+      for (int a = 0; a < 3; ++a) {
+        const auto& fit = r.fit[static_cast<std::size_t>(a)];
+        out[kAxisNames[a]] = {{"amplitude", fit.amplitude}, {"length", fit.length}, {"rho_at_l", num(r.at(a, lengths[static_cast<std::size_t>(a)]))}};
+      }
+      return out;
     };
+    cj["placement"] = co->placement;
     if (co->initial) cj["placed_fit"] = fits(*co->initial);
     if (m.radius_correlation) {
+      cj["window"] = {m.interior.window.z_lo, m.interior.window.z_hi};
       cj["packed_fit"] = fits(*m.radius_correlation);
-      // How much of the placed correlation at one correlation length survives the rearrangement.
-      if (co->initial) {
-        const double rx = m.radius_correlation->at(0, co->length_x) / co->initial->at(0, co->length_x);
-        const double rz = m.radius_correlation->at(2, co->length_z) / co->initial->at(2, co->length_z);
-        cj["retained_at_l"] = {{"x", std::isfinite(rx) ? ordered_json(rx) : ordered_json()},
-                              {"z", std::isfinite(rz) ? ordered_json(rz) : ordered_json()}};
-        cj["depth_ratio"] = m.top / info.domain.height;  // packed top over the initial depth Z
+      if (const auto& ref = m.radius_correlation_reference) {
+        // What the same estimator gives on the field itself in this window, and how much of it the packing keeps.
+        ordered_json reference, kept;
+        for (std::size_t a = 0; a < 3; ++a) {
+          reference[kAxisNames[a]] = {{"amplitude", ref->fit[a].amplitude}, {"length", ref->fit[a].length}, {"rho_at_l", num(ref->rho_at_l[a])}};
+          kept[kAxisNames[a]] = num(m.radius_correlation->at(static_cast<int>(a), lengths[a]) / ref->rho_at_l[a]);
+        }
+        cj["mean_covariance"] = ref->mean_covariance;
+        cj["field_fit"] = reference;
+        cj["retained_at_l"] = kept;
       }
+      cj["depth_ratio"] = m.top / info.domain.height;  // packed top over the initial depth Z
       cj["file"] = "radius_correlation.csv";
     }
     j["correlation"] = cj;
@@ -138,12 +156,16 @@ void write_measurement_files(const std::filesystem::path& dir, const analysis::M
 
   if (const auto& rc = m.radius_correlation) {
     const auto* init = info.correlation && info.correlation->initial ? &*info.correlation->initial : nullptr;
-    std::string text = "lag_over_mean_diameter,along_x,pairs_x,along_z,pairs_z";
-    text += init ? ",initial_along_x,initial_pairs_x,initial_along_z,initial_pairs_z\n" : "\n";
+    std::string text = "lag_over_mean_diameter";
+    for (const char* axis : kAxisNames) text += fmt::format(",along_{0},pairs_{0}", axis);
+    if (init)
+      for (const char* axis : kAxisNames) text += fmt::format(",initial_along_{0},initial_pairs_{0}", axis);
+    text += "\n";
     for (std::size_t k = 0; k < rc->lag.size(); ++k) {
-      text += fmt::format("{},{},{},{},{}", rc->lag[k], rc->along_x[k], rc->pairs_x[k], rc->along_z[k], rc->pairs_z[k]);
+      text += fmt::format("{}", rc->lag[k]);
+      for (std::size_t a = 0; a < 3; ++a) text += fmt::format(",{},{}", rc->along[a][k], rc->pairs[a][k]);
       if (init && k < init->lag.size())
-        text += fmt::format(",{},{},{},{}", init->along_x[k], init->pairs_x[k], init->along_z[k], init->pairs_z[k]);
+        for (std::size_t a = 0; a < 3; ++a) text += fmt::format(",{},{}", init->along[a][k], init->pairs[a][k]);
       text += "\n";
     }
     common::write_file(dir / "radius_correlation.csv", text);

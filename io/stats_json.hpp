@@ -33,6 +33,7 @@ struct RunInfo {
     packer::CorrelationReport field;
     double length_x = 0, length_y = 0, length_z = 0;  ///< l_c of Eq. 3.2 (m)
     std::optional<analysis::RadiusCorrelation> initial;
+    std::string placement;  ///< the scene's [correlation] placement
   };
   std::optional<Correlation> correlation;
 };

@@ -1,5 +1,8 @@
 #include "packer/initial_placement.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <numbers>
 #include <stdexcept>
 
@@ -16,59 +19,149 @@ double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r
 
 namespace {
 
-Packing place_correlated(const PlacementSpec& spec, const SizeDistribution& sizes, const Correlation& corr,
-                         CorrelationReport* report) {
+// Radii from their own stream, as Eq. 3.3 allows them: N of them with the depth that follows, or as many as
+// fill the given depth. Returns the depth.
+double draw_radii(const PlacementSpec& spec, const SizeDistribution& sizes, std::vector<double>& radii) {
   const double area = spec.size_x * spec.size_y;
   const double solid_share = 1.0 - spec.initial_porosity;
-  const double mean_volume = 4.0 / 3.0 * std::numbers::pi * sizes.moment(3);
+  RandomStream radii_rng(spec.seed, Stream::radii);
+  if (spec.count) {
+    if (*spec.count == 0) throw std::invalid_argument("sphere count must be >= 1");
+    radii.resize(*spec.count);
+    double volume = 0;
+    common::Progress progress("radii", radii.size());
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+      radii[i] = sizes.draw(radii_rng);
+      volume += sphere_volume(radii[i]);
+      progress.update(i + 1);
+    }
+    progress.finish();
+    return volume / (area * solid_share);
+  }
+  const double height = *spec.height;
+  if (!(height > 0)) throw std::invalid_argument(fmt::format("initial height must be > 0, got {}", height));
+  const double max_solid = solid_share * area * height;
+  double volume = 0;
+  common::Progress progress("radii", 0);
+  for (;;) {
+    const double r = sizes.draw(radii_rng);
+    if (volume + sphere_volume(r) > max_solid) break;  // the next sphere would break Eq. 3.3
+    volume += sphere_volume(r);
+    radii.push_back(r);
+    progress.update(radii.size());
+  }
+  progress.finish();
+  return height;
+}
+
+GaussianField simulate_for(const PlacementSpec& spec, const Correlation& corr, double depth, CorrelationReport* report) {
   FieldSpec fs = corr.field;
   fs.size_x = spec.size_x;
   fs.size_y = spec.size_y;
-  fs.size_z = spec.count ? static_cast<double>(*spec.count) * mean_volume / (area * solid_share) : *spec.height;
+  fs.size_z = depth;
   common::Stopwatch clock;
-  const GaussianField field = simulate_gaussian_field(fs);
+  GaussianField field = simulate_gaussian_field(fs);
   if (report) {
     report->nodes_x = field.nx, report->nodes_y = field.ny, report->nodes_z = field.nz;
     report->embedded_nz = field.embedded_nz, report->embeddings_tried = field.embeddings_tried;
     report->min_eigenvalue = field.min_eigenvalue;
     report->seconds = clock.seconds();
   }
-  auto radius_at = [&](const Vec3& p) { return sizes.radius_at(gsl_cdf_ugaussian_P(field.nearest(p))); };
+  return field;
+}
 
+// Sec. III.A as the paper writes it: centres uniform, each radius F^-1(Phi(Y)) at the node nearest it.
+Packing place_paper(const PlacementSpec& spec, const SizeDistribution& sizes, const Correlation& corr, CorrelationReport* report) {
+  const double area = spec.size_x * spec.size_y;
+  const double solid_share = 1.0 - spec.initial_porosity;
+  const double mean_volume = 4.0 / 3.0 * std::numbers::pi * sizes.moment(3);
+  // With a given N the depth follows from the radii, and the radii from the field over that depth: the field is
+  // simulated over the depth E[r^3] gives, and the centres' z stretched afterwards.
+  const double depth = spec.count ? static_cast<double>(*spec.count) * mean_volume / (area * solid_share) : *spec.height;
+  const GaussianField field = simulate_for(spec, corr, depth, report);
   RandomStream position_rng(spec.seed, Stream::positions);
-  auto draw_position = [&] {
+  auto draw_sphere = [&] {
     const double x = spec.size_x * position_rng.uniform();
     const double y = spec.size_y * position_rng.uniform();
-    const double z = fs.size_z * position_rng.uniform();
-    return Vec3(x, y, z);
+    const double z = depth * position_rng.uniform();
+    const Vec3 c(x, y, z);
+    return Sphere{c, sizes.radius_at(gsl_cdf_ugaussian_P(field.nearest(c)))};
   };
   Packing packing;
-  packing.domain = {spec.size_x, spec.size_y, fs.size_z};
+  packing.domain = {spec.size_x, spec.size_y, depth};
   double volume = 0;
   if (spec.count) {
     if (*spec.count == 0) throw std::invalid_argument("sphere count must be >= 1");
     packing.spheres.resize(*spec.count);
     for (auto& s : packing.spheres) {
-      s.centre = draw_position();
-      s.radius = radius_at(s.centre);
+      s = draw_sphere();
       volume += sphere_volume(s.radius);
     }
     // Eq. 3.3 with equality for the radii drawn: stretch the depth (and the centres with it).
     const double height = volume / (area * solid_share);
-    const double stretch = height / fs.size_z;
+    const double stretch = height / depth;
     for (auto& s : packing.spheres) s.centre.z() *= stretch;
     packing.domain.height = height;
     if (report) report->z_stretch = stretch;
   } else {
-    const double max_solid = solid_share * area * fs.size_z;
+    const double max_solid = solid_share * area * depth;
     for (;;) {
-      const Vec3 c = draw_position();
-      const double r = radius_at(c);
-      if (volume + sphere_volume(r) > max_solid) break;
-      volume += sphere_volume(r);
-      packing.spheres.push_back({c, r});
+      const Sphere sphere = draw_sphere();
+      if (volume + sphere_volume(sphere.radius) > max_solid) break;
+      volume += sphere_volume(sphere.radius);
+      packing.spheres.push_back(sphere);
     }
   }
+  return packing;
+}
+
+// even_solid: the uncorrelated placement's radii (the same draws, so the same histogram), centres placed with
+// a density proportional to 1 / r^3 of the solid's radius G^-1(Phi(Y)) at their node (each node's cell, the
+// points nearer it than any other, chosen with a chance proportional to its volume over r^3, the centre
+// uniform inside it), and the radii handed out by the rank of Y at the centres: the smallest radius to the
+// lowest Y.
+Packing place_even_solid(const PlacementSpec& spec, const SizeDistribution& sizes, const Correlation& corr,
+                         CorrelationReport* report) {
+  std::vector<double> radii;
+  const double depth = draw_radii(spec, sizes, radii);
+  const GaussianField field = simulate_for(spec, corr, depth, report);
+  const SizeDistribution solid_sizes = sizes.volume_weighted();
+  std::vector<double> cumulative_weight(field.values.size());
+  double total = 0;
+  for (int k = 0; k < field.nz; ++k) {
+    const double cell_height = (k == 0 || k == field.nz - 1) ? 0.5 * field.dz : field.dz;
+    for (int j = 0; j < field.ny; ++j)
+      for (int i = 0; i < field.nx; ++i) {
+        const std::size_t n = (static_cast<std::size_t>(k) * field.ny + j) * field.nx + i;
+        const double r = solid_sizes.radius_at(gsl_cdf_ugaussian_P(field.values[n])) / solid_sizes.median_radius();
+        total += cell_height / (r * r * r);
+        cumulative_weight[n] = total;
+      }
+  }
+  RandomStream position_rng(spec.seed, Stream::positions);
+  Packing packing;
+  packing.domain = {spec.size_x, spec.size_y, depth};
+  packing.spheres.resize(radii.size());
+  std::vector<double> value(radii.size());
+  const auto nodes = static_cast<std::ptrdiff_t>(cumulative_weight.size());
+  for (std::size_t s = 0; s < radii.size(); ++s) {
+    const double u = total * position_rng.uniform();
+    const auto n = static_cast<std::size_t>(
+        std::min(std::upper_bound(cumulative_weight.begin(), cumulative_weight.end(), u) - cumulative_weight.begin(), nodes - 1));
+    const auto nx = static_cast<std::size_t>(field.nx), ny = static_cast<std::size_t>(field.ny);
+    const int i = static_cast<int>(n % nx), j = static_cast<int>(n / nx % ny), k = static_cast<int>(n / (nx * ny));
+    const double z_lo = k == 0 ? 0.0 : (k - 0.5) * field.dz, z_hi = k == field.nz - 1 ? depth : (k + 0.5) * field.dz;
+    const double x = wrap_periodic((i - 0.5 + position_rng.uniform()) * field.dx, spec.size_x);
+    const double y = wrap_periodic((j - 0.5 + position_rng.uniform()) * field.dy, spec.size_y);
+    const double z = std::min(z_lo + (z_hi - z_lo) * position_rng.uniform(), std::nextafter(depth, 0.0));
+    packing.spheres[s].centre = Vec3(x, y, z);
+    value[s] = field.values[n];
+  }
+  std::vector<std::size_t> by_value(radii.size());
+  std::iota(by_value.begin(), by_value.end(), std::size_t{0});
+  std::stable_sort(by_value.begin(), by_value.end(), [&](std::size_t a, std::size_t b) { return value[a] < value[b]; });
+  std::sort(radii.begin(), radii.end());
+  for (std::size_t k = 0; k < radii.size(); ++k) packing.spheres[by_value[k]].radius = radii[k];
   return packing;
 }
 
@@ -83,45 +176,15 @@ Packing place_initial(const PlacementSpec& spec, const SizeDistribution& sizes, 
   if (!(spec.initial_porosity > 0 && spec.initial_porosity < 1))
     throw std::invalid_argument(fmt::format("initial porosity must be in (0, 1), got {}", spec.initial_porosity));
 
-  if (correlation) return place_correlated(spec, sizes, *correlation, report);
+  if (correlation)
+    return correlation->placement == CorrelatedPlacement::paper ? place_paper(spec, sizes, *correlation, report)
+                                                                : place_even_solid(spec, sizes, *correlation, report);
 
-  const double area = spec.size_x * spec.size_y;
-  const double solid_share = 1.0 - spec.initial_porosity;
-  RandomStream radii_rng(spec.seed, Stream::radii);
+  std::vector<double> radii;
   Packing packing;
   packing.domain.size_x = spec.size_x;
   packing.domain.size_y = spec.size_y;
-
-  // Radii first, from their own stream; then positions, so that both modes draw the same numbers.
-  std::vector<double> radii;
-  if (spec.count) {
-    if (*spec.count == 0) throw std::invalid_argument("sphere count must be >= 1");
-    radii.resize(*spec.count);
-    double volume = 0;
-    common::Progress progress("radii", radii.size());
-    for (std::size_t i = 0; i < radii.size(); ++i) {
-      radii[i] = sizes.draw(radii_rng);
-      volume += sphere_volume(radii[i]);
-      progress.update(i + 1);
-    }
-    progress.finish();
-    packing.domain.height = volume / (area * solid_share);
-  } else {
-    const double height = *spec.height;
-    if (!(height > 0)) throw std::invalid_argument(fmt::format("initial height must be > 0, got {}", height));
-    const double max_solid = solid_share * area * height;
-    double volume = 0;
-    common::Progress progress("radii", 0);
-    for (;;) {
-      const double r = sizes.draw(radii_rng);
-      if (volume + sphere_volume(r) > max_solid) break;  // the next sphere would break Eq. 3.3
-      volume += sphere_volume(r);
-      radii.push_back(r);
-      progress.update(radii.size());
-    }
-    progress.finish();
-    packing.domain.height = height;
-  }
+  packing.domain.height = draw_radii(spec, sizes, radii);  // radii first, then positions: both modes draw the same numbers
 
   RandomStream position_rng(spec.seed, Stream::positions);
   const double z_max = packing.domain.height;

@@ -20,10 +20,23 @@ struct PlacementSpec {
   std::uint64_t seed = 1;              ///< scene seed for the radii and positions streams
 };
 
+/// How correlated radii and centres are placed.
+enum class CorrelatedPlacement {
+  /// Sec. III.A as the paper writes it: centres uniform, each radius F^-1(Phi(Y)) at its centre. Patches
+  /// of large spheres then hold more solid than patches of small ones (the solid fraction follows r^3).
+  paper,
+  /// The field gives the radius of the solid at each point, G^-1(Phi(Y)) with G the volume-weighted
+  /// distribution (SizeDistribution::volume_weighted), and centres are placed with a density proportional
+  /// to 1 / r^3 there, so that every patch holds the same share of solid and the radii of the spheres
+  /// still follow the number distribution F.
+  even_solid,
+};
+
 /// Spatially correlated radii (Sec. III.A): the field to simulate over the initial domain. Its size is
 /// filled in by place_initial.
 struct Correlation {
   FieldSpec field;  ///< lengths, spacing and seed; size_x, size_y, size_z are set by place_initial
+  CorrelatedPlacement placement = CorrelatedPlacement::paper;
 };
 
 /// What the correlated placement did.

@@ -77,6 +77,12 @@ class Rearranger {
       kind.resize(w);
     }
     stats_.size_classes = grid_.classes();
+    const double registered = static_cast<double>(n - stats_.removed);
+    RearrangementStats::Travel* phases[4] = {&stats_.freeing, &stats_.descent, &stats_.choice, &stats_.total};
+    for (std::size_t k = 0; k < 4; ++k)
+      if (registered > 0)
+        *phases[k] = {std::sqrt(travel_[k].lateral_squares / registered), travel_[k].vertical / registered,
+                      std::sqrt(travel_[k].vertical_squares / registered)};
     kinds = std::move(kind);
     return stats_;
   }
@@ -99,6 +105,20 @@ class Rearranger {
     double z = 0;
     for (const auto& s : p.spheres) z = std::max(z, s.centre.z() + s.radius);
     return z;
+  }
+
+  struct TravelSums {
+    double lateral_squares = 0, vertical = 0, vertical_squares = 0;
+  };
+  void add_travel(TravelSums& t, const Vec3& from, const Vec3& to) const {
+    const double X = packing_.domain.size_x, Y = packing_.domain.size_y;
+    double dx = to.x() - from.x(), dy = to.y() - from.y();
+    dx -= X * std::round(dx / X);
+    dy -= Y * std::round(dy / Y);
+    const double dz = to.z() - from.z();
+    t.lateral_squares += dx * dx + dy * dy;
+    t.vertical += dz;
+    t.vertical_squares += dz * dz;
   }
 
   Vec3 wrapped(const Vec3& p) const {
@@ -175,6 +195,7 @@ class Rearranger {
         // never has I sites before its last descent.
         double stop_below = -std::numeric_limits<double>::infinity();
         const auto rank = static_cast<std::size_t>(spec_.porosity_index);
+        bool first_descent_found = false;
         for (int t = 0; t < spec_.stable_sites; ++t) {
           Vec3 q = p;
           if (t > 0) {
@@ -191,6 +212,7 @@ class Rearranger {
             continue;
           }
           sites.push_back(site);
+          if (t == 0) first_descent_found = true;
           if (spec_.stop_early && sites.size() >= rank) {
             heights.clear();
             for (const auto& x : sites) heights.push_back(x.centre.z());
@@ -202,8 +224,13 @@ class Rearranger {
         }
         if (!sites.empty()) {
           stats_.sites_found += sites.size();
+          const Vec3 first_site = first_descent_found ? sites.front().centre : p;
           std::stable_sort(sites.begin(), sites.end(), [](const RollResult& a, const RollResult& b) { return a.centre.z() > b.centre.z(); });
           const auto& chosen = sites[std::min<std::size_t>(spec_.porosity_index, sites.size()) - 1];
+          add_travel(travel_[0], s.centre, p);
+          add_travel(travel_[1], p, first_site);
+          add_travel(travel_[2], first_site, first_descent_found ? chosen.centre : first_site);
+          add_travel(travel_[3], s.centre, chosen.centre);
           s.centre = chosen.centre;
           s.radius = r;
           kind_out = chosen.kind;
@@ -233,6 +260,7 @@ class Rearranger {
   SizeClassGrid grid_;
   Roller roller_;
   RearrangementStats stats_;
+  TravelSums travel_[4];           // freeing, descent, choice, total (RearrangementStats::Travel)
   std::vector<RollResult> sites_;  // settle()'s sites and their heights
   std::vector<double> heights_;
   std::uint32_t current_ = 0;        // the sphere settle() works on (index into work_)

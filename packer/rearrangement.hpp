@@ -48,6 +48,16 @@ struct RearrangementStats {
   std::uint64_t removed = 0;          ///< spheres given up on after 1000 attempts (should stay 0)
   std::uint64_t size_classes = 1;     ///< classes of radii the registered spheres were held in (SizeClassGrid; speed only)
   std::uint64_t stability_violations = 0;  ///< spheres whose rule fails in the finished packing (must be 0)
+  /// How far spheres travel in one phase of their settling (m), over the spheres registered.
+  struct Travel {
+    double lateral_rms = 0;  ///< root mean square of the horizontal displacement (periodic, the shortest)
+    double vertical_mean = 0;  ///< mean of the vertical displacement (negative: down)
+    double vertical_rms = 0;
+  };
+  /// From the placed centre to the first overlap-free point of the attempt that registered (overlap-removal
+  /// moves and kicks), from there to the first descent's site, from that site to the one chosen among the
+  /// N_s (0 when the first descent found none), and in all.
+  Travel freeing, descent, choice, total;
 };
 
 /// Rearranges `packing` in place: positions, radii (after shrinks) and, in `kinds`, the rule each

@@ -32,7 +32,42 @@ SizeDistribution::SizeDistribution(const LognormalSizes& s) {
     throw std::invalid_argument(fmt::format("log-normal needs r_o > 0, sigma >= 0, 0 < truncation < 0.5; got {}, {}, {}",
                                             s.median_radius, s.sigma, s.truncation));
   }
-  kind_ = Lognormal{std::log(s.median_radius), s.sigma, s.truncation, 1.0 - s.truncation};
+  const double mu = std::log(s.median_radius);
+  // For a truncation below 1e-16, 1 - truncation rounds to 1, whose quantile is infinite: the upper point by symmetry.
+  const double z_hi = 1.0 - s.truncation < 1.0 ? gsl_cdf_ugaussian_Pinv(1.0 - s.truncation) : -gsl_cdf_ugaussian_Pinv(s.truncation);
+  kind_ = Lognormal{mu, s.sigma, s.truncation, 1.0 - s.truncation, mu + s.sigma * gsl_cdf_ugaussian_Pinv(s.truncation), mu + s.sigma * z_hi};
+}
+
+SizeDistribution SizeDistribution::volume_weighted() const {
+  SizeDistribution v;
+  if (const auto* ln = std::get_if<Lognormal>(&kind_)) {
+    // r^3 times the normal density of z = (ln r - mu) / sigma is the normal density of z - 3 sigma, times a constant.
+    Lognormal w = *ln;
+    if (ln->sigma > 0) {
+      const double shift = 3 * ln->sigma;
+      w.log_median += shift * ln->sigma;
+      w.p_lo = gsl_cdf_ugaussian_P(gsl_cdf_ugaussian_Pinv(ln->p_lo) - shift);
+      w.p_hi = gsl_cdf_ugaussian_P(gsl_cdf_ugaussian_Pinv(ln->p_hi) - shift);
+    }
+    v.kind_ = w;
+    return v;
+  }
+  const auto& t = std::get<Table>(kind_);
+  Table w = t;
+  w.exponent = t.exponent + 3;
+  double total = 0;
+  for (std::size_t k = 0; k + 1 < t.log_r.size(); ++k) {
+    const double weight = t.cum[k + 1] - t.cum[k];
+    const double solid = weight > 0 ? weight * power_integral(t.log_r[k], t.log_r[k + 1], w.exponent) /
+                                          power_integral(t.log_r[k], t.log_r[k + 1], t.exponent)
+                                    : 0.0;
+    total += solid;
+    w.cum[k + 1] = total;
+  }
+  for (double& c : w.cum) c /= total;
+  w.cum.back() = 1.0;
+  v.kind_ = std::move(w);
+  return v;
 }
 
 SizeDistribution::SizeDistribution(const TabulatedSizes& s) {
@@ -83,7 +118,9 @@ double SizeDistribution::radius_at(double p) const {
   if (const auto* ln = std::get_if<Lognormal>(&kind_)) {
     if (ln->sigma == 0) return std::exp(ln->log_median);
     const double q = ln->p_lo + p * (ln->p_hi - ln->p_lo);
-    return std::exp(ln->log_median + ln->sigma * gsl_cdf_ugaussian_Pinv(q));
+    // The clamp holds the radii to the support where the CDF rounds to 0 or 1 (a truncation below 1e-16, and the
+    // volume-weighted distribution's small end).
+    return std::exp(std::clamp(ln->log_median + ln->sigma * gsl_cdf_ugaussian_Pinv(q), ln->log_lo, ln->log_hi));
   }
   const auto& t = std::get<Table>(kind_);
   // Segment k holds cum[k] <= p <= cum[k+1]; skip zero-weight segments.

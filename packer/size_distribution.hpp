@@ -54,9 +54,16 @@ class SizeDistribution {
   /// Median radius (m), r_o for the log-normal.
   double median_radius() const { return radius_at(0.5); }
 
+  /// The volume-weighted distribution: that of the radius of the sphere a random point of the solid
+  /// lies in, density r^3 f(r) / E[r^3] (a sieve's mass fraction passing is its CDF). Same support.
+  /// The truncated log-normal gives the log-normal of median r_o e^(3 sigma^2) truncated at the same radii;
+  /// a table, its segments reweighted by their solid volume.
+  SizeDistribution volume_weighted() const;
+
  private:
   struct Lognormal {
     double log_median, sigma, p_lo, p_hi;  // p_lo, p_hi: normal CDF at the truncation points
+    double log_lo, log_hi;                 // ln r at the truncation points (radii are clamped to them)
   };
   struct Table {
     // Segment k spans [log_r[k], log_r[k+1]]; inside it the number density over ln r is ~ r^exponent
@@ -64,6 +71,7 @@ class SizeDistribution {
     std::vector<double> log_r, cum;
     double exponent;
   };
+  SizeDistribution() = default;
   std::variant<Lognormal, Table> kind_;
 };
 

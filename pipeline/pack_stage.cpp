@@ -38,6 +38,8 @@ constexpr double kVolumeLostWarning = 0.01;
 // The bulk window's porosity above the stationary interior's by more than this is said: 20 000 uniform rcp spheres have
 // the two equal (0.4006), rlp ones 0.4499 against 0.4325 (issue 18's table).
 constexpr double kTopLayerWarning = 0.005;
+// The share of the field's correlation at one length below which the packing is said to have lost it (issue 17).
+constexpr double kCorrelationKeptWarning = 0.5;
 
 void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, const scene::Scene& sc) {
   double solid = 0, sum_d = 0, d_max = 0;
@@ -98,13 +100,14 @@ PackedScene pack(scene::Scene sc, const common::Log& log) {
   const auto analysis_spec = analysis_spec_for(sc);
   if (correlated) {
     const auto& f = correlated->field;
-    info.correlation = io::RunInfo::Correlation{field_report, f.length_x, f.length_y, f.length_z, std::nullopt};
+    info.correlation = io::RunInfo::Correlation{field_report, f.length_x, f.length_y, f.length_z, std::nullopt,
+                                                scene::name_of(correlated->placement)};
     // The correlation as placed, before gravity acts on it.
     const double d = 2 * sc.size_distribution().moment(1);  // expected mean diameter
     const analysis::Slab initial_window{sc.analysis.margin * d, packing.domain.height - sc.analysis.margin * d};
     if (initial_window.thickness() > 0)
       info.correlation->initial = analysis::radius_correlation(packing, initial_window, d, analysis_spec.correlation_max_lag,
-                                                               analysis_spec.correlation_fit_x, analysis_spec.correlation_fit_z);
+                                                               analysis_spec.correlation_fit_range);
     log.say(fmt::format("  correlated radii: field {} x {} x {} nodes (embedded in {} along z), {:.2f} s", field_report.nodes_x,
                         field_report.nodes_y, field_report.nodes_z, field_report.embedded_nz, field_report.seconds));
     if (std::abs(field_report.z_stretch - 1) > 0.1)
@@ -192,8 +195,8 @@ analysis::AnalysisSpec analysis_spec_for(const scene::Scene& sc) {
   if (const auto& c = sc.correlation) {
     spec.correlation_max_lag =
         std::min({0.5 * sc.domain.size_x, 0.5 * sc.domain.size_y, 4 * std::max({c->length_x, c->length_y, c->length_z})});
-    spec.correlation_fit_x = 2 * c->length_x;
-    spec.correlation_fit_z = 2 * c->length_z;
+    spec.correlation_fit_range = {2 * c->length_x, 2 * c->length_y, 2 * c->length_z};
+    spec.correlation_lengths = {c->length_x, c->length_y, c->length_z};
   }
   return spec;
 }
@@ -239,10 +242,10 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
       return f.length > 0 ? fmt::format("{:.3g} exp(-h / {:.4g} m) along {}", f.amplitude, f.length, axis)
                           : fmt::format("no exponential fit along {} (radius_correlation.csv has rho)", axis);
     };
-    out.push_back(fmt::format("ln r correlation        {}, {}", fit(rc->fit_x, "x"), fit(rc->fit_z, "z")));
+    out.push_back(fmt::format("ln r correlation        {}, {}, {}", fit(rc->fit[0], "x"), fit(rc->fit[1], "y"), fit(rc->fit[2], "z")));
     if (info.correlation && info.correlation->initial) {
       const auto& i = *info.correlation->initial;
-      out.push_back(fmt::format("  as placed             {}, {}", fit(i.fit_x, "x"), fit(i.fit_z, "z")));
+      out.push_back(fmt::format("  as placed             {}, {}, {}", fit(i.fit[0], "x"), fit(i.fit[1], "y"), fit(i.fit[2], "z")));
     }
   }
   if (m.rdf) out.push_back(fmt::format("rdf                     {} bins to {:.3g} mean diameters", m.rdf->r.size(), m.rdf->max_used));
@@ -269,6 +272,23 @@ std::vector<std::string> summary_warnings(const analysis::Measurements& m, const
                         "longer the scene's. A higher [packing] initial_porosity locks fewer (a preset fixes it at 0.5: give stable_sites "
                         "and porosity_index instead; docs/algorithm.md, \"Kicks and lock-up\")",
                         r->shrunk_spheres, m.count, 100 * r->volume_lost_fraction));
+  // Issue 17: a packing that keeps less than half of the field's correlation at one length is, along that axis,
+  // closer to an uncorrelated sand than to the one asked for.
+  if (const auto& rc = m.radius_correlation; rc && m.radius_correlation_reference && info.correlation) {
+    const auto& ref = *m.radius_correlation_reference;
+    const std::array<double, 3> l{info.correlation->length_x, info.correlation->length_y, info.correlation->length_z};
+    std::string weak;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double kept = rc->at(static_cast<int>(a), l[a]) / ref.rho_at_l[a];
+      if (std::isfinite(kept) && kept < kCorrelationKeptWarning)
+        weak += fmt::format("{}{} {:.2f} of the field's {:.3f}", weak.empty() ? "" : ", ", "xyz"[a], rc->at(static_cast<int>(a), l[a]),
+                            ref.rho_at_l[a]);
+    }
+    if (!weak.empty())
+      out.push_back(fmt::format("warning: the packing keeps less than half of the field's correlation of ln r at one correlation length "
+                                "along {} (stats.json correlation.retained_at_l){} (docs/validation.md, \"Keeping the correlation\")",
+                                weak, info.correlation->placement == "paper" ? "; [correlation] placement = \"even_solid\" keeps more" : ""));
+  }
   return out;
 }
 
@@ -333,7 +353,8 @@ void analyze(const AnalyzeOptions& opt, const common::Log& log) {
   info.domain = loaded.packing.domain;
   info.initial_porosity_eq_3_3 = 1.0 - loaded.solid_volume / (sc.domain.size_x * sc.domain.size_y * loaded.packing.domain.height);
   info.scene_json = scene::to_json(sc);
-  if (const auto& c = sc.correlation) info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt};
+  if (const auto& c = sc.correlation) info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt,
+                                                                            scene::name_of(c->placement)};
   const auto m = measure_for_scene(loaded.packing, sc);
   if (!out) {
     std::string text = io::stats_json(m, info);

@@ -363,6 +363,7 @@ std::optional<packer::Correlation> Scene::correlated_radii() const {
   c.field.length_z = correlation->length_z;
   c.field.spacing = correlation->grid_spacing.value_or(2 * size_distribution().median_radius());
   c.field.seed = correlation->seed.value_or(packing.seed);
+  c.placement = correlation->placement;
   return c;
 }
 
@@ -575,6 +576,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const SectionReader co(table, "correlation", loc, keys_of("correlation"));
     CorrelationSection c;
     c.model = co.choice_of_or_default<CorrelationModel>();
+    c.placement = co.choice_of_or_default<packer::CorrelatedPlacement>();
     if (!co.has("lengths")) throw InputError(fmt::format("{}: [correlation] lengths = [l_cx, l_cy, l_cz] (metres) is required", source));
     const auto l = *co.numbers("lengths", 3);
     if (!(l[0] > 0 && l[1] > 0 && l[2] > 0)) co.fail("lengths", fmt::format("all three must be > 0 (metres), got [{}, {}, {}]", l[0], l[1], l[2]));
@@ -741,8 +743,8 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   }
 
   if (const auto& c = sc.correlation) {
-    out += fmt::format("\n[correlation]\nmodel = {}\nlengths = [{}, {}, {}]\n", toml_string(name_of(c->model)), toml_number(c->length_x),
-                       toml_number(c->length_y), toml_number(c->length_z));
+    out += fmt::format("\n[correlation]\nmodel = {}\nplacement = {}\nlengths = [{}, {}, {}]\n", toml_string(name_of(c->model)),
+                       toml_string(name_of(c->placement)), toml_number(c->length_x), toml_number(c->length_y), toml_number(c->length_z));
     if (c->grid_spacing) out += fmt::format("grid_spacing = {}\n", toml_number(*c->grid_spacing));
     if (c->seed) out += fmt::format("seed = {}\n", *c->seed);
   }

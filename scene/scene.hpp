@@ -38,6 +38,7 @@ template <> struct ChoiceKey<TableBasis> { static constexpr const char* section 
 template <> struct ChoiceKey<Preset> { static constexpr const char* section = "packing"; static constexpr const char* key = "preset"; };
 template <> struct ChoiceKey<packer::LatticeKind> { static constexpr const char* section = "packing"; static constexpr const char* key = "lattice"; };
 template <> struct ChoiceKey<CorrelationModel> { static constexpr const char* section = "correlation"; static constexpr const char* key = "model"; };
+template <> struct ChoiceKey<packer::CorrelatedPlacement> { static constexpr const char* section = "correlation"; static constexpr const char* key = "placement"; };
 template <> struct ChoiceKey<Contacts> { static constexpr const char* section = "mesh"; static constexpr const char* key = "contacts"; };
 template <> struct ChoiceKey<StlFormat> { static constexpr const char* section = "mesh"; static constexpr const char* key = "stl"; };
 template <> struct ChoiceKey<Accuracy> { static constexpr const char* section = "flow"; static constexpr const char* key = "accuracy"; };
@@ -127,6 +128,7 @@ struct FlowSection {
 /// [correlation]: spatially correlated radii (Sec. III.A, Eq. 3.2). Absent: uncorrelated, no field.
 struct CorrelationSection {
   CorrelationModel model{};               ///< Eq. 3.2, C(h) = exp(-|h / l_c|)
+  packer::CorrelatedPlacement placement{};  ///< how radii and centres follow the field (packer/initial_placement.hpp)
   double length_x = 0, length_y = 0, length_z = 0;  ///< lengths = [l_cx, l_cy, l_cz] (m)
   std::optional<double> grid_spacing;      ///< node spacing (m); default the median diameter 2 r_o
   std::optional<std::uint64_t> seed;       ///< the field's own seed; default [packing] seed

@@ -25,6 +25,7 @@ porepack_test(engine_tests
   LIBS porepack::packer porepack::analysis LABELS unit)
 porepack_test(analysis_tests
   SOURCES analysis/porosity_test.cpp analysis/contacts_test.cpp analysis/rdf_test.cpp analysis/calibration_test.cpp
+          analysis/radius_correlation_test.cpp
   LIBS porepack::analysis GTest::gmock LABELS unit)
 porepack_test(scene_tests SOURCES scene/scene_test.cpp LIBS porepack::scene GTest::gmock LABELS unit)
 porepack_test(io_tests SOURCES io/io_test.cpp LIBS porepack::io GTest::gmock LABELS unit)

@@ -1,6 +1,8 @@
 // Initial placement (Sec. III.A, Eq. 3.3).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -92,10 +94,12 @@ TEST(CorrelatedPlacement, EquationThreeThreeStillHolds) {
   }
 }
 
-TEST(CorrelatedPlacement, NeighboursShareTheirSizeStrangersDoNot) {
-  // Pairs closer than half a correlation length have correlated ln r; pairs 7 lengths apart do not.
-  const auto corr = correlation(2, 2, 0.5);
-  const auto p = place_initial({40, 40, 10.0, std::nullopt, 0.5, 4}, kSand, &corr);
+// Correlation of ln r over pairs closer than 1 and pairs farther than 15 apart (nearest lateral image, period 40).
+struct NearAndFar {
+  double near = 0, far = 0;
+  std::size_t near_pairs = 0;
+};
+NearAndFar near_and_far(const Packing& p) {
   double near = 0, far = 0, mean = 0, var = 0;
   std::size_t n_near = 0, n_far = 0;
   for (const auto& s : p.spheres) mean += std::log(s.radius);
@@ -111,11 +115,18 @@ TEST(CorrelatedPlacement, NeighboursShareTheirSizeStrangersDoNot) {
       if (d < 1.0) near += prod, ++n_near;
       if (d > 15) far += prod, ++n_far;
     }
+  return {near / n_near / var, far / n_far / var, n_near};
+}
+
+TEST(CorrelatedPlacement, NeighboursShareTheirSizeStrangersDoNot) {
+  // Pairs closer than half a correlation length have correlated ln r; pairs 7 lengths apart do not.
+  const auto corr = correlation(2, 2, 0.5);
+  const auto c = near_and_far(place_initial({40, 40, 10.0, std::nullopt, 0.5, 4}, kSand, &corr));
   // Within half a correlation length exp(-h/l) >= 0.61; the radii's correlation is a little lower
   // (nearest-node sampling, the truncated inverse CDF).
-  ASSERT_GT(n_near, 100u);
-  EXPECT_GT(near / n_near / var, 0.4);
-  EXPECT_LT(std::abs(far / n_far / var), 0.05);
+  ASSERT_GT(c.near_pairs, 100u);
+  EXPECT_GT(c.near, 0.4);
+  EXPECT_LT(std::abs(c.far), 0.05);
 }
 
 TEST(CorrelatedPlacement, SameSeedSameRadii) {
@@ -123,6 +134,84 @@ TEST(CorrelatedPlacement, SameSeedSameRadii) {
   const auto a = place_initial({10, 10, std::nullopt, 500, 0.45, 2}, kSand, &corr);
   const auto b = place_initial({10, 10, std::nullopt, 500, 0.45, 2}, kSand, &corr);
   for (std::size_t i = 0; i < a.spheres.size(); ++i) ASSERT_EQ(a.spheres[i].radius, b.spheres[i].radius);
+}
+
+Correlation even_solid(double lx, double lz, double spacing) {
+  Correlation c = correlation(lx, lz, spacing);
+  c.placement = CorrelatedPlacement::even_solid;
+  return c;
+}
+
+std::vector<double> sorted_radii(const Packing& p) {
+  std::vector<double> r;
+  for (const auto& s : p.spheres) r.push_back(s.radius);
+  std::sort(r.begin(), r.end());
+  return r;
+}
+
+TEST(EvenSolidPlacement, HasTheUncorrelatedPlacementsRadiiExactly) {
+  const auto corr = even_solid(3, 1.5, 1);
+  for (const PlacementSpec& spec : {PlacementSpec{30, 30, std::nullopt, 6000, 0.45, 2}, PlacementSpec{20, 20, 12.0, std::nullopt, 0.5, 5}}) {
+    CorrelationReport report;
+    const auto p = place_initial(spec, kSand, &corr, &report);
+    const auto plain = place_initial(spec, kSand);
+    EXPECT_EQ(sorted_radii(p), sorted_radii(plain));  // the same draws of the radii stream
+    EXPECT_EQ(p.domain.height, plain.domain.height);
+    EXPECT_NEAR(initial_porosity_eq_3_3(p), initial_porosity_eq_3_3(plain), 1e-12);  // summed in another order
+    EXPECT_EQ(report.z_stretch, 1.0);  // the depth follows from the radii before the field is simulated
+    for (const auto& s : p.spheres) {
+      ASSERT_GE(s.centre.x(), 0);
+      ASSERT_LT(s.centre.x(), spec.size_x);
+      ASSERT_GE(s.centre.y(), 0);
+      ASSERT_LT(s.centre.y(), spec.size_y);
+      ASSERT_GE(s.centre.z(), 0);
+      ASSERT_LT(s.centre.z(), p.domain.height);
+    }
+  }
+}
+
+// Coefficient of variation of the solid volume in blocks of edge `edge` (the domain divided evenly).
+double block_solid_cv(const Packing& p, double edge) {
+  const int nx = static_cast<int>(p.domain.size_x / edge), ny = static_cast<int>(p.domain.size_y / edge),
+            nz = static_cast<int>(p.domain.height / edge);
+  std::vector<double> v(static_cast<std::size_t>(nx * ny * nz), 0.0);
+  for (const auto& s : p.spheres) {
+    const int i = std::min(nx - 1, static_cast<int>(s.centre.x() / p.domain.size_x * nx));
+    const int j = std::min(ny - 1, static_cast<int>(s.centre.y() / p.domain.size_y * ny));
+    const int k = std::min(nz - 1, static_cast<int>(s.centre.z() / p.domain.height * nz));
+    v[static_cast<std::size_t>((k * ny + j) * nx + i)] += std::pow(s.radius, 3);
+  }
+  double m = 0, m2 = 0;
+  for (double x : v) m += x, m2 += x * x;
+  m /= v.size(), m2 /= v.size();
+  return std::sqrt(m2 - m * m) / m;
+}
+
+TEST(EvenSolidPlacement, SpreadsTheSolidEvenlyWhereThePaperPilesItInLargeSpheresPatches) {
+  const PlacementSpec spec{40, 40, 40.0, std::nullopt, 0.5, 3};
+  const auto paper = correlation(8, 8, 1);
+  const auto even = even_solid(8, 8, 1);
+  const double cv_paper = block_solid_cv(place_initial(spec, kSand, &paper), 10);
+  const double cv_even = block_solid_cv(place_initial(spec, kSand, &even), 10);
+  EXPECT_LT(cv_even, 0.5 * cv_paper) << cv_even << " against " << cv_paper;
+}
+
+TEST(EvenSolidPlacement, NeighboursShareTheirSizeStrangersDoNot) {
+  const auto corr = even_solid(2, 2, 0.5);
+  const auto c = near_and_far(place_initial({40, 40, 10.0, std::nullopt, 0.5, 4}, kSand, &corr));
+  ASSERT_GT(c.near_pairs, 100u);
+  EXPECT_GT(c.near, 0.4);
+  EXPECT_LT(std::abs(c.far), 0.05);
+}
+
+TEST(EvenSolidPlacement, SameSeedSamePlacement) {
+  const auto corr = even_solid(2, 1, 1);
+  const auto a = place_initial({10, 10, std::nullopt, 500, 0.45, 2}, kSand, &corr);
+  const auto b = place_initial({10, 10, std::nullopt, 500, 0.45, 2}, kSand, &corr);
+  for (std::size_t i = 0; i < a.spheres.size(); ++i) {
+    ASSERT_EQ(a.spheres[i].radius, b.spheres[i].radius);
+    ASSERT_EQ(a.spheres[i].centre, b.spheres[i].centre);
+  }
 }
 
 TEST(InitialPlacement, RejectsInconsistentSpecs) {

@@ -122,6 +122,48 @@ TEST(Table, RejectsMalformedTables) {
   EXPECT_THROW(SizeDistribution(TabulatedSizes{{0.0, 2e-3}, {0.0, 1.0}, true}), std::invalid_argument);
 }
 
+// The volume-weighted distribution's moments are the number distribution's shifted by three: E_v[r^k] = E[r^(k+3)] / E[r^3].
+void expect_volume_weighted_moments(const SizeDistribution& d) {
+  const SizeDistribution v = d.volume_weighted();
+  for (int k = 0; k <= 3; ++k) EXPECT_NEAR(v.moment(k) / (d.moment(k + 3) / d.moment(3)), 1.0, 1e-9) << "moment " << k;
+  EXPECT_NEAR(v.min_radius(), d.min_radius(), 1e-12 * d.max_radius());
+  EXPECT_NEAR(v.max_radius(), d.max_radius(), 1e-12 * d.max_radius());
+  expect_sample_moments(v, 100000, 11);
+}
+
+TEST(VolumeWeighted, LognormalIsTheLognormalOfMedianROTimesExpThreeSigmaSquared) {
+  const SizeDistribution d(LognormalSizes{1e-3, 0.5, 0.005});
+  expect_volume_weighted_moments(d);
+  // Untruncated it would be r_o e^(3 sigma^2); truncated at the number distribution's radii (z = +-2.576 from
+  // ln r_o, in units of sigma), it is the median of a normal of mean 3 sigma cut there.
+  const double a = gsl_cdf_ugaussian_Pinv(0.005) - 1.5, b = -gsl_cdf_ugaussian_Pinv(0.005) - 1.5;
+  const double median_z = 1.5 + gsl_cdf_ugaussian_Pinv(0.5 * (gsl_cdf_ugaussian_P(a) + gsl_cdf_ugaussian_P(b)));
+  EXPECT_NEAR(std::log(d.volume_weighted().median_radius() / 1e-3), 0.5 * median_z, 1e-9);
+}
+
+TEST(VolumeWeighted, TablesOfEitherBasis) {
+  // A mass-basis table's volume-weighted CDF is the table itself.
+  const SizeDistribution mass(TabulatedSizes{{1e-3, 2e-3, 4e-3}, {0.0, 0.5, 1.0}, true});
+  EXPECT_NEAR(mass.volume_weighted().cdf(1e-3), 0.5, 1e-12);
+  expect_volume_weighted_moments(mass);
+  expect_volume_weighted_moments(SizeDistribution(TabulatedSizes{{1e-3, 2e-3, 8e-3}, {0.0, 0.4, 1.0}, false}));
+}
+
+TEST(VolumeWeighted, UniformSpheresAndExtremeTailsStayFinite) {
+  const SizeDistribution uniform(LognormalSizes{1e-3, 0.0, 0.005});
+  EXPECT_DOUBLE_EQ(uniform.volume_weighted().radius_at(0.3), 1e-3);
+  // sigma = 2 with a truncation of 1e-300: 1 - truncation rounds to 1 (the largest radius was infinite), and the
+  // volume-weighted CDF underflows at the small end; both are held to the finite support.
+  const SizeDistribution wide(LognormalSizes{1e-3, 2.0, 1e-300});
+  EXPECT_TRUE(std::isfinite(wide.max_radius()));
+  EXPECT_NEAR(std::log(wide.max_radius() / 1e-3), -std::log(wide.min_radius() / 1e-3), 1e-9);
+  const SizeDistribution v = wide.volume_weighted();
+  for (double p : {0.0, 1e-300, 1e-20, 0.5, 1.0}) {
+    const double r = v.radius_at(p);
+    EXPECT_TRUE(std::isfinite(r) && r >= wide.min_radius() && r <= wide.max_radius()) << p << " -> " << r;
+  }
+}
+
 TEST(RandomStream, SameSeedSameNumbersOtherStreamOtherNumbers) {
   RandomStream a(42, Stream::radii), b(42, Stream::radii), c(42, Stream::positions), d(43, Stream::radii);
   for (int i = 0; i < 100; ++i) {

@@ -79,7 +79,7 @@ TEST(PackStage, ACorrelatedSceneMeasuresTheCorrelationOfLnR) {
   const auto sc = scene_with({"sizes.distribution=\"lognormal\"", "sizes.sigma=0.3", "correlation.lengths=[5e-4, 5e-4, 5e-4]"});
   const auto spec = pipeline::analysis_spec_for(sc);
   EXPECT_DOUBLE_EQ(spec.correlation_max_lag, 1e-3);  // half the period, under 4 lengths (2 mm)
-  EXPECT_DOUBLE_EQ(spec.correlation_fit_x, 1e-3);
+  EXPECT_DOUBLE_EQ(spec.correlation_fit_range[0], 1e-3);
   EXPECT_DOUBLE_EQ(pipeline::analysis_spec_for(scene_with()).correlation_max_lag, scene_with().analysis.correlation_max_lag);
 }
 
