@@ -63,4 +63,33 @@ Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDi
   return c;
 }
 
+DepthRatioPilot depth_ratio_from_pilot(const packer::Packing& placed, const packer::RearrangementSpec& rearrangement,
+                                       std::uint64_t pilot_count, double initial_porosity, const AnalysisSpec& analysis) {
+  DepthRatioPilot out;
+  if (placed.spheres.empty()) return out;
+  double r_max = 0, sum_d = 0;
+  for (const auto& s : placed.spheres) r_max = std::max(r_max, s.radius), sum_d += 2 * s.radius;
+  const auto& dom = placed.domain;
+  const double share = std::min(1.0, static_cast<double>(pilot_count) / static_cast<double>(placed.spheres.size()));
+  const double w = std::min(std::min(dom.size_x, dom.size_y), std::max(6 * r_max, std::sqrt(share * dom.size_x * dom.size_y)));
+  packer::Packing pilot;
+  pilot.domain = {w, w, dom.height};
+  for (const auto& s : placed.spheres)
+    if (s.centre.x() < w && s.centre.y() < w) pilot.spheres.push_back(s);
+  out.spheres = pilot.spheres.size(), out.width = w;
+  if (pilot.spheres.empty()) return out;
+  packer::rearrange(pilot, rearrangement);
+  const double d = sum_d / static_cast<double>(placed.spheres.size());
+  double top = 0;
+  for (const auto& s : pilot.spheres) top = std::max(top, s.centre.z() + s.radius);
+  const Slab window{analysis.margin * d, top - analysis.margin * d};
+  if (!(window.thickness() > 4 * d)) {
+    out.measured = false;  // a packing this thin has no interior to keep a vertical structure in either
+    return out;
+  }
+  out.porosity = stationary_interior(pilot, d, window, top).porosity;
+  out.scale = std::min(1.0, (1 - initial_porosity) / (1 - out.porosity));
+  return out;
+}
+
 }  // namespace porepack::analysis

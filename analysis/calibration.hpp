@@ -43,4 +43,19 @@ struct PilotSpec {
 Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDistribution& sizes,
                                      const std::function<void(const Pilot&)>& on_pilot = {});
 
+/// [correlation] placement = "even_solid": how much shallower than the placement the packing will be, so that the
+/// field can be read where the spheres will lie (packer::Correlation::vertical_scale). A pilot: the spheres of
+/// `placed` (read where placed) in a column [0, w) x [0, w) of the full depth, w chosen for about `pilot_count`
+/// spheres (at least three of the largest diameters, at most the period), rearranged as the scene says and periodic
+/// with period w; the scale is (1 - phi_0) / (1 - phi), phi the porosity of the pilot's stationary interior.
+struct DepthRatioPilot {
+  std::uint64_t spheres = 0;  ///< in the pilot
+  double width = 0;           ///< w (m)
+  double porosity = 0;        ///< of its stationary interior
+  double scale = 1;           ///< (1 - phi_0) / (1 - phi), at most 1
+  bool measured = true;       ///< false: the pilot packed too thin for an interior (under 4 D between the margins); scale 1
+};
+DepthRatioPilot depth_ratio_from_pilot(const packer::Packing& placed, const packer::RearrangementSpec& rearrangement,
+                                       std::uint64_t pilot_count, double initial_porosity, const AnalysisSpec& analysis);
+
 }  // namespace porepack::analysis

@@ -10,11 +10,16 @@
 namespace porepack::analysis {
 namespace {
 
+// Lags below this many mean diameters are left out of the fits: the first two shells of neighbours, where which
+// spheres fit beside which (a large one beside a large one does not) sets rho, negative at 1.25 D in the packings
+// of docs/validation.md ("Keeping the correlation"), rather than the field.
+constexpr double kFitFrom = 2.5;
+
 RadiusCorrelation::Fit exponential_fit(const std::vector<double>& lag, const std::vector<double>& rho,
                                        const std::vector<std::uint64_t>& pairs, double unit, double fit_max) {
   double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t k = 0; k < lag.size(); ++k) {
-    if (lag[k] < 1.0 || lag[k] * unit > fit_max || !std::isfinite(rho[k]) || rho[k] <= 0.02) continue;
+    if (lag[k] < kFitFrom || lag[k] * unit > fit_max || !std::isfinite(rho[k]) || rho[k] <= 0.02) continue;
     const double w = static_cast<double>(pairs[k]), x = lag[k] * unit, y = std::log(rho[k]);
     sw += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y;
   }

@@ -24,9 +24,9 @@ struct RadiusCorrelation {
   std::vector<double> lag;              ///< bin centres, in units of `unit`
   std::array<std::vector<double>, 3> along;          ///< rho in each bin along x, y, z (NaN where no pair)
   std::array<std::vector<std::uint64_t>, 3> pairs;   ///< pairs in each bin
-  /// rho ~ amplitude exp(-h / length) fitted over lags from one mean diameter to the axis's fit range, where rho > 0.02
+  /// rho ~ amplitude exp(-h / length) fitted over lags from 2.5 mean diameters to the axis's fit range, where rho > 0.02
   /// (least squares on ln rho, weighted by pairs). Shorter lags are left out: there the packing itself
-  /// (only small spheres fit that close) decides rho, not the field. Zero where no fit was possible.
+  /// (which spheres fit beside which) decides rho, not the field. Zero where no fit was possible.
   struct Fit {
     double amplitude = 0, length = 0;  ///< length in metres
   };

@@ -51,7 +51,7 @@ class Cache:
         tmp.replace(self.path)
 
 
-def run(cache, key, scene, overrides, keep=(), rerun=False, digest=None, env=None):
+def run(cache, key, scene, overrides, keep=(), rerun=False, digest=None):
     """Runs `porepack pack` unless `key` is cached; returns the cached record.
 
     The record holds stats.json (without the echoed scene), the wall time, the text of each file
@@ -65,8 +65,7 @@ def run(cache, key, scene, overrides, keep=(), rerun=False, digest=None, env=Non
         for o in overrides:
             cmd += ["--set", o]
         start = time.perf_counter()
-        proc = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, capture_output=True, text=True,
-                              env={**os.environ, **env} if env else None)
+        proc = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, capture_output=True, text=True)
         wall = time.perf_counter() - start
         if proc.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")

@@ -15,6 +15,7 @@ import statistics
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import correlation_retention  # noqa: E402
 import porepack_runs as pr  # noqa: E402
 
 RESULTS = pr.ROOT / "bench" / "results" / "validation.json"
@@ -90,7 +91,8 @@ def correlated_scene(count, sigma, lc):
     # The depth is given, not the count (the paper's way): Z and l_cz stay exact, N is about `count`.
     text = pr.scene_text(count, sigma, pr.cube_width(count, sigma)).replace(f"count = {count}\n", "")
     text = text.replace("[sizes]", f"height = {depth!r}\n[sizes]")
-    return text + f"[correlation]\nlengths = [{lc * width!r}, {lc * width!r}, {0.05 * depth!r}]\n"
+    # The paper's placement, whatever the default (issue 17 added even_solid).
+    return text + f"[correlation]\nplacement = \"paper\"\nlengths = [{lc * width!r}, {lc * width!r}, {0.05 * depth!r}]\n"
 
 
 def run_corr(cache, rerun):
@@ -427,6 +429,8 @@ def write_report(cache):
     report_classes(cache, out)
     out.append("\n## Spatially correlated packings (Sec. IV.C)\n")
     report_corr(cache, out)
+    # Issue 17's measurements, from their own script and cache.
+    out.append("\n" + correlation_retention.section(pr.Cache(correlation_retention.RESULTS), correlation_retention.SEEDS))
     (DOCS / "validation.md").write_text("\n".join(out) + "\n")
 
 

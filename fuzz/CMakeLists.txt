@@ -2,7 +2,7 @@
 # release and debug builds too; with POREPACK_FUZZ (the fuzz preset, clang) one libFuzzer binary per target.
 add_library(porepack_fuzz_targets scene_target.cpp packing_csv_target.cpp pack_target.cpp)
 add_library(porepack::fuzz_targets ALIAS porepack_fuzz_targets)
-target_link_libraries(porepack_fuzz_targets PUBLIC porepack::scene porepack::io porepack::packer porepack::analysis)
+target_link_libraries(porepack_fuzz_targets PUBLIC porepack::scene porepack::io porepack::packer porepack::analysis porepack::pipeline)
 porepack_target(porepack_fuzz_targets)
 
 if(POREPACK_FUZZ)

@@ -13,6 +13,7 @@
 #include "packer/initial_placement.hpp"
 #include "packer/lattice.hpp"
 #include "packer/rearrangement.hpp"
+#include "pipeline/pack_stage.hpp"
 #include "scene/scene.hpp"
 
 namespace porepack::fuzz {
@@ -166,7 +167,8 @@ PackOutcome pack_scene(const std::string& text) {
   // scene is a finding (porepack would report it as an internal error).
   packer::Packing packing;
   try {
-    const auto correlated = sc.correlated_radii();
+    std::optional<analysis::DepthRatioPilot> pilot;
+    const auto correlated = pipeline::correlation_for(sc, &pilot);  // as porepack pack places it, the depth pilot included
     packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr);
     check_packing(packing, false, text);
     if (sc.packing.rearrange) {

@@ -107,6 +107,12 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
       return out;
     };
     cj["placement"] = co->placement;
+    if (co->placement == "even_solid" && co->vertical_scale) {
+      cj["vertical_scale"] = {{"value", *co->vertical_scale}, {"from", co->depth_pilot ? "pilot" : "scene"}};
+      if (const auto& p = co->depth_pilot)
+        cj["vertical_scale"]["pilot"] = {{"spheres", p->spheres}, {"width", p->width},
+                                         {"porosity", p->measured ? ordered_json(p->porosity) : ordered_json()}};
+    }
     if (co->initial) cj["placed_fit"] = fits(*co->initial);
     if (m.radius_correlation) {
       cj["window"] = {m.interior.window.z_lo, m.interior.window.z_hi};

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "analysis/calibration.hpp"
 #include "analysis/measurements.hpp"
 #include "packer/initial_placement.hpp"
 #include "packer/packing.hpp"
@@ -34,6 +35,8 @@ struct RunInfo {
     double length_x = 0, length_y = 0, length_z = 0;  ///< l_c of Eq. 3.2 (m)
     std::optional<analysis::RadiusCorrelation> initial;
     std::string placement;  ///< the scene's [correlation] placement
+    std::optional<double> vertical_scale;  ///< even_solid: the field's z over the placement's (unknown to analyze without the scene's)
+    std::optional<analysis::DepthRatioPilot> depth_pilot;  ///< where vertical_scale came from, if from a pilot
   };
   std::optional<Correlation> correlation;
 };

@@ -58,7 +58,7 @@ GaussianField simulate_for(const PlacementSpec& spec, const Correlation& corr, d
   FieldSpec fs = corr.field;
   fs.size_x = spec.size_x;
   fs.size_y = spec.size_y;
-  fs.size_z = depth;
+  fs.size_z = depth * (corr.placement == CorrelatedPlacement::even_solid ? corr.vertical_scale : 1.0);
   common::Stopwatch clock;
   GaussianField field = simulate_gaussian_field(fs);
   if (report) {
@@ -125,6 +125,7 @@ Packing place_even_solid(const PlacementSpec& spec, const SizeDistribution& size
   std::vector<double> radii;
   const double depth = draw_radii(spec, sizes, radii);
   const GaussianField field = simulate_for(spec, corr, depth, report);
+  const double scale = corr.vertical_scale;
   const SizeDistribution solid_sizes = sizes.volume_weighted();
   std::vector<double> cumulative_weight(field.values.size());
   double total = 0;
@@ -150,10 +151,11 @@ Packing place_even_solid(const PlacementSpec& spec, const SizeDistribution& size
         std::min(std::upper_bound(cumulative_weight.begin(), cumulative_weight.end(), u) - cumulative_weight.begin(), nodes - 1));
     const auto nx = static_cast<std::size_t>(field.nx), ny = static_cast<std::size_t>(field.ny);
     const int i = static_cast<int>(n % nx), j = static_cast<int>(n / nx % ny), k = static_cast<int>(n / (nx * ny));
-    const double z_lo = k == 0 ? 0.0 : (k - 0.5) * field.dz, z_hi = k == field.nz - 1 ? depth : (k + 0.5) * field.dz;
+    // The cell in the field's z (s times the placement's), mapped back.
+    const double z_lo = k == 0 ? 0.0 : (k - 0.5) * field.dz, z_hi = k == field.nz - 1 ? depth * scale : (k + 0.5) * field.dz;
     const double x = wrap_periodic((i - 0.5 + position_rng.uniform()) * field.dx, spec.size_x);
     const double y = wrap_periodic((j - 0.5 + position_rng.uniform()) * field.dy, spec.size_y);
-    const double z = std::min(z_lo + (z_hi - z_lo) * position_rng.uniform(), std::nextafter(depth, 0.0));
+    const double z = std::min((z_lo + (z_hi - z_lo) * position_rng.uniform()) / scale, std::nextafter(depth, 0.0));
     packing.spheres[s].centre = Vec3(x, y, z);
     value[s] = field.values[n];
   }
@@ -175,6 +177,8 @@ Packing place_initial(const PlacementSpec& spec, const SizeDistribution& sizes, 
     throw std::invalid_argument("give exactly one of the initial height and the sphere count");
   if (!(spec.initial_porosity > 0 && spec.initial_porosity < 1))
     throw std::invalid_argument(fmt::format("initial porosity must be in (0, 1), got {}", spec.initial_porosity));
+  if (correlation && !(correlation->vertical_scale > 0 && correlation->vertical_scale <= 1))
+    throw std::invalid_argument(fmt::format("vertical scale must be in (0, 1], got {}", correlation->vertical_scale));
 
   if (correlation)
     return correlation->placement == CorrelatedPlacement::paper ? place_paper(spec, sizes, *correlation, report)

@@ -37,6 +37,10 @@ enum class CorrelatedPlacement {
 struct Correlation {
   FieldSpec field;  ///< lengths, spacing and seed; size_x, size_y, size_z are set by place_initial
   CorrelatedPlacement placement = CorrelatedPlacement::paper;
+  /// even_solid only: the field's z over the placement's, s in (0, 1]. The field is simulated over s Z and read at
+  /// s z, so that a packing s times as deep as the placement has the field's l_cz where the spheres lie (1: read
+  /// where they are placed).
+  double vertical_scale = 1;
 };
 
 /// What the correlated placement did.

@@ -84,6 +84,21 @@ void calibrate(scene::Scene& sc, io::RunInfo& info, const common::Log& log) {
   log.say(fmt::format("  chose porosity_index = {} (pilot porosity {:.4f})", cal.porosity_index, cal.pilot_porosity));
 }
 
+}  // namespace
+
+std::optional<packer::Correlation> correlation_for(const scene::Scene& sc, std::optional<analysis::DepthRatioPilot>* pilot) {
+  auto correlated = sc.correlated_radii();
+  if (!correlated || correlated->placement != packer::CorrelatedPlacement::even_solid || sc.correlation->vertical_scale)
+    return correlated;
+  // Where the spheres will lie: a pilot column of the placement read where placed (scale 1) says how much it settles.
+  const auto trial = packer::place_initial(sc.placement(), sc.size_distribution(), &*correlated);
+  *pilot = analysis::depth_ratio_from_pilot(trial, sc.rearrangement(), sc.packing.pilot_count, sc.packing.initial_porosity, sc.analysis);
+  correlated->vertical_scale = (*pilot)->scale;
+  return correlated;
+}
+
+namespace {
+
 PackedScene pack(scene::Scene sc, const common::Log& log) {
   PackedScene out;
   auto& info = out.info;
@@ -93,7 +108,20 @@ PackedScene pack(scene::Scene sc, const common::Log& log) {
     info.timings["calibration"] = clock.seconds();
     clock = {};
   }
-  const auto correlated = sc.correlated_radii();
+  std::optional<analysis::DepthRatioPilot> depth_pilot;
+  common::Stopwatch pilot_clock;
+  const auto correlated = correlation_for(sc, &depth_pilot);
+  if (depth_pilot) {
+    info.timings["depth_pilot"] = pilot_clock.seconds();
+    if (depth_pilot->measured)
+      log.say(fmt::format("  correlated radii: a pilot of {} spheres settles to porosity {:.4f}: the field is read at {:.4f} of each "
+                          "sphere's placed height",
+                          depth_pilot->spheres, depth_pilot->porosity, depth_pilot->scale));
+    else
+      log.warn(fmt::format("note: the depth pilot ({} spheres) packs too thin to measure how much the packing settles: the correlated "
+                           "field is read where each sphere is placed ([correlation] vertical_scale = 1)",
+                           depth_pilot->spheres));
+  }
   packer::CorrelationReport field_report;
   auto& packing = out.packing;
   packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr, &field_report);
@@ -101,7 +129,7 @@ PackedScene pack(scene::Scene sc, const common::Log& log) {
   if (correlated) {
     const auto& f = correlated->field;
     info.correlation = io::RunInfo::Correlation{field_report, f.length_x, f.length_y, f.length_z, std::nullopt,
-                                                scene::name_of(correlated->placement)};
+                                                scene::name_of(correlated->placement), correlated->vertical_scale, depth_pilot};
     // The correlation as placed, before gravity acts on it.
     const double d = 2 * sc.size_distribution().moment(1);  // expected mean diameter
     const analysis::Slab initial_window{sc.analysis.margin * d, packing.domain.height - sc.analysis.margin * d};
@@ -353,8 +381,9 @@ void analyze(const AnalyzeOptions& opt, const common::Log& log) {
   info.domain = loaded.packing.domain;
   info.initial_porosity_eq_3_3 = 1.0 - loaded.solid_volume / (sc.domain.size_x * sc.domain.size_y * loaded.packing.domain.height);
   info.scene_json = scene::to_json(sc);
-  if (const auto& c = sc.correlation) info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt,
-                                                                            scene::name_of(c->placement)};
+  if (const auto& c = sc.correlation)
+    info.correlation = io::RunInfo::Correlation{{}, c->length_x, c->length_y, c->length_z, std::nullopt, scene::name_of(c->placement),
+                                                c->vertical_scale, std::nullopt};
   const auto m = measure_for_scene(loaded.packing, sc);
   if (!out) {
     std::string text = io::stats_json(m, info);
@@ -381,14 +410,29 @@ void draw_slices(const SlicesOptions& opt, const common::Log& log) {
   double r_lo = packing.spheres[0].radius, r_hi = r_lo;
   for (const auto& s : packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);
   std::vector<double> heights;
-  for (double z = m.window.z_lo; z <= m.window.z_hi; z += opt.every * 2 * r_hi) heights.push_back(z);
-  io::write_slices_png(out.path(), packing, heights, opt.width, r_lo, r_hi);
+  const double spacing = opt.every * 2 * r_hi;
+  for (double z = m.window.z_lo; z <= m.window.z_hi; z += spacing) heights.push_back(z);
+  // A correlated packing is drawn beside its placement (made again from the scene, bit for bit), each slice
+  // beside the placed height its spheres came from: the structure asked for beside the structure kept.
+  std::optional<io::PlacedSlices> placed;
+  if (const auto& sc = loaded.scene; sc.correlation && sc.packing.rearrange) {
+    std::optional<analysis::DepthRatioPilot> pilot;
+    const auto corr = correlation_for(sc, &pilot);
+    placed = io::PlacedSlices{packer::place_initial(sc.placement(), sc.size_distribution(), &*corr), {}};
+    const double ratio = placed->packing.domain.height / m.top;
+    for (double z : heights) placed->heights.push_back(z * ratio);
+    for (const auto& s : placed->packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);
+  }
+  io::write_slices_png(out.path(), packing, heights, opt.width, r_lo, r_hi, placed ? &*placed : nullptr);
   std::string index = "slice,z\n";
-  for (std::size_t k = 0; k < heights.size(); ++k) index += fmt::format("slice_{:03d}.png,{}\n", k, heights[k]);
+  if (placed) index = "slice,z,placed_z\n";
+  for (std::size_t k = 0; k < heights.size(); ++k)
+    index += placed ? fmt::format("slice_{:03d}.png,{},{}\n", k, heights[k], placed->heights[k]) : fmt::format("slice_{:03d}.png,{}\n", k, heights[k]);
   common::write_file(out.path() / "slices.csv", index);
   out.commit();
-  log.say(fmt::format("wrote {} slices {:.3g} m apart ({} largest diameters) into {}; colour: ln r from {:.4g} m (dark) to {:.4g} m (yellow)",
-                      heights.size(), opt.every * 2 * r_hi, opt.every, out.target().string(), r_lo, r_hi));
+  log.say(fmt::format("wrote {} slices {:.3g} m apart ({} largest diameters) into {}; colour: ln r from {:.4g} m (dark) to {:.4g} m (yellow){}",
+                      heights.size(), spacing, opt.every, out.target().string(), r_lo, r_hi,
+                      placed ? "; each beside the placement's slice its spheres came from (left)" : ""));
 }
 
 }  // namespace porepack::pipeline

@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/calibration.hpp"
 #include "analysis/measurements.hpp"
 #include "common/log.hpp"
+#include "packer/initial_placement.hpp"
 #include "io/stats_json.hpp"
 #include "packer/packing.hpp"
 #include "scene/scene.hpp"
@@ -49,6 +51,11 @@ void pack(const PackOptions& options, const common::Log& log);
 void analyze(const AnalyzeOptions& options, const common::Log& log);
 /// Horizontal slices of a packing as PNG pictures (the paper's Fig. 14).
 void draw_slices(const SlicesOptions& options, const common::Log& log);
+
+/// The scene's correlated radii as a packing uses them: for even_solid without `[correlation] vertical_scale`, the
+/// scale measured on a depth pilot (analysis::depth_ratio_from_pilot, returned in `pilot`), with rearrange = false
+/// too, so that a placement written is the one a packing of the scene starts from. No correlation: nullopt.
+std::optional<packer::Correlation> correlation_for(const scene::Scene& scene, std::optional<analysis::DepthRatioPilot>* pilot);
 
 /// True (and a line in `log`) when `reuse` is set and `dir` holds an output made from the scene `resolved_toml`,
 /// the sections in `leave_out` aside.

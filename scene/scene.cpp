@@ -364,6 +364,7 @@ std::optional<packer::Correlation> Scene::correlated_radii() const {
   c.field.spacing = correlation->grid_spacing.value_or(2 * size_distribution().median_radius());
   c.field.seed = correlation->seed.value_or(packing.seed);
   c.placement = correlation->placement;
+  c.vertical_scale = correlation->vertical_scale.value_or(1.0);  // absent: the pack stage measures it on a pilot
   return c;
 }
 
@@ -582,6 +583,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (!(l[0] > 0 && l[1] > 0 && l[2] > 0)) co.fail("lengths", fmt::format("all three must be > 0 (metres), got [{}, {}, {}]", l[0], l[1], l[2]));
     c.length_x = l[0], c.length_y = l[1], c.length_z = l[2];
     c.grid_spacing = co.number("grid_spacing");
+    c.vertical_scale = co.number("vertical_scale");
+    if (c.vertical_scale && c.placement != packer::CorrelatedPlacement::even_solid)
+      co.fail("vertical_scale", "applies to placement = \"even_solid\" only (the paper's placement reads the field where each sphere is placed)");
     if (auto seed = co.integer("seed")) c.seed = static_cast<std::uint64_t>(*seed);
     sc.correlation = c;
   }
@@ -746,6 +750,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     out += fmt::format("\n[correlation]\nmodel = {}\nplacement = {}\nlengths = [{}, {}, {}]\n", toml_string(name_of(c->model)),
                        toml_string(name_of(c->placement)), toml_number(c->length_x), toml_number(c->length_y), toml_number(c->length_z));
     if (c->grid_spacing) out += fmt::format("grid_spacing = {}\n", toml_number(*c->grid_spacing));
+    if (c->vertical_scale) out += fmt::format("vertical_scale = {}\n", toml_number(*c->vertical_scale));
     if (c->seed) out += fmt::format("seed = {}\n", *c->seed);
   }
 

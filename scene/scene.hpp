@@ -131,6 +131,7 @@ struct CorrelationSection {
   packer::CorrelatedPlacement placement{};  ///< how radii and centres follow the field (packer/initial_placement.hpp)
   double length_x = 0, length_y = 0, length_z = 0;  ///< lengths = [l_cx, l_cy, l_cz] (m)
   std::optional<double> grid_spacing;      ///< node spacing (m); default the median diameter 2 r_o
+  std::optional<double> vertical_scale;    ///< even_solid: the field's z over the placement's; absent: from a pilot
   std::optional<std::uint64_t> seed;       ///< the field's own seed; default [packing] seed
 };
 

@@ -19,6 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::StartsWith;
 
 struct Result {
   int code;
@@ -112,6 +113,12 @@ TEST_F(Cli, CorrelatedSceneMeasuresItsCorrelation) {
   EXPECT_GE(stats["correlation"]["field"]["min_eigenvalue_ratio"].get<double>(), -1e-12);
   EXPECT_TRUE(fs::exists(dir_ / "c" / "radius_correlation.csv"));
   EXPECT_EQ(stats["scene"]["correlation"]["lengths"][2], 5e-4);
+  for (const char* axis : {"x", "y", "z"}) {  // along each axis, beside what the field itself would give there
+    EXPECT_TRUE(stats["correlation"]["packed_fit"].contains(axis)) << axis;
+    EXPECT_GT(stats["correlation"]["field_fit"][axis]["rho_at_l"].get<double>(), 0) << axis;
+    EXPECT_TRUE(stats["correlation"]["retained_at_l"].contains(axis)) << axis;
+  }
+  EXPECT_TRUE(stats["rearrangement"]["travel"]["total"]["lateral_rms"].get<double>() > 0);
   // Without the section no field is simulated and no correlation is measured.
   ASSERT_EQ(run("pack " + scene() + " -o " + out("u")).code, 0);
   const auto plain = nlohmann::json::parse(slurp(dir_ / "u" / "stats.json"));
@@ -127,6 +134,32 @@ TEST_F(Cli, SlicesArePictures) {
   EXPECT_TRUE(fs::exists(dir_ / "s" / "slices.csv"));
   EXPECT_EQ(run("slices " + out("p") + " -o " + out("s")).code, 3);  // exists: refused
   EXPECT_EQ(run("slices " + out("p") + " -o " + out("t") + " --every 0").code, 2);
+}
+
+// Issue 17: a correlated packing's slices show the placement it came from on the left (made again from the scene,
+// with the same depth pilot), and the pilot is recorded.
+TEST_F(Cli, CorrelatedSlicesShowThePlacementBesideThePacking) {
+  const std::string corr = " --set correlation.lengths=[1e-3,1e-3,1e-3]";  // even_solid: the default
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("p") + corr).code, 0);
+  const auto stats = nlohmann::json::parse(slurp(dir_ / "p" / "stats.json"));
+  EXPECT_EQ(stats["correlation"]["placement"], "even_solid");
+  EXPECT_EQ(stats["correlation"]["vertical_scale"]["from"], "pilot");
+  const double s = stats["correlation"]["vertical_scale"]["value"].get<double>();
+  EXPECT_TRUE(s > 0.5 && s <= 1) << s;
+  // Given, it is used as it is.
+  ASSERT_EQ(run("pack " + scene() + " -o " + out("q") + corr + " --set correlation.vertical_scale=0.8").code, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "q" / "stats.json"))["correlation"]["vertical_scale"]["value"], 0.8);
+  const auto r = run("slices " + out("p") + " -o " + out("s") + " --width 200");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(slurp(dir_ / "s" / "slices.csv"), StartsWith("slice,z,placed_z\n"));
+  // PNG: the width is the big-endian word at byte 16 of the IHDR chunk: two panels of 200 and the bar between.
+  const std::string png = slurp(dir_ / "s" / "slice_000.png");
+  ASSERT_GT(png.size(), 24u);
+  const auto b = [&](std::size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(png[i])); };
+  EXPECT_EQ((b(16) << 24) | (b(17) << 16) | (b(18) << 8) | b(19), 2 * 200u + 5u);
+  // The placement is made again bit for bit: the same scene draws the same pictures.
+  ASSERT_EQ(run("slices " + out("p") + " -o " + out("t") + " --width 200").code, 0);
+  EXPECT_EQ(slurp(dir_ / "t" / "slice_000.png"), png);
 }
 
 TEST_F(Cli, SameSceneSamePackingByteForByte) {

@@ -166,6 +166,22 @@ TEST(HardScenes, TinyCorrelationLengths) {
   EXPECT_EQ(out.spheres, 300u);
 }
 
+// Issue 17's even_solid placement (the default) at its extremes: sigma = 1 puts centres 10^4 times denser in the
+// smallest spheres' patches than in the largest's; one or two spheres leave its depth pilot nothing to measure.
+TEST(HardScenes, EvenSolidPlacementAtWideSizesAndTinyCounts) {
+  const auto wide = pack_within("[domain]\nsize = [1.2e-2, 1.2e-2]\n[sizes]\nmedian_radius = 2.5e-4\nsigma = 1.0\n[packing]\ncount = 1500\n"
+                                "preset = \"rcp\"\n[correlation]\nlengths = [3e-3, 3e-3, 3e-3]\n[analysis]\nmargin = 0.5\n",
+                                60);
+  EXPECT_EQ(wide.refusal, "");
+  EXPECT_GT(wide.spheres, 1490u);
+  for (const char* count : {"1", "2"}) {
+    const auto out = pack_within(random_scene("sigma = 0.5", fmt::format("count = {}", count), "[correlation]\nlengths = [1e-3, 1e-3, 1e-3]\n"
+                                              "[analysis]\nmargin = 0\n"), 5);
+    EXPECT_EQ(out.refusal, "") << count;
+    EXPECT_EQ(out.spheres, std::stoul(count));
+  }
+}
+
 TEST(HardScenes, RunawayMoveCountsEndWithTheSphereAndTheKeys) {
   // The packing's budget: 10^6 moves and 10^4 a sphere and site.
   const auto out = pack_within(random_scene("sigma = 0.3", "count = 300\nmax_moves = 100000000\nmax_step = 1e-9"), 20);
