@@ -201,7 +201,7 @@ is even_solid with `vertical_scale = 1`.
 """
 
 
-FINDINGS = """What the tables say (measured 2026-12-22, one sitting, the machine otherwise idle):
+FINDINGS = """What the tables say (measured 2026-12-22 in one sitting, no other heavy job on the machine):
 
 - **Where the paper's placement loses it.** Its patches of large spheres hold more solid than the rest, so overlap
   removal has to push them apart (1.35 D of lateral travel in "freeing" at sigma = 0.5 with rcp, 2.25 with rlp,
