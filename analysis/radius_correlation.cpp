@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "packer/cell_grid.hpp"
+#include "packer/correlated_field.hpp"
 
 namespace porepack::analysis {
 namespace {
@@ -118,19 +119,11 @@ RadiusCorrelation radius_correlation(const packer::Packing& packing, Slab window
 FieldReference field_reference(const RadiusCorrelation& measured, std::array<double, 3> l, double size_x, double size_y,
                                double window_thickness, std::array<double, 3> fit_range) {
   FieldReference ref;
-  // The periodised zero-lag value: the field is divided by it (packer/correlated_field.hpp).
-  double zero_lag = 0;
-  const int kx = static_cast<int>(std::ceil(30 * l[0] / size_x)), ky = static_cast<int>(std::ceil(30 * l[1] / size_y));
-  for (int i = -kx; i <= kx; ++i)
-    for (int j = -ky; j <= ky; ++j) zero_lag += std::exp(-std::hypot(i * size_x / l[0], j * size_y / l[1]));
+  packer::FieldSpec field;  // the field of packer/correlated_field.hpp, for its periodised covariance
+  field.size_x = size_x, field.size_y = size_y, field.length_x = l[0], field.length_y = l[1], field.length_z = l[2];
+  const double zero_lag = packer::periodised_zero_lag(field);
   auto covariance = [&](int axis, double h) {
-    double sum = 0;
-    for (int i = -kx; i <= kx; ++i)
-      for (int j = -ky; j <= ky; ++j) {
-        const double hx = i * size_x + (axis == 0 ? h : 0), hy = j * size_y + (axis == 1 ? h : 0), hz = axis == 2 ? h : 0;
-        sum += std::exp(-std::sqrt(hx * hx / (l[0] * l[0]) + hy * hy / (l[1] * l[1]) + hz * hz / (l[2] * l[2])));
-      }
-    return sum / zero_lag;
+    return packer::periodised_covariance(field, axis == 0 ? h : 0, axis == 1 ? h : 0, axis == 2 ? h : 0);
   };
   const double H = window_thickness, a = H / l[2];
   if (!(H > 0)) return ref;

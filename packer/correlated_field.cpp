@@ -116,8 +116,10 @@ double image_sum(const FieldSpec& s, double hx, double hy, double hz) {
 }  // namespace
 
 double periodised_covariance(const FieldSpec& s, double hx, double hy, double hz) {
-  return image_sum(s, hx, hy, hz) / image_sum(s, 0, 0, 0);
+  return image_sum(s, hx, hy, hz) / periodised_zero_lag(s);
 }
+
+double periodised_zero_lag(const FieldSpec& s) { return image_sum(s, 0, 0, 0); }
 
 GaussianField simulate_gaussian_field(const FieldSpec& s) {
   if (!(s.size_x > 0 && s.size_y > 0 && s.size_z > 0 && s.spacing > 0))

@@ -42,6 +42,8 @@ struct GaussianField {
 /// (the rest add less than 1e-13), divided by the same sum at h = 0. It is 1 at h = 0 and, for
 /// correlation lengths well below the period, exp(-|h / l|) up to the images (2 exp(-X / l_x) and so on).
 double periodised_covariance(const FieldSpec& spec, double hx, double hy, double hz);
+/// The sum periodised_covariance divides by: Eq. 3.2 summed over the lateral images at zero lag (>= 1).
+double periodised_zero_lag(const FieldSpec& spec);
 
 /// Simulates the field. Throws std::invalid_argument for bad lengths and std::runtime_error if no
 /// embedding up to 8 times the grid is non-negative.
