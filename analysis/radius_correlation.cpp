@@ -137,6 +137,7 @@ FieldReference field_reference(const RadiusCorrelation& measured, std::array<dou
       ref.along[ax][k] = (covariance(axis, measured.lag[k] * measured.unit) - cbar) / (1 - cbar);
     ref.fit[ax] = exponential_fit(measured.lag, ref.along[ax], measured.pairs[ax], measured.unit, fit_range[ax]);
     ref.rho_at_l[ax] = (covariance(axis, l[ax]) - cbar) / (1 - cbar);
+    ref.retained[ax] = measured.at(axis, l[ax]) / ref.rho_at_l[ax];
   }
   return ref;
 }

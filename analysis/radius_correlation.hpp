@@ -44,6 +44,7 @@ struct FieldReference {
   std::array<std::vector<double>, 3> along;  ///< (C(h) - C_bar) / (1 - C_bar) at the measured bins' lags
   std::array<RadiusCorrelation::Fit, 3> fit; ///< fitted as the measured curve is (same lags, same weights)
   std::array<double, 3> rho_at_l{};          ///< at one correlation length along each axis
+  std::array<double, 3> retained{};          ///< the measured rho at one length over rho_at_l (NaN where not measured)
 };
 
 /// The reference for `measured` (its bins, pairs and window of thickness `window_thickness`, m) of the field of

@@ -122,7 +122,7 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
         ordered_json reference, kept;
         for (std::size_t a = 0; a < 3; ++a) {
           reference[kAxisNames[a]] = {{"amplitude", ref->fit[a].amplitude}, {"length", ref->fit[a].length}, {"rho_at_l", num(ref->rho_at_l[a])}};
-          kept[kAxisNames[a]] = num(m.radius_correlation->at(static_cast<int>(a), lengths[a]) / ref->rho_at_l[a]);
+          kept[kAxisNames[a]] = num(ref->retained[a]);
         }
         cj["mean_covariance"] = ref->mean_covariance;
         cj["field_fit"] = reference;

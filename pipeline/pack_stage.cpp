@@ -307,8 +307,7 @@ std::vector<std::string> summary_warnings(const analysis::Measurements& m, const
     const std::array<double, 3> l{info.correlation->length_x, info.correlation->length_y, info.correlation->length_z};
     std::string weak;
     for (std::size_t a = 0; a < 3; ++a) {
-      const double kept = rc->at(static_cast<int>(a), l[a]) / ref.rho_at_l[a];
-      if (std::isfinite(kept) && kept < kCorrelationKeptWarning)
+      if (std::isfinite(ref.retained[a]) && ref.retained[a] < kCorrelationKeptWarning)
         weak += fmt::format("{}{} {:.2f} of the field's {:.3f}", weak.empty() ? "" : ", ", "xyz"[a], rc->at(static_cast<int>(a), l[a]),
                             ref.rho_at_l[a]);
     }
