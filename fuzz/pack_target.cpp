@@ -19,6 +19,8 @@
 namespace porepack::fuzz {
 namespace {
 
+constexpr packer::FieldBudget kFieldBudget{.seconds = 1, .bytes = 2e8};
+
 // The bytes, read as choices; past the end every choice is 0.
 class Choices {
  public:
@@ -168,7 +170,9 @@ PackOutcome pack_scene(const std::string& text) {
   packer::Packing packing;
   try {
     std::optional<analysis::DepthRatioPilot> pilot;
-    const auto correlated = pipeline::correlation_for(sc, &pilot);  // as porepack pack places it, the depth pilot included
+    // As porepack pack places it, the depth pilot included, within a budget that keeps one input under the fuzzer's
+    // -timeout and -rss_limit_mb: the product allows ten minutes and the machine's memory (docs/testing.md, Bounds).
+    const auto correlated = pipeline::correlation_for(sc, &pilot, kFieldBudget);
     packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr);
     check_packing(packing, false, text);
     if (sc.packing.rearrange) {

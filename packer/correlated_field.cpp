@@ -13,6 +13,7 @@
 #include <gsl/gsl_randist.h>
 
 #include "common/interrupt.hpp"
+#include "common/machine.hpp"
 #include "common/progress.hpp"
 #include "packer/random_stream.hpp"
 
@@ -45,6 +46,7 @@ std::vector<std::vector<double>> axis_terms(int n, double spacing, double period
   const int images = static_cast<int>(images_within(cut, length, period));
   for (int a = 0; a < n; ++a) {
     const double h = a * spacing;
+    terms[a].reserve(static_cast<std::size_t>(2 * images + 1));
     for (int k = -images; k <= images; ++k) {
       const double t = (h + k * period) / length;
       if (std::abs(t) <= cut) terms[a].push_back(t * t);
@@ -56,28 +58,46 @@ std::vector<std::vector<double>> axis_terms(int n, double spacing, double period
 // Seconds per covariance term (one exp and sqrt of the image sum, on one core): 12.3 s for the 2.2e9 terms of
 // the first embedding of lengths 0.04 m on tests/data/small.toml's 4 mm domain, rounded up.
 constexpr double kSecondsPerCovarianceTerm = 6e-9;
-constexpr double kMaxCovarianceSeconds = 600;
+
+// Terms axis_terms keeps along one axis, counted without building them.
+double axis_term_count(int n, double spacing, double period, double length, double cut) {
+  const double images = images_within(cut, length, period);
+  double count = 0;
+  for (int a = 0; a < n; ++a) {
+    const double h = a * spacing;
+    const double lo = std::max(-images, std::ceil((-cut * length - h) / period));
+    const double hi = std::min(images, std::floor((cut * length - h) / period));
+    count += std::max(0.0, hi - lo + 1);
+  }
+  return count;
+}
 
 // The covariance of every node pair sums the periodic images within kImageCut lengths: with lengths far beyond the
-// domain that is 10^8 images a node and hours in all (issue 15: lengths of 1 m on a 2 cm domain). Its cost follows
-// from the scene, so it is estimated before each embedding is tried, and refused once all of them would pass ten
-// minutes of one core (a field of 4e8 nodes with lengths of the domain itself would take hours: refused too, and a
-// larger grid_spacing is the way). `m` is the embedding about to be tried; `terms`, those summed for the ones tried
-// before it, is updated.
-void refuse_a_covariance_beyond_ten_minutes(const FieldSpec& s, int m, const std::vector<std::vector<double>>& tx,
-                                        const std::vector<std::vector<double>>& ty, double& terms) {
-  double sx = 0, sy = 0;
-  for (const auto& t : tx) sx += static_cast<double>(t.size());
-  for (const auto& t : ty) sy += static_cast<double>(t.size());
+// domain that is 10^8 images a node and hours in all (issue 15: lengths of 1 m on a 2 cm domain), and the images an
+// axis are held in memory. Both follow from the scene, so they are estimated before each embedding is tried and
+// before anything is allocated, and refused beyond the spec's budget (ten minutes of one core, the machine's memory).
+// `m` is the embedding about to be tried, `sx` and `sy` the terms of axis_terms; `terms`, those summed for the
+// embeddings tried before, is updated.
+void refuse_beyond_budget(const FieldSpec& s, int nx, int ny, int nz, int m, double sx, double sy, double& terms) {
   terms += m * sx * sy;
   const double seconds = terms * kSecondsPerCovarianceTerm;
-  if (seconds <= kMaxCovarianceSeconds) return;
-  throw common::SettingError("correlation", "lengths", fmt::format(
-      "[{}, {}, {}] m on a {} x {} m domain: the periodic field's covariance would sum {:.3g} image terms, "
-      "about {:.3g} minutes on one core (at most 10); lengths beyond the domain add little but images (a length of {} periods sums {:.0f} images "
-      "an axis); give lengths of at most a few domain widths, or a larger [correlation] grid_spacing (now {} m)",
-      s.length_x, s.length_y, s.length_z, s.size_x, s.size_y, terms, seconds / 60, s.length_x / s.size_x,
-      static_cast<double>(tx.empty() ? 0 : tx[0].size()), s.spacing));
+  if (seconds > s.budget.seconds)
+    throw common::SettingError("correlation", "lengths", fmt::format(
+        "[{}, {}, {}] m on a {} x {} m domain: the periodic field's covariance would sum {:.3g} image terms, "
+        "about {:.3g} minutes on one core (at most {:.3g}); lengths beyond the domain add little but images (a length of {} periods sums {:.0f} "
+        "images an axis); give lengths of at most a few domain widths, or a larger [correlation] grid_spacing (now {} m)",
+        s.length_x, s.length_y, s.length_z, s.size_x, s.size_y, terms, seconds / 60, s.budget.seconds / 60, s.length_x / s.size_x,
+        2 * images_within(kImageCut, s.length_x, s.size_x) + 1, s.spacing));
+  const double image_bytes = 8 * (sx + sy);
+  const double grid_bytes = 16.0 * nx * ny * m + 8.0 * nx * ny * nz;  // the embedding's complex buffer and the field
+  const double limit = s.budget.bytes > 0 ? s.budget.bytes : common::physical_memory_bytes();
+  if (limit > 0 && image_bytes + grid_bytes > limit)
+    throw common::SettingError("correlation", image_bytes > grid_bytes ? "lengths" : "grid_spacing", fmt::format(
+        "[{}, {}, {}] m with a spacing of {} m on a {} x {} m domain: the field needs about {:.3g} GB ({:.3g} GB for the periodic images "
+        "within {} lengths, {:.3g} GB for the grid of {} x {} x {} nodes), more than the {:.3g} GB {}; give shorter lengths or a larger "
+        "[correlation] grid_spacing",
+        s.length_x, s.length_y, s.length_z, s.spacing, s.size_x, s.size_y, (image_bytes + grid_bytes) / 1e9, image_bytes / 1e9, kImageCut,
+        grid_bytes / 1e9, nx, ny, m, limit / 1e9, s.budget.bytes > 0 ? "allowed" : "this machine has"));
 }
 
 }  // namespace
@@ -139,13 +159,14 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
     throw common::SettingError("correlation", "grid_spacing", fmt::format("a field of {:.3g} nodes is too large; give a larger one", cells));
 
   constexpr double cut = kImageCut;
+  // Unit variance: the images add to the covariance at zero lag too. Their sum is counted, and the first
+  // embedding's covariance, before either is computed or the images are held.
+  const double sx = axis_term_count(f.nx, f.dx, s.size_x, s.length_x, cut);
+  const double sy = axis_term_count(f.ny, f.dy, s.size_y, s.length_y, cut);
+  double terms = image_terms(s);
+  refuse_beyond_budget(s, f.nx, f.ny, f.nz, 2 * (f.nz - 1), sx, sy, terms);
   const auto tx = axis_terms(f.nx, f.dx, s.size_x, s.length_x, cut);
   const auto ty = axis_terms(f.ny, f.dy, s.size_y, s.length_y, cut);
-
-  // Unit variance: the images add to the covariance at zero lag too. Their sum is counted, and the first
-  // embedding's covariance, before either is computed.
-  double terms = image_terms(s);
-  refuse_a_covariance_beyond_ten_minutes(s, 2 * (f.nz - 1), tx, ty, terms);
   const double c0 = image_sum(s, 0, 0, 0);
   // Circulant embedding along z: m >= 2 (nz - 1), lengthened by a quarter until the eigenvalues are >= 0.
   int m = 2 * (f.nz - 1);
@@ -153,7 +174,7 @@ GaussianField simulate_gaussian_field(const FieldSpec& s) {
   std::size_t total = 0;
   for (;;) {
     ++f.embeddings_tried;
-    if (f.embeddings_tried > 1) refuse_a_covariance_beyond_ten_minutes(s, m, tx, ty, terms);
+    if (f.embeddings_tried > 1) refuse_beyond_budget(s, f.nx, f.ny, f.nz, m, sx, sy, terms);
     total = static_cast<std::size_t>(f.nx) * f.ny * m;
     buf.reset(fftw_alloc_complex(total));
     if (!buf) throw std::bad_alloc();

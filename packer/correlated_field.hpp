@@ -16,12 +16,20 @@
 
 namespace porepack::packer {
 
+/// What simulating a field may cost before it is refused (common::SettingError naming [correlation] lengths or
+/// grid_spacing), checked from the scene before anything is allocated.
+struct FieldBudget {
+  double seconds = 600;  ///< estimated seconds of one core for the covariance (the product: ten minutes)
+  double bytes = 0;      ///< estimated peak memory (bytes); 0: this machine's physical memory
+};
+
 /// The field to simulate. Lengths in metres.
 struct FieldSpec {
   double size_x = 0, size_y = 0, size_z = 0;  ///< domain X, Y (periodic) and Z
   double length_x = 0, length_y = 0, length_z = 0;  ///< l_cx, l_cy, l_cz of Eq. 3.2 (exp(-h/l), not GSLIB's exp(-3h/a))
   double spacing = 0;                          ///< wanted node spacing; actual spacings divide X, Y and Z evenly
   std::uint64_t seed = 1;                      ///< seed of the field's own random stream
+  FieldBudget budget;                          ///< refused beyond it
 };
 
 /// A standard Gaussian field (mean 0, variance 1) on nodes (i dx, j dy, k dz), i < nx, j < ny, k < nz.

@@ -86,8 +86,10 @@ void calibrate(scene::Scene& sc, io::RunInfo& info, const common::Log& log) {
 
 }  // namespace
 
-std::optional<packer::Correlation> correlation_for(const scene::Scene& sc, std::optional<analysis::DepthRatioPilot>* pilot) {
+std::optional<packer::Correlation> correlation_for(const scene::Scene& sc, std::optional<analysis::DepthRatioPilot>* pilot,
+                                                   const packer::FieldBudget& budget) {
   auto correlated = sc.correlated_radii();
+  if (correlated) correlated->field.budget = budget;
   if (!correlated || correlated->placement != packer::CorrelatedPlacement::even_solid || sc.correlation->vertical_scale)
     return correlated;
   // Where the spheres will lie: a pilot column of the placement read where placed (scale 1) says how much it settles.

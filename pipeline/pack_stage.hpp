@@ -55,7 +55,9 @@ void draw_slices(const SlicesOptions& options, const common::Log& log);
 /// The scene's correlated radii as a packing uses them: for even_solid without `[correlation] vertical_scale`, the
 /// scale measured on a depth pilot (analysis::depth_ratio_from_pilot, returned in `pilot`), with rearrange = false
 /// too, so that a placement written is the one a packing of the scene starts from. No correlation: nullopt.
-std::optional<packer::Correlation> correlation_for(const scene::Scene& scene, std::optional<analysis::DepthRatioPilot>* pilot);
+/// `budget`: what the field may cost (the fuzz target's is smaller than the product's).
+std::optional<packer::Correlation> correlation_for(const scene::Scene& scene, std::optional<analysis::DepthRatioPilot>* pilot,
+                                                   const packer::FieldBudget& budget = {});
 
 /// True (and a line in `log`) when `reuse` is set and `dir` holds an output made from the scene `resolved_toml`,
 /// the sections in `leave_out` aside.

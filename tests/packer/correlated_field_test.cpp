@@ -5,7 +5,10 @@
 #include <numeric>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "common/error.hpp"
 
 #include "packer/correlated_field.hpp"
 
@@ -165,6 +168,28 @@ TEST(FieldSeeds, NearestNodeWrapsAndClamps) {
   EXPECT_EQ(f.nearest(Vec3(-0.2, 3, 0)), f.at(0, 3, 0));
   EXPECT_EQ(f.nearest(Vec3(2, 2, 99)), f.at(2, 2, f.nz - 1));  // z clamps to the grid
   EXPECT_EQ(f.nearest(Vec3(2, 2, -5)), f.at(2, 2, 0));
+}
+
+// The budget is checked from the spec before anything is held: a length of 10^6 periods along x would hold 6e8
+// images (4.8 GB) and is refused naming the lengths when 100 MB is allowed; a time budget of 0.1 s refuses what ten
+// minutes allow.
+TEST(FieldBudget, RefusedBeforeTheImagesAreHeld) {
+  FieldSpec s;
+  s.size_x = s.size_y = 10, s.size_z = 10, s.spacing = 1;
+  s.length_x = 1e7, s.length_y = s.length_z = 1;
+  s.budget = {.seconds = 1e12, .bytes = 1e8};
+  try {
+    simulate_gaussian_field(s);
+    ADD_FAILURE() << "not refused";
+  } catch (const common::SettingError& e) {
+    EXPECT_EQ(e.key(), "lengths");
+    EXPECT_THAT(e.what(), testing::HasSubstr("GB for the periodic images"));
+  }
+  s.length_x = 30, s.length_y = 30;  // 2.5e4 terms a node pair, 10^8 in all: about 0.6 s
+  s.budget = {.seconds = 0.1, .bytes = 0};
+  EXPECT_THROW(simulate_gaussian_field(s), common::SettingError);
+  s.budget = {};
+  EXPECT_NO_THROW(simulate_gaussian_field(s));
 }
 
 TEST(FieldSeeds, RejectsBadLengths) {
