@@ -31,7 +31,9 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   m.mean_diameter = 2.0 * sum_r / static_cast<double>(sp.size());
   m.sauter_diameter = 2.0 * sum_r3 / sum_r2;
   const double d = m.mean_diameter;
-  m.window = {spec.margin * d, m.top - spec.margin * d};
+  common::Stopwatch clock;
+  m.interior = bulk_window(packing, spec.margin);
+  m.window = m.interior.window;
   if (!(m.window.thickness() > 0)) {
     throw common::SettingError("analysis", "margin", fmt::format(
         "the packing is {:.4g} mean diameters thick, too thin for a bulk window with margin {} (needs more than {}); "
@@ -39,10 +41,8 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
         m.top / d, spec.margin, 2 * spec.margin));
   }
 
-  common::Stopwatch clock;
-  m.porosity = slab_porosity(packing, m.window);
+  m.porosity = m.interior.porosity;
   m.porosity_whole = slab_porosity(packing, {0.0, m.top});
-  m.interior = stationary_interior(packing, d, m.window, m.top);
   m.profile = porosity_profile(packing, spec.profile_bin * d, m.top);
   m.timings["porosity"] = clock.seconds();
 
@@ -57,10 +57,10 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   if (spec.correlation_max_lag > 0) {
     clock = {};
     m.radius_correlation =
-        radius_correlation(packing, m.interior.window, d, spec.correlation_max_lag, spec.correlation_fit_range);
+        radius_correlation(packing, m.window, d, spec.correlation_max_lag, spec.correlation_fit_range);
     if (spec.correlation_lengths[0] > 0)
       m.radius_correlation_reference = field_reference(*m.radius_correlation, spec.correlation_lengths, packing.domain.size_x,
-                                                       packing.domain.size_y, m.interior.window.thickness(), spec.correlation_fit_range);
+                                                       packing.domain.size_y, m.window.thickness(), spec.correlation_fit_range);
     m.timings["radius_correlation"] = clock.seconds();
   }
   if (spec.rdf) {

@@ -68,7 +68,8 @@ Interior stationary_interior(const packer::Packing& packing, double d, const Sla
   std::vector<ProfileBin> slabs;
   for (std::size_t k = 0; k < n; ++k)
     slabs.push_back({window.z_lo + slab * static_cast<double>(k), window.z_lo + slab * static_cast<double>(k + 1), 1 - solid[k] / (area * slab)});
-  out.window = window;
+  out.window = out.margins = window;
+  out.margins_porosity = slab_porosity(packing, window);
   const double half = 0.5 * (window.z_lo + out.top);
   std::vector<double> lower;
   for (const auto& s : slabs)
@@ -83,10 +84,24 @@ Interior stationary_interior(const packer::Packing& packing, double d, const Sla
     out.window.z_hi = std::min(window.z_hi, z);
   }
   if (!(out.window.thickness() > 0)) out.window = window;  // the first slab is already loose: the bulk window stands
-  out.porosity = slab_porosity(packing, out.window);
+  out.porosity = out.window.z_hi == window.z_hi ? out.margins_porosity : slab_porosity(packing, out.window);
   if (lower.empty()) out.reference = out.porosity;
   out.top_layer_porosity = out.window.z_hi < out.top ? slab_porosity(packing, {out.window.z_hi, out.top}) : 0.0;
   return out;
+}
+
+Interior bulk_window(const packer::Packing& packing, double margin) {
+  Interior out;
+  if (packing.spheres.empty()) return out;
+  double sum_d = 0;
+  for (const auto& s : packing.spheres) out.top = std::max(out.top, s.centre.z() + s.radius), sum_d += 2 * s.radius;
+  const double d = sum_d / static_cast<double>(packing.spheres.size());
+  const Slab margins{margin * d, out.top - margin * d};
+  if (!(margins.thickness() > 0)) {
+    out.window = out.margins = margins;
+    return out;
+  }
+  return stationary_interior(packing, d, margins, out.top);
 }
 
 }  // namespace porepack::analysis

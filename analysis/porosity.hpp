@@ -41,6 +41,8 @@ inline constexpr double kInteriorLooserBy = 0.02;
 struct Interior {
   Slab window;                     ///< from `margin` D above the floor to where the interior ends (m)
   double porosity = 0;             ///< of `window`
+  Slab margins;                    ///< [margin D, top - margin D], within which `window` lies (m)
+  double margins_porosity = 0;     ///< of `margins`: what the bulk measures took in before issue 18
   double reference = 0;            ///< the median porosity of the slabs in the lower half of [window.z_lo, top]
   double top_layer_porosity = 0;   ///< of [window.z_hi, top]
   double top_layer_thickness() const { return top - window.z_hi; }  ///< (m)
@@ -53,5 +55,11 @@ struct Interior {
 /// below the top at the latest. `window` is the bulk window [margin D, top - margin D] (not empty). A packing too thin for a slab in its lower
 /// half keeps the bulk window, with its porosity as the reference.
 Interior stationary_interior(const packer::Packing& packing, double d, const Slab& window, double top);
+
+/// The window of the bulk measures (porosity, coordination, RDF, the correlation of ln r, the case's boxes; issue 18):
+/// the stationary interior within [margin D, top - margin D], D the spheres' number-mean diameter and top the highest
+/// sphere's top. Where the spheres leave no margin window (it is empty, or there are none), `window` and `margins`
+/// are that empty window and the porosities 0: the caller says what to change.
+Interior bulk_window(const packer::Packing& packing, double margin);
 
 }  // namespace porepack::analysis

@@ -277,8 +277,9 @@ def report_rdf(cache, out):
 def report_sigma(cache, out):
     p = plt()
     fig, axes = p.subplots(1, 2, figsize=(10, 4))
-    out.append("| preset | sigma | porosity | C_n | spheres shrunk | saddle | bridge | time per sphere (us) |")
-    out.append("|---|---|---|---|---|---|---|---|")
+    out.append("| preset | sigma | porosity | within the margins | top layer (D, porosity) | C_n | spheres shrunk | saddle | bridge | "
+               "time per sphere (us) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|")
     for preset in ("rcp", "rlp"):
         pts = []
         for sigma in SIGMAS:
@@ -287,7 +288,9 @@ def report_sigma(cache, out):
                 continue
             reg = stat(rec, "rearrangement", "registered")
             n = stat(rec, "count")
-            out.append(f"| {preset} | {sigma} | {stat(rec, 'porosity'):.4f} | {stat(rec, 'coordination_mean'):.3f} | "
+            top = stat(rec, "top_layer")
+            out.append(f"| {preset} | {sigma} | {stat(rec, 'porosity'):.4f} | {stat(rec, 'interior', 'margins_porosity'):.4f} | "
+                       f"{top['thickness_diameters']:.1f}, {top['porosity']:.3f} | {stat(rec, 'coordination_mean'):.3f} | "
                        f"{100 * shrunk(rec):.2f}% | {100 * reg.get('saddle', 0) / n:.1f}% | {100 * reg.get('bridge', 0) / n:.1f}% | "
                        f"{stat(rec, 'timings', 'rearrangement') / n * 1e6:.0f} |")
             pts.append((sigma, stat(rec, "porosity"), stat(rec, "coordination_mean")))

@@ -19,14 +19,14 @@ namespace {
 constexpr double kConvergesFrom = 16;
 
 // The floors of the boxes [flow] samples asks for in the bulk window, or a refusal that says what fits.
-std::vector<double> sample_floors(const scene::Scene& sc, const analysis::Slab& bulk, double h, std::size_t spheres, double top, double D) {
+std::vector<double> sample_floors(const scene::Scene& sc, const analysis::Slab& bulk, double h, std::size_t spheres, double top) {
   const int k = sc.flow.samples;
   auto floors = meshing::stacked_floors(bulk.z_lo, bulk.z_hi, h, k);
   if (!floors.empty()) return floors;
-  const double needed_top = k * h + 2 * sc.analysis.margin * D;
+  const double needed_top = top + k * h - std::max(0.0, bulk.thickness());  // the margins and the top layer as thick as now
   throw common::InputError(fmt::format(
       "{}: [flow] samples = {} needs a bulk window {} cubic boxes tall, {:.4g} m (each as tall as the lateral period, {:.4g} m); "
-      "the packing's is {:.4g} m ({} spheres, top {:.4g} m, [analysis] margin = {} mean diameters). Pack about {:.0f} spheres "
+      "the packing's (its stationary interior) is {:.4g} m ({} spheres, top {:.4g} m, [analysis] margin = {} mean diameters). Pack about {:.0f} spheres "
       "([packing] count, the same [domain] size), or ask for at most {} samples",
       sc.source, k, k, k * h, h, std::max(0.0, bulk.thickness()), spheres, top, sc.analysis.margin,
       std::ceil(1.05 * static_cast<double>(spheres) * needed_top / top), std::max(1, static_cast<int>(bulk.thickness() / h))));
@@ -74,10 +74,9 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
     boxes.push_back(box);
     clearances.emplace_back();
   } else {
-    double top = 0, sum_d = 0;
-    for (const auto& s : spheres) top = std::max(top, s.centre.z() + s.radius), sum_d += 2 * s.radius;
-    const double D = sum_d / static_cast<double>(std::max<std::size_t>(1, spheres.size()));
-    const analysis::Slab bulk{sc.analysis.margin * D, top - sc.analysis.margin * D};
+    const auto interior = analysis::bulk_window(packing, sc.analysis.margin);  // the boxes lie where stats.json's porosity is measured
+    const analysis::Slab bulk = interior.window;
+    const double top = interior.top;
     const double period = std::max(sc.domain.size_x, sc.domain.size_y);
     std::vector<double> floors;  // the boxes' lo.z
     double h;                    // their height
@@ -86,8 +85,8 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
       if (z1 > top)
         throw common::InputError(fmt::format("{}: [mesh] box_z = [{}, {}] reaches above the packing's top {} m", sc.source, lo_z, z1, top));
       if (lo_z < bulk.z_lo || z1 > bulk.z_hi)
-        p.warnings.push_back(fmt::format("[mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m ([analysis] margin = {} D): "
-                                         "the box holds floor or top layers",
+        p.warnings.push_back(fmt::format("[mesh] box_z = [{}, {}] m leaves the bulk window [{:.6g}, {:.6g}] m (the stationary interior, "
+                                         "[analysis] margin = {} D): the box holds floor or top layers",
                                          lo_z, z1, bulk.z_lo, bulk.z_hi, sc.analysis.margin));
       floors = {lo_z}, h = z1 - lo_z;
     } else {
@@ -99,7 +98,7 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
       // decides which spheres the tile holds and how the z tiling joins them, and the clearest heights are
       // where few spheres cross the faces, i.e. loose seams (measured: docs/meshing.md).
       h = sc.flow.samples > 1 ? period : std::min(bulk.thickness(), period);
-      floors = sample_floors(sc, bulk, h, spheres.size(), top, D);
+      floors = sample_floors(sc, bulk, h, spheres.size(), top);
     }
     // Where the lateral faces cut the packing matters to snappyHexMesh (meshing/sample_box.hpp), and the
     // packing is periodic laterally, so every lateral origin samples the same medium: the origin is
@@ -113,7 +112,7 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
         throw e.in(sc.source);
       }
     }
-    if (bulk.thickness() > 0) p.bulk_porosity = analysis::slab_porosity(packing, bulk);
+    if (bulk.thickness() > 0) p.bulk_porosity = interior.porosity;
   }
   const auto spec = mesh_spec(sc);
   p.flow = flow_spec(sc);

@@ -37,9 +37,11 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
   j["interior"] = {{"window", {in.window.z_lo, in.window.z_hi}},
                    {"porosity", in.porosity},
                    {"reference_slab_porosity", in.reference},
-                   {"rule", fmt::format("slabs of {:g} D from the bulk window's floor; the top layer is the run of slabs at the top each more than "
-                                        "{:g} looser than the lower half's median; the interior ends below it, at the bulk window's top at the "
-                                        "latest",
+                   {"margins", {in.margins.z_lo, in.margins.z_hi}},
+                   {"margins_porosity", in.margins_porosity},
+                   {"rule", fmt::format("the bulk window (porosity_window) is the stationary interior: slabs of {:g} D from [analysis] margin "
+                                        "above the floor; the top layer is the run of slabs at the top each more than {:g} looser than the "
+                                        "lower half's median; the interior ends below it, [analysis] margin below the top at the latest (margins)",
                                         analysis::kInteriorSlabDiameters, analysis::kInteriorLooserBy)}};
   j["top_layer"] = {{"thickness", in.top_layer_thickness()},
                     {"thickness_diameters", in.top_layer_thickness() / m.mean_diameter},
@@ -115,7 +117,7 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
     }
     if (co->initial) cj["placed_fit"] = fits(*co->initial);
     if (m.radius_correlation) {
-      cj["window"] = {m.interior.window.z_lo, m.interior.window.z_hi};
+      cj["window"] = {m.window.z_lo, m.window.z_hi};
       cj["packed_fit"] = fits(*m.radius_correlation);
       if (const auto& ref = m.radius_correlation_reference) {
         // What the same estimator gives on the field itself in this window, and how much of it the packing keeps.

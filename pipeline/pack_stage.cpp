@@ -35,9 +35,6 @@ constexpr double kMaxProfileSlabs = 1e7;
 // lost 0.01%, one at initial_porosity 0.35 5%, the correlated_flow tutorial 10% (docs/algorithm.md).
 constexpr double kVolumeLostWarning = 0.01;
 
-// The bulk window's porosity above the stationary interior's by more than this is said: 20 000 uniform rcp spheres have
-// the two equal (0.4006), rlp ones 0.4499 against 0.4325 (issue 18's table).
-constexpr double kTopLayerWarning = 0.005;
 // The share of the field's correlation at one length below which the packing is said to have lost it (issue 17).
 constexpr double kCorrelationKeptWarning = 0.5;
 
@@ -244,16 +241,20 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
   const auto& c = m.coordination;
   out.push_back(fmt::format("spheres                 {}", m.count));
   out.push_back(fmt::format("mean diameter           {:.6g} m (Sauter d32 {:.6g} m)", m.mean_diameter, m.sauter_diameter));
-  out.push_back(fmt::format("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters)", m.window.z_lo, m.window.z_hi,
-                            m.window.thickness() / m.mean_diameter));
+  const auto& in = m.interior;
+  out.push_back(fmt::format("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters), the stationary interior", m.window.z_lo,
+                            m.window.z_hi, m.window.thickness() / m.mean_diameter));
   out.push_back(fmt::format("porosity (bulk)         {:.5f}{}", m.porosity,
                             info.calibration ? fmt::format(" (target {}, porosity_index {})", info.calibration->target,
                                                            info.calibration->porosity_index)
                                              : std::string()));
   out.push_back(fmt::format("porosity (0 to top)     {:.5f}", m.porosity_whole));
-  out.push_back(fmt::format("porosity (interior)     {:.5f} below z = {:.6g} m; above it a top layer {:.3g} mean diameters thick at {:.4f}",
-                            m.interior.porosity, m.interior.window.z_hi, m.interior.top_layer_thickness() / m.mean_diameter,
-                            m.interior.top_layer_porosity));
+  out.push_back(fmt::format("top layer               {:.3g} mean diameters at porosity {:.4f}{}", in.top_layer_thickness() / m.mean_diameter,
+                            in.top_layer_porosity,
+                            in.window.z_hi < in.margins.z_hi
+                                ? fmt::format(", looser than the interior from z = {:.6g} m (the margins alone would give {:.5f})",
+                                              in.window.z_hi, in.margins_porosity)
+                                : std::string()));
   out.push_back(fmt::format("coordination (bulk)     {:.4f} over {} spheres, tolerance {:g}", c.mean, c.spheres, m.contacts.tolerance));
   out.push_back(fmt::format("max overlap             {:.4g} of the radii sum ({} overlapping pairs)", m.contacts.max_overlap_relative,
                             m.contacts.overlapping_pairs));
@@ -288,13 +289,6 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
 
 std::vector<std::string> summary_warnings(const analysis::Measurements& m, const io::RunInfo& info) {
   std::vector<std::string> out;
-  // A loose top layer that reaches into the bulk window biases its porosity, coordination and RDF (issue 18).
-  if (const auto& in = m.interior; m.porosity - in.porosity > kTopLayerWarning)
-    out.push_back(fmt::format("warning: the bulk window reaches into a loose top layer: the stationary interior (below z = {:.6g} m) has "
-                              "porosity {:.4f}, the bulk window {:.4f}; the top layer is {:.3g} mean diameters thick at {:.4f} (stats.json "
-                              "interior, top_layer). [analysis] margin = {:g} keeps it out of the bulk measures",
-                              in.window.z_hi, in.porosity, m.porosity, in.top_layer_thickness() / m.mean_diameter, in.top_layer_porosity,
-                              std::ceil(in.top_layer_thickness() / m.mean_diameter)));
   // Spheres shrunk on lock-up change the size distribution: the paper's runs lost under 0.9% of r_o
   // (Sec. III.B); here a tenth of the solid volume was seen to go (docs/algorithm.md, "Kicks and lock-up").
   if (const auto& r = info.rearrangement; r && r->volume_lost_fraction > kVolumeLostWarning)

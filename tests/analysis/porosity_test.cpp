@@ -121,6 +121,24 @@ TEST(Interior, ALooseTopLayerEndsTheInterior) {
   EXPECT_GT(slab_porosity(loose, bulk), in.porosity + 0.1) << "the bulk window takes in half of the loose layer";
 }
 
+// The bulk measures' window: the margins from the spheres' own mean diameter and top, then the interior within them;
+// no spheres, or a margin that leaves nothing, give the empty margins themselves.
+TEST(Interior, BulkWindowIsTheInteriorWithinTheMargins) {
+  const double d = 1;
+  auto loose = cubic_lattice(4, 20, 0.5);
+  std::erase_if(loose.spheres, [&, k = 0](const Sphere& s) mutable { return s.centre.z() > 10 * d && (k++ % 2 == 0); });
+  const auto w = bulk_window(loose, 3);
+  EXPECT_DOUBLE_EQ(w.margins.z_lo, 3 * d);
+  EXPECT_DOUBLE_EQ(w.margins.z_hi, 17 * d);
+  EXPECT_DOUBLE_EQ(w.window.z_hi, 9 * d);
+  EXPECT_NEAR(w.porosity, 1 - pi / 6, 1e-12);
+  EXPECT_NEAR(w.margins_porosity, slab_porosity(loose, w.margins), 1e-15);
+  EXPECT_GT(w.margins_porosity, w.porosity + 0.1);
+  const auto thin = bulk_window(loose, 10);
+  EXPECT_FALSE(thin.window.thickness() > 0);
+  EXPECT_EQ(bulk_window(Packing{}, 3).window.thickness(), 0.0);
+}
+
 // A packing with no slab in its lower half keeps the bulk window.
 TEST(Interior, AThinPackingKeepsTheBulkWindow) {
   const auto lattice = cubic_lattice(4, 6, 0.5);  // one slab, [2.5, 4.5], above the lower half's top 4.25

@@ -92,12 +92,13 @@ TEST(PackStage, SummaryAndWarningsComeFromTheMeasurements) {
   p.info.rearrangement->volume_lost_fraction = 0.05;
   p.info.rearrangement->shrunk_spheres = 12;
   EXPECT_THAT(pipeline::summary_warnings(p.measurements, p.info), Contains(HasSubstr("12 of the 300 spheres were shrunk on lock-up, 5%")));
-  EXPECT_THAT(lines, Contains(StartsWith("porosity (interior)     ")));
-  // A bulk window that reaches into a loose top layer is said, with the margin that keeps it out.
-  p.measurements.interior.porosity = p.measurements.porosity - 0.03;
-  p.measurements.interior.window.z_hi = p.measurements.top - 5.5 * p.measurements.mean_diameter;
-  EXPECT_THAT(pipeline::summary_warnings(p.measurements, p.info),
-              Contains(::testing::AllOf(HasSubstr("reaches into a loose top layer"), HasSubstr("[analysis] margin = 6 keeps it out"))));
+  EXPECT_THAT(lines, Contains(StartsWith("top layer               ")));
+  // The bulk window is the stationary interior (issue 18): a top layer looser than it is said with where it starts and
+  // what the margins alone would have given.
+  EXPECT_EQ(p.measurements.window.z_hi, p.measurements.interior.window.z_hi);
+  EXPECT_EQ(p.measurements.porosity, p.measurements.interior.porosity);
+  p.measurements.interior.window.z_hi = p.measurements.interior.margins.z_hi - 2.5 * p.measurements.mean_diameter;
+  EXPECT_THAT(pipeline::summary_lines(p.measurements, p.info), Contains(HasSubstr("looser than the interior from z = ")));
 }
 
 using PackStageFiles = test_data::FolderTest;
