@@ -65,7 +65,7 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   }
   if (spec.rdf) {
     clock = {};
-    m.rdf = radial_distribution(packing, m.window, d, spec.rdf_max, spec.rdf_bin);
+    m.rdf = radial_distribution(packing, m.window, d, spec.rdf_max, spec.rdf_bin, spec.rdf_error, spec.seed);
     m.timings["rdf"] = clock.seconds();
   }
   return m;

@@ -20,6 +20,8 @@ struct AnalysisSpec {
   bool rdf = true;                  ///< compute g(r)
   double rdf_max = 5.0;             ///< largest r of g(r), in D
   double rdf_bin = 0.02;            ///< bin width of g(r), in D
+  double rdf_error = 0.01;          ///< relative error of g aimed at, at one D (Rdf; 0: every centre a reference)
+  std::uint64_t seed = 1;           ///< seed of the analysis's random stream (the scene's [packing] seed)
   double profile_bin = 0.1;         ///< slab thickness of the porosity profile, in D
   double contact_tolerance = 1e-6;  ///< relative gap that still counts as contact
   std::vector<double> radius_class_edges;  ///< m; empty: default_radius_class_edges

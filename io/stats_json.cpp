@@ -63,7 +63,10 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
   j["max_floor_penetration_relative"] = m.contacts.max_floor_penetration_relative;
   if (m.rdf) {
     j["rdf"] = {{"file", "rdf.csv"}, {"unit", "mean_diameter"}, {"bin", m.rdf->bin}, {"max", m.rdf->max_used},
-                {"reference_spheres", m.rdf->reference_spheres}};
+                {"centres", m.rdf->centres}, {"reference_spheres", m.rdf->reference_spheres},
+                {"relative_error_at_1", m.rdf->relative_error},
+                {"error_rule", "reference_spheres: a random subset of the centres, as many as [analysis] rdf_error asks in the bin at one "
+                               "mean diameter (1 / sqrt of an ideal gas's expected pairs there, Poisson); relative_error_at_1 is what they give"}};
   }
   if (const auto& r = info.rearrangement) {
     ordered_json reg = ordered_json::object();

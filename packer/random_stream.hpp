@@ -9,7 +9,7 @@ namespace porepack::packer {
 
 /// Independent streams drawn from one scene seed, so that adding draws to one stage (say, a
 /// correlated field that sets radii) does not shift the numbers another stage sees.
-enum class Stream : std::uint64_t { radii = 1, positions = 2, rearrangement = 3, field = 4 };
+enum class Stream : std::uint64_t { radii = 1, positions = 2, rearrangement = 3, field = 4, analysis = 5 };
 
 /// A GSL generator (gsl_rng_mt19937) for one stream of one seed. The stream's GSL seed is
 /// splitmix64(seed, stream); the same (seed, stream) gives the same numbers on every machine.

@@ -219,6 +219,7 @@ packer::Packing write_lattice(const std::filesystem::path& dir, const scene::Sce
 
 analysis::AnalysisSpec analysis_spec_for(const scene::Scene& sc) {
   auto spec = sc.analysis;
+  spec.seed = sc.packing.seed;
   if (const auto& c = sc.correlation) {
     spec.correlation_max_lag =
         std::min({0.5 * sc.domain.size_x, 0.5 * sc.domain.size_y, 4 * std::max({c->length_x, c->length_y, c->length_z})});
@@ -279,7 +280,9 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
       out.push_back(fmt::format("  as placed             {}, {}, {}", fit(i.fit[0], "x"), fit(i.fit[1], "y"), fit(i.fit[2], "z")));
     }
   }
-  if (m.rdf) out.push_back(fmt::format("rdf                     {} bins to {:.3g} mean diameters", m.rdf->r.size(), m.rdf->max_used));
+  if (const auto& g = m.rdf)
+    out.push_back(fmt::format("rdf                     {} bins to {:.3g} mean diameters, {} of {} centres as references ({:.2g} relative error at 1 D)",
+                              g->r.size(), g->max_used, g->reference_spheres, g->centres, g->relative_error));
   double total = 0;
   for (const auto& [k, v] : info.timings) total += v;
   for (const auto& [k, v] : m.timings) total += v;

@@ -600,6 +600,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   a.rdf_bin = an.number("rdf_bin", [&](double v) { return v >= a.rdf_max * 1e-6 && v <= a.rdf_max; },
                         fmt::format("in [rdf_max / 10^6, rdf_max] = [{:.3g}, {}] mean diameters", a.rdf_max * 1e-6, a.rdf_max))
                   .value_or(0.02);
+  a.rdf_error = an.number_or_default("rdf_error");
   a.profile_bin = an.number_or_default("profile_bin");
   a.contact_tolerance =
       an.number_or_default("contact_tolerance");
@@ -755,8 +756,8 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
   }
 
   const auto& a = sc.analysis;
-  out += fmt::format("\n[analysis]\nmargin = {}\nrdf = {}\nrdf_max = {}\nrdf_bin = {}\nprofile_bin = {}\ncontact_tolerance = {}\n",
-                     toml_number(a.margin), a.rdf, toml_number(a.rdf_max), toml_number(a.rdf_bin), toml_number(a.profile_bin),
+  out += fmt::format("\n[analysis]\nmargin = {}\nrdf = {}\nrdf_max = {}\nrdf_bin = {}\nrdf_error = {}\nprofile_bin = {}\ncontact_tolerance = {}\n",
+                     toml_number(a.margin), a.rdf, toml_number(a.rdf_max), toml_number(a.rdf_bin), toml_number(a.rdf_error), toml_number(a.profile_bin),
                      toml_number(a.contact_tolerance));
   if (!a.radius_class_edges.empty()) {
     std::vector<std::string> e;

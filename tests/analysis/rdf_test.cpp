@@ -12,11 +12,17 @@ namespace {
 using packer::Packing;
 using packer::Vec3;
 
-TEST(Rdf, IdealGasIsOneEverywhere) {
-  packer::RandomStream rng(21, packer::Stream::positions);
+// 20 000 centres uniform in a 12-unit cube.
+Packing ideal_gas(std::uint64_t seed) {
+  packer::RandomStream rng(seed, packer::Stream::positions);
   Packing p;
   p.domain = {12, 12, 12};
   for (int i = 0; i < 20000; ++i) p.spheres.push_back({Vec3(12 * rng.uniform(), 12 * rng.uniform(), 12 * rng.uniform()), 0.1});
+  return p;
+}
+
+TEST(Rdf, IdealGasIsOneEverywhere) {
+  const auto p = ideal_gas(21);
   // A window thinner than the RDF range: the shells are cut by it, and the normalisation must know.
   const auto g = radial_distribution(p, {2.0, 6.0}, 1.0, 5.0, 0.25);
   ASSERT_EQ(g.r.size(), 20u);
@@ -25,6 +31,28 @@ TEST(Rdf, IdealGasIsOneEverywhere) {
     const double tol = 5.0 / std::sqrt(static_cast<double>(g.pairs[k]));
     EXPECT_NEAR(g.g[k], 1.0, tol) << "r = " << g.r[k];
   }
+}
+
+// A random subset of references, against every centre as one (nanoflann's way: the fast path against brute force):
+// the same ideal gas of 20 000 centres, 1% asked for at s = 1, gives g within 5 of its stated errors of the full
+// count's in every bin, with fewer references; the same seed the same subset, another seed another.
+TEST(Rdf, ASubsetOfReferencesKeepsItsStatedError) {
+  const auto p = ideal_gas(22);
+  const auto all = radial_distribution(p, {1.0, 11.0}, 1.0, 5.0, 0.1);
+  EXPECT_EQ(all.reference_spheres, all.centres);
+  const auto some = radial_distribution(p, {1.0, 11.0}, 1.0, 5.0, 0.1, 0.05, 7);
+  EXPECT_LT(some.reference_spheres, all.centres / 4);
+  EXPECT_EQ(some.centres, all.centres);
+  EXPECT_LE(some.relative_error, 0.05);
+  EXPECT_GT(some.relative_error, 0.03);  // not many more references than asked for
+  for (std::size_t k = 10; k < some.g.size(); ++k) {
+    const double error_at = some.relative_error * some.r[10] / some.r[k];  // the shells grow as s^2: pairs too
+    EXPECT_NEAR(some.g[k], all.g[k], 5 * error_at) << "r = " << some.r[k];
+  }
+  EXPECT_EQ(radial_distribution(p, {1.0, 11.0}, 1.0, 5.0, 0.1, 0.05, 7).pairs, some.pairs);
+  EXPECT_NE(radial_distribution(p, {1.0, 11.0}, 1.0, 5.0, 0.1, 0.05, 8).pairs, some.pairs);
+  // A bound looser than the whole window's count needs keeps every centre.
+  EXPECT_EQ(radial_distribution(p, {1.0, 11.0}, 1.0, 5.0, 0.1, 1e-4, 7).reference_spheres, all.centres);
 }
 
 TEST(Rdf, SimpleCubicLatticeShells) {
