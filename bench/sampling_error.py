@@ -34,7 +34,7 @@ MARGIN = 3.0  # [analysis] margin, mean diameters: the bulk window's distance fr
 GAP = 1.0  # between boxes, mean diameters
 # (series name, sigma, {box width in D: boxes}). Fewer boxes where each costs more.
 SERIES = [("uniform", 0.0, {4: 8, 6: 6, 8: 4, 10: 3}),
-          ("sigma0.5", 0.5, {4: 6, 6: 4})]
+          ("sigma0.5", 0.5, {4: 6, 6: 4, 8: 4, 10: 3})]
 # Boxes from independent packings, against which the boxes of one column are compared: the quick start's scene
 # (300 uniform spheres, a 4 D period) with other seeds, its one centred box each.
 SEEDS = range(1, 7)
@@ -235,12 +235,29 @@ def what_they_say(cache):
     return out
 
 
+def lognormal_wide(cache):
+    """What the sigma = 0.5 boxes of 8 D and more say, from the runs (measured 2026-12-22, after the rest)."""
+    out = []
+    for w in (8, 10):
+        s = summary(cache, "sigma0.5", w)
+        if not s:
+            out.append(f" Boxes of {w} D were not measured for sigma = 0.5.")
+            continue
+        bias = statistics.fmean(r["porosity_box"] - r["packing_porosity"] for r in s["recs"])
+        out.append(f" The {w} D boxes ({min(r['spheres'] for r in s['recs'])} to {max(r['spheres'] for r in s['recs'])} spheres, "
+                   f"{s['n']} of them) spread by {100 * s['cv']:.1f}% (se of the mean {100 * s['se']:.1f}%), their tiles "
+                   f"{bias:+.4f} above the packing's bulk porosity on average, {s['wall']:.0f} s a box.")
+    return "".join(out)
+
+
 def report(cache):
     lines = ["# Sampling error: how much k depends on which box", "",
              "Made by `/usr/bin/python3 bench/sampling_error.py` (cache `bench/results/sampling_error.json`). For each box width "
              "one tall packing (rcp, d = 0.5 mm median) is packed and K disjoint cubic boxes are cut from its bulk window "
              f"(`[analysis] margin = {MARGIN:g}`), one above the other with equal gaps of about {GAP:g} D, as `[flow] samples = K` "
-             "cuts them. Each box is meshed and solved at `draft` (16 cells per D) by porepack's case and `./Allrun -np 2`, with "
+             "cuts them (the sigma = 0.5 boxes of 8 and 10 D, measured on 2026-12-22 alone on the machine, from the stationary "
+             "interior that the bulk window has been since; the rest from the window of the margins; for rcp packings "
+             "the two end within a few tenths of a diameter of each other, docs/validation.md's sigma table). Each box is meshed and solved at `draft` (16 cells per D) by porepack's case and `./Allrun -np 2`, with "
              "the meshing settings porepack used until 2026-12-17's evening (triangles of one surface cell, 10 snapping "
              "iterations; a packing's defaults since mesh faster and give a k a few per cent lower at 16 cells per D: "
              "docs/accuracy-cost.md, \"snappyHexMesh's settings\"). "
@@ -307,8 +324,7 @@ def report(cache):
                   "`porepack pack` of seconds instead of K.",
                   "- Log-normal spheres (sigma = 0.5) need far wider boxes in median diameters, since their largest spheres are "
                   "several median diameters across: the 4 D boxes hold 15 to 41 spheres, their tiles' porosity ranges over 0.29 to "
-                  "0.46 and their k over a factor 20; the 6 D boxes (76 to 116 spheres) still spread by 20%. Boxes of 8 D and more "
-                  "were not measured for sigma = 0.5.", ""]
+                  "0.46 and their k over a factor 20; the 6 D boxes (76 to 116 spheres) still spread by 20%." + lognormal_wide(cache), ""]
     DOC.write_text("\n".join(lines) + "\n")
     try:
         import matplotlib
