@@ -8,7 +8,8 @@ sphere) and the presets rcp and rlp (20 descents a sphere); N = 10^4 (3 runs), 1
 (single and rcp only: the rlp preset costs as much as rcp and more); cubic domains. The time
 is the rearrangement's own (stats.json timings.rearrangement), the median of the repeats; the memory
 is the peak resident set of the whole process (/usr/bin/time %M) less that of a 100-sphere run (the
-libraries), per sphere. Runs are cached in bench/results/performance.json like validation.py's.
+libraries), per sphere; `whole` is the wall time of the command as a user runs it, with the default [analysis] keys
+(g(r) included, since issue 19). Runs are cached in bench/results/performance.json like validation.py's.
 """
 import argparse
 import pathlib
@@ -31,7 +32,7 @@ def measure(cache, n, sigma, preset, repeats, rerun):
     for k in range(repeats):
         key = f"perf N={n} sigma={sigma} preset={preset} repeat={k}"
         print(key, flush=True)
-        over = ([] if preset == "single" else [f"packing.preset={preset}"]) + ["analysis.rdf=false"]
+        over = [] if preset == "single" else [f"packing.preset={preset}"]
         recs.append(pr.run(cache, key, scene(n, sigma), over, rerun=rerun))
     return recs
 
@@ -43,7 +44,7 @@ def main():
     ap.add_argument("--rerun", action="store_true")
     args = ap.parse_args()
     cache = pr.Cache(RESULTS)
-    base = pr.run(cache, "perf baseline N=100", scene(100, 0.0), ["packing.preset=rlp", "analysis.rdf=false"], rerun=args.rerun)
+    base = pr.run(cache, "perf baseline N=100", scene(100, 0.0), ["packing.preset=rlp"], rerun=args.rerun)
     rows = []
     for n in (10_000, 100_000, 1_000_000):
         if n > args.max_n:
@@ -55,18 +56,20 @@ def main():
             t = statistics.median(r["stats"]["timings"]["rearrangement"] for r in recs)
             mem = max(r["peak_kB"] for r in recs) - base["peak_kB"]
             s = recs[0]["stats"]
-            rows.append((n, sigma, preset, len(recs), t, t / n * 1e6, mem * 1024 / n, s["porosity"],
+            whole = statistics.median(r["wall_seconds"] for r in recs)
+            rows.append((n, sigma, preset, len(recs), t, t / n * 1e6, whole, mem * 1024 / n, s["porosity"],
                          s["rearrangement"]["shrunk_spheres"] / n))
     out = ["# Performance", "",
            "Made by `/usr/bin/python3 bench/performance.py` (runs cached in `bench/results/performance.json`, each",
            "with its command). One core of the 2-core development machine, which is shared and noisy: compare",
            "ratios within this table. Time: the rearrangement's wall time (stats.json `timings.rearrangement`),",
-           "median of the repeats. Memory: peak resident set of the process less that of a 100-sphere run "
+           "median of the repeats; whole: the wall time of `porepack pack` with the default keys (g(r) included), median of the",
+           "repeats. Memory: peak resident set of the process less that of a 100-sphere run "
            f"({base['peak_kB'] / 1024:.0f} MB, the libraries), per sphere.", "",
-           "| N | sigma | preset | runs | time (s) | time per sphere (us) | memory per sphere (bytes) | porosity | spheres shrunk |",
-           "|---|---|---|---|---|---|---|---|---|"]
-    for n, sigma, preset, k, t, us, b, por, shr in rows:
-        out.append(f"| {n} | {sigma} | {preset} | {k} | {t:.2f} | {us:.1f} | {b:.0f} | {por:.4f} | {100 * shr:.2f}% |")
+           "| N | sigma | preset | runs | time (s) | time per sphere (us) | whole (s) | memory per sphere (bytes) | porosity | spheres shrunk |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for n, sigma, preset, k, t, us, whole, b, por, shr in rows:
+        out.append(f"| {n} | {sigma} | {preset} | {k} | {t:.2f} | {us:.1f} | {whole:.2f} | {b:.0f} | {por:.4f} | {100 * shr:.2f}% |")
     out.append("")
     scaling = []
     for sigma, preset in CASES:
