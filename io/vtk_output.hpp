@@ -1,7 +1,8 @@
 #pragma once
-// VTK's writers, made to write into memory: porepack writes the bytes itself (common::write_file), so that a
-// full disk is a clear error. VTK 9.1's XML writer crashes (a double free in DeletePositionArrays) when the disk
-// fills under it (issue 15, faults).
+// VTK's writers onto a stream whose every write porepack checks (as common::write_file does), so that a full disk is
+// a clear error. VTK 9.1's XML writer crashes (a double free in DeletePositionArrays) when the disk fills under it
+// (issue 15, faults), so it never sees the failure; writing into memory instead held the file twice over at the peak
+// of `porepack pack` (issue 19, docs/performance_notes.md).
 #include <filesystem>
 
 class vtkPolyData;

@@ -13,6 +13,7 @@
 #include "common/file_output.hpp"
 #include "io/output_dir.hpp"
 #include "io/packing_csv.hpp"
+#include "io/packing_vtp.hpp"
 #include "packer/random_stream.hpp"
 
 namespace porepack::io {
@@ -138,6 +139,19 @@ TEST(WriteFile, AFullDiskNamesTheFileAndTheReason) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("cannot write '/dev/full': No space left on device; free some space"));
   }
   EXPECT_THROW(porepack::common::write_file("/nonexistent-folder/f.txt", "x"), porepack::common::InternalError);
+}
+
+// VTK writes packing.vtp through a stream whose writes porepack checks (io/vtk_output.cpp): a full disk is the same
+// error as for any other file, and VTK, which crashes when it sees its stream fail, never does.
+TEST(WriteFile, AFullDiskUnderVtkNamesTheFileAndTheReason) {
+  std::vector<packer::Sphere> spheres;
+  for (int i = 0; i < 5000; ++i) spheres.push_back({packer::Vec3(i, 0, 0), 0.5});
+  try {
+    io::write_packing_vtp("/dev/full", spheres);
+    FAIL() << "no error";
+  } catch (const porepack::common::InternalError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("cannot write '/dev/full': No space left on device"));
+  }
 }
 
 TEST_F(OutputFolder, AppearsOnlyOnCommit) {
