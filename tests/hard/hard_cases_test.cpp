@@ -89,11 +89,15 @@ std::string random_scene(const std::string& sizes, const std::string& packing, c
   return fmt::format("[domain]\nsize = [6e-3, 6e-3]\n[sizes]\nmedian_radius = 2.5e-4\n{}\n[packing]\n{}\n{}", sizes, packing, more);
 }
 
+// 1500 spheres at sigma = 1 (rcp) in a 12 mm period, with `more` sections.
+std::string sigma_one_scene(const std::string& more = "") {
+  return "[domain]\nsize = [1.2e-2, 1.2e-2]\n[sizes]\nmedian_radius = 2.5e-4\nsigma = 1.0\n[packing]\ncount = 1500\npreset = \"rcp\"\n" + more +
+         "[analysis]\nmargin = 0.5\n";
+}
+
 TEST(HardScenes, WideSizesSigmaOne) {
   // The largest spheres (6.6 mm) are half the period and 170 times the smallest.
-  const auto out = pack_within("[domain]\nsize = [1.2e-2, 1.2e-2]\n[sizes]\nmedian_radius = 2.5e-4\nsigma = 1.0\n[packing]\ncount = 1500\n"
-                               "preset = \"rcp\"\n[analysis]\nmargin = 0.5\n",
-                               60);
+  const auto out = pack_within(sigma_one_scene(), 60);
   EXPECT_EQ(out.refusal, "");
   EXPECT_GT(out.spheres, 1490u);
 }
@@ -169,9 +173,7 @@ TEST(HardScenes, TinyCorrelationLengths) {
 // Issue 17's even_solid placement (the default) at its extremes: sigma = 1 puts centres 10^4 times denser in the
 // smallest spheres' patches than in the largest's; one or two spheres leave its depth pilot nothing to measure.
 TEST(HardScenes, EvenSolidPlacementAtWideSizesAndTinyCounts) {
-  const auto wide = pack_within("[domain]\nsize = [1.2e-2, 1.2e-2]\n[sizes]\nmedian_radius = 2.5e-4\nsigma = 1.0\n[packing]\ncount = 1500\n"
-                                "preset = \"rcp\"\n[correlation]\nlengths = [3e-3, 3e-3, 3e-3]\n[analysis]\nmargin = 0.5\n",
-                                60);
+  const auto wide = pack_within(sigma_one_scene("[correlation]\nlengths = [3e-3, 3e-3, 3e-3]\n"), 60);
   EXPECT_EQ(wide.refusal, "");
   EXPECT_GT(wide.spheres, 1490u);
   for (const char* count : {"1", "2"}) {
