@@ -33,8 +33,7 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   const double d = m.mean_diameter;
   common::Stopwatch clock;
   m.interior = bulk_window(packing, spec.margin);
-  m.window = m.interior.window;
-  if (!(m.window.thickness() > 0)) {
+  if (!(m.window().thickness() > 0)) {
     throw common::SettingError("analysis", "margin", fmt::format(
         "the packing is {:.4g} mean diameters thick, too thin for a bulk window with margin {} (needs more than {}); "
         "lower [analysis] margin or pack more spheres",
@@ -51,21 +50,21 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
   for (auto f : m.contacts.on_floor) m.floor_contacts += f;
   const auto edges = spec.radius_class_edges.empty() ? default_radius_class_edges(median_radius, r_min, r_max)
                                                      : spec.radius_class_edges;
-  m.coordination = coordination(packing, m.contacts, m.window, edges);
+  m.coordination = coordination(packing, m.contacts, m.window(), edges);
   m.timings["contacts"] = clock.seconds();
 
   if (spec.correlation_max_lag > 0) {
     clock = {};
     m.radius_correlation =
-        radius_correlation(packing, m.window, d, spec.correlation_max_lag, spec.correlation_fit_range);
+        radius_correlation(packing, m.window(), d, spec.correlation_max_lag, spec.correlation_fit_range);
     if (spec.correlation_lengths[0] > 0)
       m.radius_correlation_reference = field_reference(*m.radius_correlation, spec.correlation_lengths, packing.domain.size_x,
-                                                       packing.domain.size_y, m.window.thickness(), spec.correlation_fit_range);
+                                                       packing.domain.size_y, m.window().thickness(), spec.correlation_fit_range);
     m.timings["radius_correlation"] = clock.seconds();
   }
   if (spec.rdf) {
     clock = {};
-    m.rdf = radial_distribution(packing, m.window, d, spec.rdf_max, spec.rdf_bin, spec.rdf_error, spec.seed);
+    m.rdf = radial_distribution(packing, m.window(), d, spec.rdf_max, spec.rdf_bin, spec.rdf_error, spec.seed);
     m.timings["rdf"] = clock.seconds();
   }
   return m;

@@ -37,10 +37,11 @@ struct Measurements {
   double sauter_diameter = 0;       ///< d_32 = 2 sum r^3 / sum r^2
   double median_radius = 0;         ///< r_o used for the default radius classes
   double top = 0;                   ///< max over spheres of z_i + r_i
-  Slab window;                      ///< bulk window: the stationary interior within [margin D, top - margin D] (bulk_window)
   double porosity = 0;              ///< porosity of the bulk window
   double porosity_whole = 0;        ///< porosity of [0, top]
-  Interior interior;                ///< how the window was found, and the loose top layer above it (analysis/porosity.hpp)
+  Interior interior;                ///< the bulk window, how it was found, and the loose top layer above it (analysis/porosity.hpp)
+  /// The bulk window: the stationary interior within [margin D, top - margin D] (bulk_window).
+  const Slab& window() const { return interior.window; }
   std::vector<ProfileBin> profile;  ///< porosity against z
   Contacts contacts;
   Coordination coordination;

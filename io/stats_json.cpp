@@ -31,7 +31,7 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
   j["mean_diameter"] = m.mean_diameter;
   j["sauter_diameter"] = m.sauter_diameter;
   j["porosity"] = m.porosity;
-  j["porosity_window"] = {m.window.z_lo, m.window.z_hi};
+  j["porosity_window"] = {m.window().z_lo, m.window().z_hi};
   j["porosity_whole"] = m.porosity_whole;
   const auto& in = m.interior;
   j["interior"] = {{"window", {in.window.z_lo, in.window.z_hi}},
@@ -120,7 +120,7 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
     }
     if (co->initial) cj["placed_fit"] = fits(*co->initial);
     if (m.radius_correlation) {
-      cj["window"] = {m.window.z_lo, m.window.z_hi};
+      cj["window"] = {m.window().z_lo, m.window().z_hi};
       cj["packed_fit"] = fits(*m.radius_correlation);
       if (const auto& ref = m.radius_correlation_reference) {
         // What the same estimator gives on the field itself in this window, and how much of it the packing keeps.

@@ -243,8 +243,8 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
   out.push_back(fmt::format("spheres                 {}", m.count));
   out.push_back(fmt::format("mean diameter           {:.6g} m (Sauter d32 {:.6g} m)", m.mean_diameter, m.sauter_diameter));
   const auto& in = m.interior;
-  out.push_back(fmt::format("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters), the stationary interior", m.window.z_lo,
-                            m.window.z_hi, m.window.thickness() / m.mean_diameter));
+  out.push_back(fmt::format("bulk window             z in [{:.6g}, {:.6g}] m ({:.3g} mean diameters), the stationary interior", m.window().z_lo,
+                            m.window().z_hi, m.window().thickness() / m.mean_diameter));
   out.push_back(fmt::format("porosity (bulk)         {:.5f}{}", m.porosity,
                             info.calibration ? fmt::format(" (target {}, porosity_index {})", info.calibration->target,
                                                            info.calibration->porosity_index)
@@ -409,7 +409,7 @@ void draw_slices(const SlicesOptions& opt, const common::Log& log) {
   for (const auto& s : packing.spheres) r_lo = std::min(r_lo, s.radius), r_hi = std::max(r_hi, s.radius);
   std::vector<double> heights;
   const double spacing = opt.every * 2 * r_hi;
-  for (double z = m.window.z_lo; z <= m.window.z_hi; z += spacing) heights.push_back(z);
+  for (double z = m.window().z_lo; z <= m.window().z_hi; z += spacing) heights.push_back(z);
   // A correlated packing is drawn beside its placement (made again from the scene, bit for bit), each slice
   // beside the placed height its spheres came from: the structure asked for beside the structure kept.
   std::optional<io::PlacedSlices> placed;

@@ -95,7 +95,7 @@ TEST(PackStage, SummaryAndWarningsComeFromTheMeasurements) {
   EXPECT_THAT(lines, Contains(StartsWith("top layer               ")));
   // The bulk window is the stationary interior (issue 18): a top layer looser than it is said with where it starts and
   // what the margins alone would have given.
-  EXPECT_EQ(p.measurements.window.z_hi, p.measurements.interior.window.z_hi);
+  EXPECT_EQ(p.measurements.window().z_hi, p.measurements.interior.window.z_hi);
   EXPECT_EQ(p.measurements.porosity, p.measurements.interior.porosity);
   p.measurements.interior.window.z_hi = p.measurements.interior.margins.z_hi - 2.5 * p.measurements.mean_diameter;
   EXPECT_THAT(pipeline::summary_lines(p.measurements, p.info), Contains(HasSubstr("looser than the interior from z = ")));
