@@ -99,6 +99,17 @@ class Rearranger {
     std::vector<double> radii(spheres.size());
     for (std::size_t i = 0; i < spheres.size(); ++i) radii[i] = spheres[i].radius;
     const double X = p.domain.size_x, Y = p.domain.size_y, z_hi = top(p);
+    // The grid's cells are a largest diameter wide: a scene whose placement is millions of them tall (phi_0 near 1)
+    // or wide is refused here, naming what sets it, before SizeClassGrid's own bound.
+    const auto cells = CellGrid::cells_along(X, Y, z_hi, contact_cell_edge(r_max));
+    if (cells[2] >= (1 << 21))
+      throw common::SettingError("packing", "initial_porosity", fmt::format(
+          "the placement is {:.3g} m deep, {:.3g} largest diameters, more than the rearrangement's grid holds (2^21 cells); "
+          "give a lower initial porosity or fewer spheres", z_hi, cells[2]));
+    if (std::max(cells[0], cells[1]) >= (1 << 21))
+      throw common::SettingError("domain", "size", fmt::format(
+          "[{}, {}] m is {:.3g} largest diameters across, more than the rearrangement's grid holds (2^21 cells); give a smaller domain",
+          X, Y, std::max(cells[0], cells[1])));
     return {X, Y, 0.0, z_hi, r_max, radii, SizeClassGrid::classes_for(X, Y, 0.0, z_hi, r_max, radii, classes)};
   }
   static double top(const Packing& p) {
