@@ -10,4 +10,7 @@ inline constexpr double kAnnouncedMemoryBytes = 8e9;
 /// Physical memory of this machine (bytes); 0 if unknown.
 double physical_memory_bytes();
 
+/// Cores this process may run on (its CPU affinity, which a container or `taskset` narrows); at least 1.
+int usable_cores();
+
 }  // namespace porepack::common

@@ -109,6 +109,7 @@ std::string tiny_scene(Choices& c) {
   s += fmt::format("max_moves = {}\nmax_step = {}\nkicks_before_shrink = {}\nshrink = {}\nsite_spread = {}\nsmall_radius = {}\n"
                    "bridging = {}\nrearrange = {}\n",
                    max_moves, max_step, kicks_before_shrink, shrink, 100 * spread * spread, 2 * small, bridging, rearrange);
+  const auto packing_end = s.size();  // [packing] threads goes here, drawn last so that older inputs keep their scenes
   const double margin = c.unit();
   const bool rdf = c.one_in(2);
   s += fmt::format("[analysis]\nmargin = {}\nrdf = {}\n", 3 * margin, rdf);
@@ -119,6 +120,7 @@ std::string tiny_scene(Choices& c) {
     for (auto& x : l) x = c.value(lengths, number(2 * r * c.log_between(0.01, 800)));
     s += fmt::format("[correlation]\nlengths = [{}, {}, {}]\n", l[0], l[1], l[2]);
   }
+  s.insert(packing_end, fmt::format("threads = {}\n", c.byte() % 4));  // 0: the machine's cores
   return s;
 }
 
@@ -176,8 +178,19 @@ PackOutcome pack_scene(const std::string& text) {
     packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr);
     check_packing(packing, false, text);
     if (sc.packing.rearrange) {
+      const auto placed = packing;
       const auto stats = packer::rearrange(packing, sc.rearrangement());
       check_packing(packing, true, text);
+      if (stats.threads > 1) {  // on threads, the one thread's packing bit for bit
+        auto one = placed;
+        auto spec = sc.rearrangement();
+        spec.threads = 1;
+        packer::rearrange(one, spec);
+        check(one.spheres.size() == packing.spheres.size(), "threads change the number of spheres", text);
+        for (std::size_t i = 0; i < one.spheres.size(); ++i)
+          check(one.spheres[i].centre == packing.spheres[i].centre && one.spheres[i].radius == packing.spheres[i].radius,
+                fmt::format("{} threads move sphere {}", stats.threads, i), text);
+      }
       check(stats.stability_violations == 0, fmt::format("{} spheres break their stability rule", stats.stability_violations), text);
     }
     if (packing.spheres.empty()) return {"", 0};

@@ -81,6 +81,8 @@ std::string stats_json(const analysis::Measurements& m, const RunInfo& info) {
                           {"sites_found", r->sites_found},
                           {"stopped_descents", r->stopped_descents},
                           {"size_classes", r->size_classes},
+                          {"threads", r->threads},
+                          {"settled_again", r->settled_again},
                           {"removed_spheres", r->removed},
                           {"stability_violations", r->stability_violations}};
     auto travel = [](const packer::RearrangementStats::Travel& t) {

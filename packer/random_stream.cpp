@@ -1,5 +1,6 @@
 #include "packer/random_stream.hpp"
 
+#include <algorithm>
 #include <new>
 
 namespace porepack::packer {
@@ -20,6 +21,20 @@ RandomStream::RandomStream(std::uint64_t seed, Stream stream) : rng_(gsl_rng_all
   unsigned long s = static_cast<unsigned long>(mixed & 0xffffffffULL);
   if (s == 0) s = 1;
   gsl_rng_set(rng_.get(), s);
+}
+
+void DrawnStream::draw_until(std::uint64_t end) {
+  if (end <= this->end()) return;
+  const auto n = static_cast<std::size_t>(end - first_);
+  if (n > values_.capacity()) values_.reserve(std::max(n, 2 * values_.capacity()));
+  while (values_.size() < n) values_.push_back(rng_.uniform());
+}
+
+void DrawnStream::forget_before(std::uint64_t first) {
+  if (first <= first_) return;
+  const auto k = static_cast<std::size_t>(std::min<std::uint64_t>(first - first_, values_.size()));
+  values_.erase(values_.begin(), values_.begin() + static_cast<std::ptrdiff_t>(k));
+  first_ += k;
 }
 
 }  // namespace porepack::packer

@@ -2,6 +2,8 @@
 // Reproducible randomness: GSL's MT19937, seeded from the scene, never from the clock.
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include <gsl/gsl_rng.h>
 
@@ -27,6 +29,47 @@ class RandomStream {
     void operator()(gsl_rng* r) const { gsl_rng_free(r); }
   };
   std::unique_ptr<gsl_rng, Free> rng_;
+};
+
+/// One stream's numbers drawn ahead into memory: the k-th number read is the stream's k-th, whoever reads it and
+/// in whatever order, so that work done out of order (on threads) reads the numbers the sequential order gives it.
+class DrawnStream {
+ public:
+  DrawnStream(std::uint64_t seed, Stream stream) : rng_(seed, stream) {}
+  /// Draws until the numbers before `end` (a count from the stream's start) are all drawn.
+  void draw_until(std::uint64_t end);
+  /// Drops the numbers before `first`: none of them will be read again.
+  void forget_before(std::uint64_t first);
+  std::uint64_t first() const { return first_; }                ///< the first number held
+  std::uint64_t end() const { return first_ + values_.size(); }  ///< one past the last drawn
+  const double* data() const { return values_.data(); }          ///< the number first()
+
+ private:
+  RandomStream rng_;
+  std::vector<double> values_;
+  std::uint64_t first_ = 0;
+};
+
+/// Reading past what a DrawnStream holds: the reader's work is done again once more is drawn.
+struct DrawsExhausted : std::runtime_error {
+  DrawsExhausted() : std::runtime_error("random numbers read beyond those drawn ahead") {}
+};
+
+/// Reads a DrawnStream on from a position, as RandomStream::uniform() would draw them. Holds no copy: the
+/// stream must not draw or forget while it is read.
+class StreamReader {
+ public:
+  StreamReader(const DrawnStream& s, std::uint64_t from) : data_(s.data()), first_(s.first()), pos_(from), end_(s.end()) {}
+  /// The next number, uniform on [0, 1); DrawsExhausted beyond what was drawn.
+  double uniform() {
+    if (pos_ >= end_) throw DrawsExhausted();
+    return data_[pos_++ - first_];
+  }
+  std::uint64_t position() const { return pos_; }  ///< numbers read from the stream's start (those before `from` included)
+
+ private:
+  const double* data_;
+  std::uint64_t first_, pos_, end_;
 };
 
 }  // namespace porepack::packer

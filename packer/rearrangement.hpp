@@ -8,6 +8,10 @@
 // stable site (packer/rolling.hpp); this is repeated from N_s starting points, the sites are ordered
 // by height, z(1) > ... > z(N_s), and the porosity index I picks site I. The sphere is registered there
 // and never moves again.
+//
+// With more than one thread, spheres later in the order are settled ahead of their turn against the packing as it
+// was, and applied in turn only where nothing registered since lies where they read it, and where they read the
+// random numbers the spheres before them left: the packing is the one thread's, bit for bit.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -31,6 +35,7 @@ struct RearrangementSpec {
   double site_spread = 1.0;      ///< starting points of sites 2..N_s: horizontal offsets up to this many d_c
   std::uint64_t seed = 1;        ///< scene seed (rearrangement stream)
   bool stop_early = true;        ///< stop descents that cannot give the I-th site (exact; off only to test that)
+  int threads = 1;               ///< threads that settle spheres, 0: as many as the machine has. Speed only: any number gives the same packing, bit for bit
   int size_classes = 0;          ///< classes of radii held apart (SizeClassGrid), 0 to 8; 0: by the radii. Speed only: any value gives the same packing (fewer are built if cells of their edges would outnumber the spheres 16 to 1)
 };
 
@@ -48,6 +53,8 @@ struct RearrangementStats {
   std::uint64_t removed = 0;          ///< spheres given up on after 1000 attempts (should stay 0)
   std::uint64_t size_classes = 1;     ///< classes of radii the registered spheres were held in (SizeClassGrid; speed only)
   std::uint64_t stability_violations = 0;  ///< spheres whose rule fails in the finished packing (must be 0)
+  std::uint64_t threads = 1;          ///< threads that settled spheres
+  std::uint64_t settled_again = 0;    ///< settlings done ahead of their turn on a thread and done again: an earlier sphere came to rest where they read the packing, or read other random numbers
   /// How far spheres travel in one phase of their settling (m), over the spheres registered.
   struct Travel {
     double lateral_rms = 0;  ///< root mean square of the horizontal displacement (periodic, the shortest)

@@ -124,14 +124,45 @@ struct DescentScratch {
   Vec3 near_lo = Vec3::Constant(kInf), near_hi = Vec3::Constant(-kInf);
   double near_r = -1;
   std::uint64_t near_version = 0;
+  Footprint* footprint = nullptr;  // where the grid is read, when recorded (Roller::record)
 };
+
+void Footprint::add(const Vec3& lo, const Vec3& hi) {
+  if (empty_) {
+    lo_ = lo, hi_ = hi, empty_ = false;
+    return;
+  }
+  for (int a = 0; a < 2; ++a) {
+    const double p = period_[a];
+    if (hi_[a] - lo_[a] >= p) continue;  // the whole period already
+    const double d = 0.5 * (lo_[a] + hi_[a]) - 0.5 * (lo[a] + hi[a]);
+    const double shift = std::abs(d) < 0.5 * p ? 0.0 : p * std::round(d / p);  // mostly the same image
+    lo_[a] = std::min(lo_[a], lo[a] + shift);
+    hi_[a] = std::max(hi_[a], hi[a] + shift);
+  }
+  lo_.z() = std::min(lo_.z(), lo.z());
+  hi_.z() = std::max(hi_.z(), hi.z());
+}
+
+bool Footprint::meets(const Vec3& c) const {
+  if (empty_ || c.z() < lo_.z() || c.z() > hi_.z()) return false;
+  for (int a = 0; a < 2; ++a) {
+    const double p = period_[a];
+    if (hi_[a] - lo_[a] >= p) continue;
+    // The image at or just above lo, and the one before it in case the division rounded.
+    const double m = std::ceil((lo_[a] - c[a]) / p);
+    const double x0 = c[a] + (m - 1) * p, x1 = c[a] + m * p;
+    if (!((x0 >= lo_[a] && x0 <= hi_[a]) || (x1 >= lo_[a] && x1 <= hi_[a]))) return false;
+  }
+  return true;
+}
 
 namespace {
 
 class Descent {
  public:
   // r_max_ is the largest radius the grid holds (class 0's); it sets the height of a fall's search layers.
-  Descent(const SizeClassGrid& grid, const RollingSpec& spec, double r, RandomStream* rng, DescentScratch& scratch)
+  Descent(const SizeClassGrid& grid, const RollingSpec& spec, double r, StreamReader* rng, DescentScratch& scratch)
       : grid_(grid), r_max_(grid.class_max_radius(0)), spec_(spec), r_(r),
         grow_(kept_within(r + r_max_) - (r + r_max_)), rng_(rng), sc_(scratch), buf_(scratch.near) {
     if (sc_.near_r != r || sc_.near_version != grid.version()) {  // the kept gather is stale: none
@@ -242,6 +273,10 @@ class Descent {
     // for_each_near finds every centre within r + r_j of its box; the keep test reaches the contact
     // tolerance beyond that, so the box it is given is grown by as much (grow_).
     grid_.for_each_near(lo - Vec3::Constant(grow_), hi + Vec3::Constant(grow_), r_, take);
+    if (sc_.footprint) {  // every centre kept lies within (r + r_max)(1 + 2 kContactTol) of the box
+      const Vec3 m = Vec3::Constant((r_ + r_max_) * (1 + 1e-6));
+      sc_.footprint->add(lo - m, hi + m);
+    }
     const auto by_rank = [](const Obstacle& a, const Obstacle& b) { return a.rank < b.rank; };
     if (k <= 16) {
       for (std::size_t i = 1; i < k; ++i)  // insertion sort: a handful
@@ -323,6 +358,10 @@ class Descent {
         if (top > p.z() + kContactTol * o.reach) continue;                    // below it already, or beside
         best = std::min(best, std::max(0.0, p.z() - top));
       }
+    }
+    if (sc_.footprint) {  // the drop read every sphere within reach of its path (the ceiling only saves time)
+      const double m = (r_ + r_max_) * (1 + 1e-6);
+      sc_.footprint->add(Vec3(p.x() - m, p.y() - m, p.z() - best - m), Vec3(p.x() + m, p.y() + m, p.z() + m));
     }
     return Vec3(p.x(), p.y(), p.z() - best);
   }
@@ -434,7 +473,7 @@ class Descent {
   const RollingSpec& spec_;
   double r_;
   double grow_;        // (m) how far beyond r + r_max a gather's keep test reaches: the contact tolerance
-  RandomStream* rng_;  // null for Roller::overlaps, which draws nothing
+  StreamReader* rng_;  // null for Roller::overlaps, which draws nothing
   DescentScratch& sc_;
   std::vector<Obstacle>& buf_;        // gathered spheres (near()), and room beyond them
 };
@@ -446,12 +485,20 @@ Roller::Roller(const SizeClassGrid& grid, RollingSpec spec)
 
 Roller::~Roller() = default;
 
-RollResult Roller::roll(const Vec3& start, double r, RandomStream& rng, double stop_below) {
+RollResult Roller::roll(const Vec3& start, double r, StreamReader& rng, double stop_below) {
   return Descent(grid_, spec_, r, &rng, *scratch_).run(start, stop_below);
 }
 
 bool Roller::overlaps(const Vec3& p, double r, double tolerance, Vec3& push) {
   return Descent(grid_, spec_, r, nullptr, *scratch_).overlaps(p, tolerance, push);
+}
+
+void Roller::record(Footprint* footprint) { scratch_->footprint = footprint; }
+
+void Roller::forget() {
+  scratch_->near_count = 0;
+  scratch_->near_r = -1;
+  scratch_->near_lo = Vec3::Constant(kInf), scratch_->near_hi = Vec3::Constant(-kInf);
 }
 
 }  // namespace porepack::packer

@@ -23,8 +23,27 @@
 
 namespace porepack::packer {
 
-class RandomStream;
+class StreamReader;
 struct DescentScratch;
+
+/// The part of the registered packing that some descents and overlap tests read (m): every registered sphere
+/// they could have found has a periodic image of its centre in the box. x and y are unwrapped about the first
+/// box added, and cover the whole period once the boxes spread over one. A sphere registered outside it cannot
+/// have changed what they found, which is what lets spheres be settled on threads out of turn (rearrangement).
+class Footprint {
+ public:
+  Footprint(double period_x, double period_y) : period_{period_x, period_y} {}
+  void clear() { empty_ = true; }
+  /// Adds the box [lo, hi] (m); lo and hi may lie outside the period.
+  void add(const Vec3& lo, const Vec3& hi);
+  /// Whether some periodic image of `centre` (m) lies in the footprint.
+  bool meets(const Vec3& centre) const;
+
+ private:
+  double period_[2];
+  bool empty_ = true;
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
+};
 
 /// Parameters of the descent.
 struct RollingSpec {
@@ -47,16 +66,21 @@ class Roller {
   ~Roller();
 
   /// Descends from `start` (which must not overlap registered spheres or the floor beyond the contact
-  /// tolerance) to a stable site. `rng` breaks exact symmetries (a sphere balanced on top of another).
+  /// tolerance) to a stable site. `draws` break exact symmetries (a sphere balanced on top of another).
   /// A descent only goes down, so once its centre is below `stop_below` (m) its site will be too: it
   /// stops there (RollResult::stopped) for a caller that has no use for lower sites.
-  RollResult roll(const Vec3& start, double r, RandomStream& rng, double stop_below = -std::numeric_limits<double>::infinity());
+  RollResult roll(const Vec3& start, double r, StreamReader& draws, double stop_below = -std::numeric_limits<double>::infinity());
 
   /// Whether a sphere of radius r (m) at p overlaps a registered sphere by more than `tolerance` of
   /// the radii sum; adds O_t of Eqs. 3.4-3.8 for those overlaps to `push` (m): the sum of (R - d) n,
   /// n the unit vector from each towards p. It gathers the neighbours as a descent does, so a
   /// descent from p that follows does not gather them again.
   bool overlaps(const Vec3& p, double r, double tolerance, Vec3& push);
+
+  /// From now on adds to `footprint` where each query reads the grid (null: no longer).
+  void record(Footprint* footprint);
+  /// Drops the gather kept across queries, so that the next query reads the grid itself (and is recorded).
+  void forget();
 
  private:
   const SizeClassGrid& grid_;

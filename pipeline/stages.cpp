@@ -96,6 +96,8 @@ Inputs select(const Inputs& all, const std::function<bool(const std::string&)>& 
 }
 
 bool is_mesh_key(const std::string& k) { return k.starts_with("mesh."); }
+// Changes how fast the packing is made, not the packing.
+constexpr const char* kSpeedOnlyKey = "packing.threads";
 bool is_flow_key(const std::string& k) { return k.starts_with("flow."); }
 
 }  // namespace
@@ -104,7 +106,7 @@ std::vector<Stage> stages_for(const scene::Scene& sc, bool flow_asked, int np, c
   const Inputs keys = scene_keys(sc);
   std::vector<Stage> out;
   Stage pack{StageKind::pack, "pack", kPackingFolder,
-             select(keys, [](const std::string& k) { return !is_mesh_key(k) && !is_flow_key(k); }), {}};
+             select(keys, [](const std::string& k) { return !is_mesh_key(k) && !is_flow_key(k) && k != kSpeedOnlyKey; }), {}};
   pack.inputs["porepack"] = version;
   out.push_back(pack);
   const std::string after_pack = pack.fingerprint();

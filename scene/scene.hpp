@@ -87,6 +87,7 @@ struct PackingSection {
   int kicks_before_shrink = 0;         ///< kicks before a sphere counts as locked in
   double shrink = 0;                   ///< radius fraction lost per shrink
   double site_spread = 0;              ///< offsets of the starting points of sites 2..N_s, in d_c
+  int threads = 0;                     ///< threads of the rearrangement, 0: all the machine has (speed only: the same packing)
   std::optional<packer::LatticeKind> lattice;  ///< sc, bcc or fcc: a regular lattice instead of a random packing
   double solid_fraction = 0;           ///< c of the lattice (1 - porosity)
   std::array<int, 3> lattice_cells{1, 1, 1};  ///< unit cells along x, y, z

@@ -1,6 +1,8 @@
 // The rearrangement as a whole: overlap-free, every sphere stable under its rule, reproducible. The hard
 // cases (wide sizes, coincident centres, periodic corners) are in tests/hard.
 #include <cmath>
+#include <map>
+#include <string>
 #include <numbers>
 #include <utility>
 
@@ -79,6 +81,63 @@ TEST(Rearrangement, SizeClassesGiveTheSamePacking) {
   }
 }
 
+// Spheres settled on threads ahead of their turn give the one thread's packing bit for bit, with the same counts,
+// on scenes whose spheres are kicked, shrink, bridge, rest in saddles and stop early (I = 1), in a domain wide
+// enough that most settlings ahead stand and in one so narrow that many are made again.
+TEST(Rearrangement, AnyNumberOfThreadsGivesTheSamePacking) {
+  struct Case {
+    const char* name;
+    double sigma, width, phi0;
+    int count, ns, index;
+  };
+  const Case cases[] = {{"sigma 0.5, rcp-like", 0.5, 40, 0.45, 3000, 5, 5},
+                        {"sigma 0.5, I = 1 of 5", 0.5, 40, 0.5, 3000, 5, 1},
+                        {"uniform, phi_0 = 0.3, narrow", 0.0, 7, 0.3, 800, 3, 2},
+                        {"sigma 0.8, saddles", 0.8, 30, 0.45, 2000, 3, 3}};
+  std::map<std::string, std::uint64_t> rules;
+  std::uint64_t kicks = 0, shrinks = 0, stopped = 0, again = 0;
+  for (const auto& c : cases) {
+    const SizeDistribution sizes(LognormalSizes{1.0, c.sigma, 0.005});
+    const PlacementSpec place{c.width, c.width, std::nullopt, static_cast<std::uint64_t>(c.count), c.phi0, 17};
+    auto spec = spec_for(1.0);
+    spec.stable_sites = c.ns;
+    spec.porosity_index = c.index;
+    std::vector<Packing> packed;
+    std::vector<RearrangementStats> stats;
+    for (int threads : {1, 2, 3}) {
+      spec.threads = threads;
+      packed.push_back(place_initial(place, sizes));
+      stats.push_back(rearrange(packed.back(), spec));
+      EXPECT_EQ(stats.back().threads, static_cast<std::uint64_t>(threads));
+    }
+    for (std::size_t t = 1; t < packed.size(); ++t) {
+      ASSERT_EQ(packed[t].spheres.size(), packed[0].spheres.size()) << c.name;
+      for (std::size_t i = 0; i < packed[0].spheres.size(); ++i) {
+        ASSERT_EQ(packed[t].spheres[i].centre, packed[0].spheres[i].centre) << c.name << ", " << t + 1 << " threads, sphere " << i;
+        ASSERT_EQ(packed[t].spheres[i].radius, packed[0].spheres[i].radius) << c.name << ", sphere " << i;
+      }
+      EXPECT_EQ(stats[t].registered, stats[0].registered) << c.name;
+      EXPECT_EQ(stats[t].moves, stats[0].moves) << c.name;
+      EXPECT_EQ(stats[t].kicks, stats[0].kicks) << c.name;
+      EXPECT_EQ(stats[t].shrinks, stats[0].shrinks) << c.name;
+      EXPECT_EQ(stats[t].sites_found, stats[0].sites_found) << c.name;
+      EXPECT_EQ(stats[t].stopped_descents, stats[0].stopped_descents) << c.name;
+      EXPECT_EQ(stats[t].total.lateral_rms, stats[0].total.lateral_rms) << c.name;
+      again += stats[t].settled_again;
+    }
+    EXPECT_EQ(stats[0].settled_again, 0u);
+    for (const auto& [rule, n] : stats[0].registered) rules[rule] += n;
+    kicks += stats[0].kicks, shrinks += stats[0].shrinks, stopped += stats[0].stopped_descents;
+  }
+  // What the cases exercise.
+  EXPECT_GT(kicks, 0u);
+  EXPECT_GT(shrinks, 0u);
+  EXPECT_GT(stopped, 0u);
+  EXPECT_GT(rules["bridge"], 0u);
+  EXPECT_GT(rules["saddle"], 0u);
+  EXPECT_GT(again, 0u);
+}
+
 TEST(Rearrangement, HigherPorosityIndexPacksDenser) {
   const SizeDistribution sizes(LognormalSizes{1.0, 0.0, 0.005});
   auto porosity = [&](int ns, int index) {
@@ -118,6 +177,9 @@ TEST(Rearrangement, RejectsBadControls) {
   EXPECT_THROW(rearrange(p, spec), std::invalid_argument);
   spec = spec_for(1.0);
   spec.max_step = 0;
+  EXPECT_THROW(rearrange(p, spec), std::invalid_argument);
+  spec = spec_for(1.0);
+  spec.threads = -1;
   EXPECT_THROW(rearrange(p, spec), std::invalid_argument);
   for (int classes : {-1, 9}) {
     spec = spec_for(1.0);

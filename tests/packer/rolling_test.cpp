@@ -24,7 +24,9 @@ class Bed {
     }
   }
   RollResult drop(const Vec3& from, double r, double stop_below = -std::numeric_limits<double>::infinity()) {
-    return roller_.roll(from, r, rng_, stop_below);
+    rng_.draw_until(rng_.end() + 64);  // a drop reads at most a few
+    StreamReader draws(rng_, rng_.end() - 64);
+    return roller_.roll(from, r, draws, stop_below);
   }
   // Smallest gap to any bed sphere (any image), relative to the radii sum.
   double min_gap(const Vec3& p, double r, double period = 10) const {
@@ -47,7 +49,7 @@ class Bed {
   std::vector<Sphere> spheres_;
   SizeClassGrid grid_;
   Roller roller_;
-  RandomStream rng_;
+  DrawnStream rng_;
 };
 
 // Three unit spheres touching in a triangle on the floor, centred on (cx, cy).
