@@ -44,7 +44,7 @@ constexpr std::uint64_t kFreeMoves = 1'000'000, kMovesPerSphereAndSite = 10'000;
 // are settled on threads out of turn against the packing as it was; the result is the sequential one when no
 // sphere registered since came to rest where this settling read the packing (its footprint), and it read the
 // stream's numbers from where the spheres before it stopped. Otherwise it is settled again.
-struct Settled {
+struct alignas(64) Settled {  // a cache line of its own: threads write neighbouring ones
   enum class End { registered, removed, error, exhausted };
   explicit Settled(double period_x, double period_y) : footprint(period_x, period_y) {}
   void reset(std::uint32_t k, std::uint64_t from, std::size_t registered_before, std::uint64_t moves) {
@@ -567,12 +567,15 @@ RearrangementStats rearrange(Packing& packing, const RearrangementSpec& spec, st
   if (packing.spheres.empty()) return {};
   std::vector<SupportKind> kind;
   RearrangementStats stats;
+  const int threads = spec.threads > 0 ? spec.threads : common::usable_cores();
   {
-    Rearranger rearranger(packing, spec, spec.threads > 0 ? spec.threads : common::usable_cores());
+    Rearranger rearranger(packing, spec, threads);
     stats = rearranger.run(kind);
   }
   // Checked after the rearranger's grid and copy of the spheres are freed: the check makes a grid of its own.
-  stats.stability_violations = unstable_spheres(packing, kind, StabilityRules{spec.small_radius, spec.bridging}).size();
+  const common::Stopwatch check;
+  stats.stability_violations = unstable_spheres(packing, kind, StabilityRules{spec.small_radius, spec.bridging}, 1e-9, threads).size();
+  stats.check_seconds = check.seconds();
   if (kinds) *kinds = std::move(kind);
   return stats;
 }

@@ -53,6 +53,7 @@ struct RearrangementStats {
   std::uint64_t removed = 0;          ///< spheres given up on after 1000 attempts (should stay 0)
   std::uint64_t size_classes = 1;     ///< classes of radii the registered spheres were held in (SizeClassGrid; speed only)
   std::uint64_t stability_violations = 0;  ///< spheres whose rule fails in the finished packing (must be 0)
+  double check_seconds = 0;           ///< wall time of that check (s)
   std::uint64_t threads = 1;          ///< threads that settled spheres
   std::uint64_t settled_again = 0;    ///< settlings done ahead of their turn on a thread and done again: an earlier sphere came to rest where they read the packing, or read other random numbers
   /// How far spheres travel in one phase of their settling (m), over the spheres registered.

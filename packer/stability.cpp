@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "common/parallel.hpp"
 #include "packer/cell_grid.hpp"
 
 namespace porepack::packer {
@@ -88,7 +89,7 @@ bool satisfies(SupportKind kind, const Vec3& p, double r, std::span<const Contac
 }
 
 std::vector<std::size_t> unstable_spheres(const Packing& packing, std::span<const SupportKind> kinds,
-                                          const StabilityRules& rules, double tolerance) {
+                                          const StabilityRules& rules, double tolerance, int threads) {
   // Over the spheres in height order, for locality (10^6 spheres at sigma = 0.5 took longer to check
   // than to pack in packing order).
   const auto order = height_order(packing.spheres);
@@ -97,21 +98,25 @@ std::vector<std::size_t> unstable_spheres(const Packing& packing, std::span<cons
   const auto& sp = sorted.spheres;
   double r_max = 0;
   for (const auto& s : sp) r_max = std::max(r_max, s.radius);
-  std::vector<std::size_t> bad;
-  std::vector<Contact> cs;
-  for (std::size_t i = 0; i < sp.size(); ++i) {
-    cs.clear();
-    grid.for_each_candidate(sp[i].centre, (sp[i].radius + r_max) * (1 + tolerance), [&](std::uint32_t j, const Vec3& shift) {
-      if (j == i && shift.isZero(0.0)) return;
-      const Vec3 c = sp[j].centre + shift;
-      const double sum = sp[i].radius + sp[j].radius;
-      if ((c - sp[i].centre).norm() <= sum * (1 + tolerance)) cs.push_back({c, sp[j].radius});
-    });
-    const bool on_floor = sp[i].centre.z() - sp[i].radius <= tolerance * sp[i].radius;
-    if (!satisfies(kinds[order[i]], sp[i].centre, sp[i].radius, cs, on_floor, rules)) bad.push_back(order[i]);
-  }
-  std::sort(bad.begin(), bad.end());
-  return bad;
+  std::vector<std::vector<std::size_t>> bad(static_cast<std::size_t>(std::max(threads, 1)));
+  common::for_each_chunk(sp.size(), threads, [&](std::size_t begin, std::size_t end, int t) {
+    std::vector<Contact> cs;
+    for (std::size_t i = begin; i < end; ++i) {
+      cs.clear();
+      grid.for_each_candidate(sp[i].centre, (sp[i].radius + r_max) * (1 + tolerance), [&](std::uint32_t j, const Vec3& shift) {
+        if (j == i && shift.isZero(0.0)) return;
+        const Vec3 c = sp[j].centre + shift;
+        const double sum = sp[i].radius + sp[j].radius;
+        if ((c - sp[i].centre).norm() <= sum * (1 + tolerance)) cs.push_back({c, sp[j].radius});
+      });
+      const bool on_floor = sp[i].centre.z() - sp[i].radius <= tolerance * sp[i].radius;
+      if (!satisfies(kinds[order[i]], sp[i].centre, sp[i].radius, cs, on_floor, rules)) bad[static_cast<std::size_t>(t)].push_back(order[i]);
+    }
+  });
+  std::vector<std::size_t> all;
+  for (const auto& b : bad) all.insert(all.end(), b.begin(), b.end());
+  std::sort(all.begin(), all.end());
+  return all;
 }
 
 bool frictionless_equilibrium(const Vec3& p, std::span<const Contact> contacts) {

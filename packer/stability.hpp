@@ -51,8 +51,8 @@ bool satisfies(SupportKind kind, const Vec3& p, double r, std::span<const Contac
 
 /// Indices of the spheres of a finished packing whose registered rule does not hold with their
 /// contacts there (gap <= tolerance * (r_i + r_j), periodic images included). Registration only ever
-/// adds contacts to a sphere, so a correct packing gives none.
+/// adds contacts to a sphere, so a correct packing gives none. On `threads` threads (the same result).
 std::vector<std::size_t> unstable_spheres(const Packing& packing, std::span<const SupportKind> kinds,
-                                          const StabilityRules& rules, double tolerance = 1e-9);
+                                          const StabilityRules& rules, double tolerance = 1e-9, int threads = 1);
 
 }  // namespace porepack::packer

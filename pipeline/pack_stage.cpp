@@ -150,7 +150,8 @@ PackedScene pack(scene::Scene sc, const common::Log& log) {
   if (sc.packing.rearrange) {
     clock = {};
     info.rearrangement = packer::rearrange(packing, sc.rearrangement());
-    info.timings["rearrangement"] = clock.seconds();
+    info.timings["rearrangement"] = clock.seconds() - info.rearrangement->check_seconds;
+    info.timings["stability_check"] = info.rearrangement->check_seconds;
     info.stage = "packed";
   }
   info.seed = sc.packing.seed;

@@ -92,6 +92,13 @@ TEST(Stages, EachStageDependsOnItsOwnKeysOnly) {
   for (const auto& x : s) EXPECT_EQ(x.inputs.at("porepack"), "0.1.0") << x.name;
 }
 
+// Any number of threads gives the same packing, so none is a reason to pack again.
+TEST(Stages, ThreadsDoNotChangeThePackStage) {
+  const auto one = stages({"packing.threads=1"}), two = stages({"packing.threads=2"});
+  EXPECT_EQ(one[0].inputs.count("packing.threads"), 0u);
+  for (std::size_t i = 0; i < one.size(); ++i) EXPECT_EQ(one[i].fingerprint(), two[i].fingerprint()) << one[i].name;
+}
+
 TEST(Stages, WhatAccuracySetsIsWrittenOut) {
   const auto s = stages();
   EXPECT_EQ(s[2].inputs.at("mesh.cells_per_diameter"), "16");
