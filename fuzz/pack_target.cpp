@@ -9,6 +9,7 @@
 #include "analysis/contacts.hpp"
 #include "analysis/measurements.hpp"
 #include "common/error.hpp"
+#include "common/progress.hpp"
 #include "fuzz/targets.hpp"
 #include "packer/initial_placement.hpp"
 #include "packer/lattice.hpp"
@@ -120,7 +121,8 @@ std::string tiny_scene(Choices& c) {
     for (auto& x : l) x = c.value(lengths, number(2 * r * c.log_between(0.01, 800)));
     s += fmt::format("[correlation]\nlengths = [{}, {}, {}]\n", l[0], l[1], l[2]);
   }
-  s.insert(packing_end, fmt::format("threads = {}\n", c.byte() % 4));  // 0: the machine's cores
+  const int threads[] = {1, 1, 2, 0};  // 0: the machine's cores
+  s.insert(packing_end, fmt::format("threads = {}\n", threads[c.byte() % 4]));
   return s;
 }
 
@@ -145,6 +147,9 @@ void check_packing(const packer::Packing& p, bool overlap_free, const std::strin
 }
 
 }  // namespace
+
+// Seconds of the one-thread rearrangement under which the fuzz target packs again on the scene's threads to compare.
+constexpr double kCompareThreadsBelow = 2.0;
 
 PackOutcome pack_scene(const std::string& text) {
   // POREPACK_FUZZ_SHOW=1 prints each scene and how it ended, to see what a corpus reaches.
@@ -178,18 +183,22 @@ PackOutcome pack_scene(const std::string& text) {
     packing = packer::place_initial(sc.placement(), sc.size_distribution(), correlated ? &*correlated : nullptr);
     check_packing(packing, false, text);
     if (sc.packing.rearrange) {
+      // On one thread first, as before threads came; then, where that was quick, on the scene's threads too, which must
+      // give the same packing bit for bit. Threads slow libFuzzer's own bookkeeping down many times, so a slow input
+      // is packed on one thread only (Rearrangement.AnyNumberOfThreadsGivesTheSamePacking checks slow scenes).
       const auto placed = packing;
-      const auto stats = packer::rearrange(packing, sc.rearrangement());
+      auto one_thread = sc.rearrangement();
+      one_thread.threads = 1;
+      const common::Stopwatch clock;
+      const auto stats = packer::rearrange(packing, one_thread);
       check_packing(packing, true, text);
-      if (stats.threads > 1) {  // on threads, the one thread's packing bit for bit
-        auto one = placed;
-        auto spec = sc.rearrangement();
-        spec.threads = 1;
-        packer::rearrange(one, spec);
-        check(one.spheres.size() == packing.spheres.size(), "threads change the number of spheres", text);
-        for (std::size_t i = 0; i < one.spheres.size(); ++i)
-          check(one.spheres[i].centre == packing.spheres[i].centre && one.spheres[i].radius == packing.spheres[i].radius,
-                fmt::format("{} threads move sphere {}", stats.threads, i), text);
+      if (sc.packing.threads != 1 && clock.seconds() < kCompareThreadsBelow) {
+        auto threaded = placed;
+        const auto t = packer::rearrange(threaded, sc.rearrangement());
+        check(threaded.spheres.size() == packing.spheres.size(), "threads change the number of spheres", text);
+        for (std::size_t i = 0; i < threaded.spheres.size(); ++i)
+          check(threaded.spheres[i].centre == packing.spheres[i].centre && threaded.spheres[i].radius == packing.spheres[i].radius,
+                fmt::format("{} threads move sphere {}", t.threads, i), text);
       }
       check(stats.stability_violations == 0, fmt::format("{} spheres break their stability rule", stats.stability_violations), text);
     }

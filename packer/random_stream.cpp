@@ -37,4 +37,21 @@ void DrawnStream::forget_before(std::uint64_t first) {
   first_ += k;
 }
 
+gsl_rng* DrawnStream::clone_generator() const {
+  gsl_rng* r = gsl_rng_clone(const_cast<RandomStream&>(rng_).get());
+  if (!r) throw std::bad_alloc();
+  return r;
+}
+
+double StreamReader::beyond() {
+  if (!own_) {
+    // Numbers before end_ that this reader skipped (it started past them) are drawn and dropped.
+    own_.reset(stream_->clone_generator());
+    for (std::uint64_t k = end_; k < pos_; ++k) gsl_rng_uniform(own_.get());
+    end_ = pos_;
+  }
+  ++pos_;
+  return gsl_rng_uniform(own_.get());
+}
+
 }  // namespace porepack::packer

@@ -2,7 +2,6 @@
 // Reproducible randomness: GSL's MT19937, seeded from the scene, never from the clock.
 #include <cstdint>
 #include <memory>
-#include <stdexcept>
 #include <vector>
 
 #include <gsl/gsl_rng.h>
@@ -43,6 +42,8 @@ class DrawnStream {
   std::uint64_t first() const { return first_; }                ///< the first number held
   std::uint64_t end() const { return first_ + values_.size(); }  ///< one past the last drawn
   const double* data() const { return values_.data(); }          ///< the number first()
+  /// A copy of the generator as it stands, about to draw the number end().
+  gsl_rng* clone_generator() const;
 
  private:
   RandomStream rng_;
@@ -50,26 +51,28 @@ class DrawnStream {
   std::uint64_t first_ = 0;
 };
 
-/// Reading past what a DrawnStream holds: the reader's work is done again once more is drawn.
-struct DrawsExhausted : std::runtime_error {
-  DrawsExhausted() : std::runtime_error("random numbers read beyond those drawn ahead") {}
-};
-
-/// Reads a DrawnStream on from a position, as RandomStream::uniform() would draw them. Holds no copy: the
-/// stream must not draw or forget while it is read.
+/// Reads a DrawnStream on from a position, as RandomStream::uniform() would draw them; beyond what was drawn it
+/// draws on from a copy of the generator, the same numbers. The stream must not draw or forget while it is read.
 class StreamReader {
  public:
-  StreamReader(const DrawnStream& s, std::uint64_t from) : data_(s.data()), first_(s.first()), pos_(from), end_(s.end()) {}
-  /// The next number, uniform on [0, 1); DrawsExhausted beyond what was drawn.
+  StreamReader(const DrawnStream& s, std::uint64_t from)
+      : stream_(&s), data_(s.data()), first_(s.first()), pos_(from), end_(s.end()) {}
+  /// The next number, uniform on [0, 1).
   double uniform() {
-    if (pos_ >= end_) throw DrawsExhausted();
-    return data_[pos_++ - first_];
+    if (pos_ < end_) return data_[pos_++ - first_];
+    return beyond();
   }
   std::uint64_t position() const { return pos_; }  ///< numbers read from the stream's start (those before `from` included)
 
  private:
+  double beyond();
+  struct Free {
+    void operator()(gsl_rng* r) const { gsl_rng_free(r); }
+  };
+  const DrawnStream* stream_;
   const double* data_;
   std::uint64_t first_, pos_, end_;
+  std::unique_ptr<gsl_rng, Free> own_;  // the generator copied at end_, once read beyond it
 };
 
 }  // namespace porepack::packer

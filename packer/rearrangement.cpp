@@ -45,11 +45,11 @@ constexpr std::uint64_t kFreeMoves = 1'000'000, kMovesPerSphereAndSite = 10'000;
 // sphere registered since came to rest where this settling read the packing (its footprint), and it read the
 // stream's numbers from where the spheres before it stopped. Otherwise it is settled again.
 struct alignas(64) Settled {  // a cache line of its own: threads write neighbouring ones
-  enum class End { registered, removed, error, exhausted };
+  enum class End { registered, removed, error };
   explicit Settled(double period_x, double period_y) : footprint(period_x, period_y) {}
   void reset(std::uint32_t k, std::uint64_t from, std::size_t registered_before, std::uint64_t moves) {
     sphere = k, done = false, draws_from = draws_to = from, seen = registered_before, moves_before = moves;
-    end = End::registered, error = nullptr, shrunk = false, stale = false;
+    end = End::registered, error = nullptr, shrunk = false, stale = false, over_budget = false;
     moves_made = kicks = shrinks = failed_descents = sites_found = stopped_descents = 0;
     footprint.clear();
   }
@@ -61,6 +61,7 @@ struct alignas(64) Settled {  // a cache line of its own: threads write neighbou
   std::uint64_t moves_before = 0;              // the packing's overlap-removal moves taken as made before it
   End end = End::registered;
   std::exception_ptr error;                    // End::error: what a sequential run throws here, if the rest is exact
+  bool over_budget = false;                    // End::error on the packing's move budget (else one sphere's own)
   Vec3 freed = Vec3::Zero(), first_site = Vec3::Zero(), centre = Vec3::Zero();  // End::registered
   double radius = 0;
   SupportKind kind = SupportKind::none;
@@ -98,8 +99,6 @@ class Settler {
     roller_.record(recording_ ? &out.footprint : nullptr);
     try {
       out.end = find_site() ? Settled::End::registered : Settled::End::removed;
-    } catch (const DrawsExhausted&) {
-      out.end = Settled::End::exhausted;
     } catch (const common::SettingError&) {
       out.end = Settled::End::error;
       out.error = std::current_exception();
@@ -148,6 +147,7 @@ class Settler {
 
   [[noreturn]] void throw_too_many_moves() const {
     const auto& spec = set_.spec;
+    out_->over_budget = true;
     throw common::SettingError("packing", "max_moves", fmt::format(
         "the packing has taken {} overlap-removal moves by its sphere {} of {} (in settling order), more than the {} allowed for "
         "{} spheres with {} stable sites each; with max_moves = {} moves before a kick and moves of at most {:.3g} m (max_step) "
@@ -355,7 +355,7 @@ class Rearranger {
     Crew crew(threads_);
     // A sphere that needs no kick reads 2 numbers for each site after its first.
     const std::uint64_t typical = 2 * static_cast<std::uint64_t>(spec_.stable_sites - 1);
-    std::uint64_t reserve = typical + 256;
+    const std::uint64_t reserve = typical + 256;  // a sphere that reads beyond draws on from a copy of the generator
     std::vector<std::uint32_t> todo;
     common::Progress progress("pack", n);
     for (std::size_t next = 0; next < n;) {
@@ -366,7 +366,7 @@ class Rearranger {
       const std::size_t end = std::min(n, next + window);
       for (std::size_t k = next; k < end; ++k) {
         Settled& s = slots[k % most];
-        if (s.done && s.sphere == k && s.end != Settled::End::exhausted && s.draws_from == from) {
+        if (s.done && s.sphere == k && s.draws_from == from) {
           from = s.draws_to;
           continue;
         }
@@ -389,7 +389,6 @@ class Rearranger {
       // Applied in turn while each is what the sequential order gives; the first that is not is settled again.
       for (; next < end; ++next) {
         Settled& s = slots[next % most];
-        if (s.end == Settled::End::exhausted) reserve = std::max(reserve, 2 * (s.draws_to - s.draws_from) + typical);
         if (!exact(s)) {
           s.done = false, s.stale = true;
           break;
@@ -474,10 +473,12 @@ class Rearranger {
   // before it stopped, no sphere registered since it started lies where it read the packing, and the packing's
   // move count it assumed gives the same checks (an error only with the exact count).
   bool exact(const Settled& s) const {
-    if (!s.done || s.end == Settled::End::exhausted || s.draws_from != committed_draws_) return false;
+    if (!s.done || s.draws_from != committed_draws_) return false;
     for (std::size_t j = s.seen - log_first_; j < log_.size(); ++j)
       if (s.footprint.meets(log_[j])) return false;
-    if (s.end == Settled::End::error) return s.moves_before == committed_moves_;
+    // The packing's move budget is checked before every move: crossed with the count now known, the sequential run
+    // stops there, and an error on the budget is word for word the sequential one only with the exact count.
+    if (s.end == Settled::End::error && s.over_budget) return s.moves_before == committed_moves_;
     return committed_moves_ + s.moves_made <= packing_moves_;
   }
 

@@ -21,7 +21,7 @@ porepack_test(packer_tests
           packer/correlated_field_test.cpp
   LIBS porepack::packer LABELS unit)
 porepack_test(engine_tests
-  SOURCES packer/rolling_test.cpp packer/rearrangement_test.cpp
+  SOURCES packer/rolling_test.cpp packer/rearrangement_test.cpp packer/random_stream_test.cpp
   LIBS porepack::packer porepack::analysis LABELS unit)
 porepack_test(analysis_tests
   SOURCES analysis/porosity_test.cpp analysis/contacts_test.cpp analysis/rdf_test.cpp analysis/calibration_test.cpp
