@@ -74,8 +74,9 @@ def main():
                 sys.exit(f"N = {n}, sigma = {sigma}, {preset}: packing.csv differs between 1 and 2 threads")
     out = ["# Performance", "",
            "Made by `/usr/bin/python3 bench/performance.py` (runs cached in `bench/results/performance.json`, each",
-           "with its command). One core of the 2-core development machine, which is shared and noisy: compare",
-           "ratios within this table. Time: the rearrangement's wall time (stats.json `timings.rearrangement`),",
+           "with its command). One core (threads 1) or both (threads 2) of the 2-core development machine, which is shared",
+           "and noisy: compare ratios within this table. Time: the rearrangement's wall time (stats.json `timings.rearrangement`,",
+           "the settling without the stability check after it),",
            "median of the repeats; whole: the wall time of `porepack pack` with the default keys (g(r) included), median of the",
            "repeats. Memory: peak resident set of the process less that of a 100-sphere run "
            f"({base['peak_kB'] / 1024:.0f} MB, the libraries), per sphere.", "",
