@@ -91,12 +91,13 @@ class Settler {
   }
 
   // Finds N_s stable sites for sphere out.sphere and picks site I, into `out`; reads the stream from out.draws_from.
-  void settle(Settled& out, const DrawnStream& drawn) {
+  // `record`: keep its footprint (a sphere settled in its turn, with nothing ahead, needs none).
+  void settle(Settled& out, const DrawnStream& drawn, bool record = true) {
     StreamReader draws(drawn, out.draws_from);
     out_ = &out;
     draws_ = &draws;
     roller_.forget();  // what a gather kept belongs to another sphere's footprint
-    roller_.record(recording_ ? &out.footprint : nullptr);
+    roller_.record(recording_ && record ? &out.footprint : nullptr);
     try {
       out.end = find_site() ? Settled::End::registered : Settled::End::removed;
     } catch (const common::SettingError&) {
@@ -348,6 +349,10 @@ class Rearranger {
     // sphere's reach; so the window follows the share of settlings made again (bench/threads.py).
     const std::size_t most = threads_ == 1 ? 1 : static_cast<std::size_t>(kMostAheadPerThread * threads_);
     std::size_t window = threads_ == 1 ? 1 : static_cast<std::size_t>(2 * threads_);
+    // A domain only a few footprints wide (a sphere reads about (site_spread + 1.5) d_c about its start each way) would
+    // have nearly every sphere ahead come to rest where the next reads: one at a time from the start there.
+    const double reach = 2 * (spec_.site_spread + 1.5) * d_c_;
+    if (packing_.domain.size_x * packing_.domain.size_y < 4 * reach * reach) window = 1;
     std::uint64_t period_settled = 0, period_again = 0, serial_since = 0;
     std::vector<Settled> slots(most, Settled(packing_.domain.size_x, packing_.domain.size_y));
     std::vector<std::unique_ptr<Settler>> settlers;
@@ -378,7 +383,7 @@ class Rearranger {
       period_settled += todo.size();
       drawn_.draw_until(from + reserve);
       if (todo.size() == 1) {
-        settlers[0]->settle(slots[todo[0] % most], drawn_);
+        settlers[0]->settle(slots[todo[0] % most], drawn_, window > 1);
       } else {
         std::atomic<std::size_t> claimed{0};
         crew.run([&](int t) {

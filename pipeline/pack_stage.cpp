@@ -264,8 +264,10 @@ std::vector<std::string> summary_lines(const analysis::Measurements& m, const io
     std::string kinds;
     for (const auto& [k, v] : r->registered) kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", v, k);
     out.push_back(fmt::format("registered              {}", kinds));
-    out.push_back(fmt::format("rearrangement           {} moves, {} kicks, {} spheres shrunk ({:.3g}% of the volume)", r->moves, r->kicks,
-                              r->shrunk_spheres, 100 * r->volume_lost_fraction));
+    out.push_back(fmt::format("rearrangement           {} moves, {} kicks, {} spheres shrunk ({:.3g}% of the volume), on {}", r->moves,
+                              r->kicks, r->shrunk_spheres, 100 * r->volume_lost_fraction,
+                              r->threads == 1 ? std::string("1 thread")
+                                              : fmt::format("{} threads ({} settlings ahead of their turn made again)", r->threads, r->settled_again)));
     out.push_back(fmt::format("stability check         {} spheres break their rule{}", r->stability_violations,
                               r->removed ? fmt::format(", {} spheres removed", r->removed) : std::string()));
   }

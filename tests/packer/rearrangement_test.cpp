@@ -83,7 +83,8 @@ TEST(Rearrangement, SizeClassesGiveTheSamePacking) {
 
 // Spheres settled on threads ahead of their turn give the one thread's packing bit for bit, with the same counts,
 // on scenes whose spheres are kicked, shrink, bridge, rest in saddles and stop early (I = 1), in a domain wide
-// enough that most settlings ahead stand and in one so narrow that many are made again.
+// enough that most settlings ahead stand and in one so narrow that many are made again. (Narrower still, the
+// spheres are settled one at a time from the start.)
 TEST(Rearrangement, AnyNumberOfThreadsGivesTheSamePacking) {
   struct Case {
     const char* name;
@@ -92,7 +93,7 @@ TEST(Rearrangement, AnyNumberOfThreadsGivesTheSamePacking) {
   };
   const Case cases[] = {{"sigma 0.5, rcp-like", 0.5, 40, 0.45, 3000, 5, 5},
                         {"sigma 0.5, I = 1 of 5", 0.5, 40, 0.5, 3000, 5, 1},
-                        {"uniform, phi_0 = 0.3, narrow", 0.0, 7, 0.3, 800, 3, 2},
+                        {"uniform, phi_0 = 0.3, narrow", 0.0, 21, 0.3, 2000, 3, 2},  // just wide enough to settle ahead
                         {"sigma 0.8, saddles", 0.8, 30, 0.45, 2000, 3, 3}};
   std::map<std::string, std::uint64_t> rules;
   std::uint64_t kicks = 0, shrinks = 0, stopped = 0, again = 0;
@@ -124,6 +125,9 @@ TEST(Rearrangement, AnyNumberOfThreadsGivesTheSamePacking) {
       EXPECT_EQ(stats[t].stopped_descents, stats[0].stopped_descents) << c.name;
       EXPECT_EQ(stats[t].total.lateral_rms, stats[0].total.lateral_rms) << c.name;
       again += stats[t].settled_again;
+      if (c.width < 30) {
+        EXPECT_GT(stats[t].settled_again, static_cast<std::uint64_t>(c.count / 20)) << c.name;
+      }
     }
     EXPECT_EQ(stats[0].settled_again, 0u);
     for (const auto& [rule, n] : stats[0].registered) rules[rule] += n;
