@@ -350,9 +350,10 @@ class Rearranger {
     const std::size_t most = threads_ == 1 ? 1 : static_cast<std::size_t>(kMostAheadPerThread * threads_);
     std::size_t window = threads_ == 1 ? 1 : static_cast<std::size_t>(2 * threads_);
     // A domain only a few footprints wide (a sphere reads about (site_spread + 1.5) d_c about its start each way) would
-    // have nearly every sphere ahead come to rest where the next reads: one at a time from the start there.
+    // have most spheres ahead come to rest where the next reads: one at a time from the start there (measured: half
+    // of them at 6 d_c, a tenth at 8.3 d_c, a box (2 site_spread + 3) d_c wide being 5 d_c at the default).
     const double reach = 2 * (spec_.site_spread + 1.5) * d_c_;
-    if (packing_.domain.size_x * packing_.domain.size_y < 4 * reach * reach) window = 1;
+    if (packing_.domain.size_x * packing_.domain.size_y < 2 * reach * reach) window = 1;
     std::uint64_t period_settled = 0, period_again = 0, serial_since = 0;
     std::vector<Settled> slots(most, Settled(packing_.domain.size_x, packing_.domain.size_y));
     std::vector<std::unique_ptr<Settler>> settlers;
