@@ -25,18 +25,22 @@ std::string write_failure(const std::filesystem::path& file, int error_number) {
 void write_file(const std::filesystem::path& file, std::string_view text, bool executable) {
   const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, executable ? 0777 : 0666);
   if (fd < 0) throw InternalError(write_failure(file, errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int e = n < 0 ? errno : ENOSPC;  // a write of 0 bytes to a regular file means no room
-      ::close(fd);
-      throw InternalError(write_failure(file, e));
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int e = write_all(fd, text); e != 0) {
+    ::close(fd);
+    throw InternalError(write_failure(file, e));
   }
   if (::close(fd) != 0) throw InternalError(write_failure(file, errno));
+}
+
+int write_all(int fd, std::string_view bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : ENOSPC;  // a write of 0 bytes to a regular file means no room
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
 }
 
 void write_file_atomically(const std::filesystem::path& file, std::string_view text) {

@@ -17,6 +17,10 @@ void write_file(const std::filesystem::path& file, std::string_view text, bool e
 /// `file` as it was and no temporary.
 void write_file_atomically(const std::filesystem::path& file, std::string_view text);
 
+/// Writes all of `bytes` to the open file `fd`, retrying short writes and EINTR: 0, or the errno of the write that
+/// failed (ENOSPC for a write of 0 bytes, which on a regular file means no room).
+int write_all(int fd, std::string_view bytes);
+
 /// The whole text of `file`, or none if it cannot be opened.
 std::optional<std::string> read_text_file(const std::filesystem::path& file);
 

@@ -79,19 +79,9 @@ class CheckedFileBuffer : public std::streambuf {
 
  private:
   void drain() {
-    const char* p = pbase();
-    auto left = static_cast<std::size_t>(pptr() - pbase());
+    const auto left = static_cast<std::size_t>(pptr() - pbase());
     position_ += static_cast<off_type>(left);
-    while (left > 0 && error_ == 0) {
-      const ssize_t n = ::write(fd_, p, left);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        error_ = n < 0 ? errno : ENOSPC;  // a write of 0 bytes to a regular file means no room
-        break;
-      }
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
+    if (error_ == 0) error_ = common::write_all(fd_, {pbase(), left});
     setp(buffer_.data(), buffer_.data() + buffer_.size());
   }
 

@@ -38,7 +38,7 @@ void DrawnStream::forget_before(std::uint64_t first) {
 }
 
 gsl_rng* DrawnStream::clone_generator() const {
-  gsl_rng* r = gsl_rng_clone(const_cast<RandomStream&>(rng_).get());
+  gsl_rng* r = gsl_rng_clone(rng_.get());
   if (!r) throw std::bad_alloc();
   return r;
 }

@@ -22,6 +22,7 @@ class RandomStream {
   /// Uniform on (0, 1): never exactly 0, for inverse-CDF sampling.
   double uniform_open() { return gsl_rng_uniform_pos(rng_.get()); }
   gsl_rng* get() { return rng_.get(); }
+  const gsl_rng* get() const { return rng_.get(); }
 
  private:
   struct Free {

@@ -1,23 +1,20 @@
 #include "packer/rearrangement.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <functional>
 #include <limits>
-#include <numbers>
 #include <memory>
+#include <numbers>
 #include <numeric>
-#include <optional>
 #include <stdexcept>
-
-#include <atomic>
 #include <thread>
 
 #include <fmt/format.h>
 
 #include "common/error.hpp"
-
 #include "common/interrupt.hpp"
 #include "common/machine.hpp"
 #include "common/progress.hpp"
@@ -86,9 +83,9 @@ struct Setting {
 class Settler {
  public:
   Settler(const Setting& setting, bool record)
-      : set_(setting), roller_(setting.grid, RollingSpec{StabilityRules{setting.spec.small_radius, setting.spec.bridging}}) {
-    if (record) recording_ = true;
-  }
+      : set_(setting),
+        roller_(setting.grid, RollingSpec{StabilityRules{setting.spec.small_radius, setting.spec.bridging}}),
+        recording_(record) {}
 
   // Finds N_s stable sites for sphere out.sphere and picks site I, into `out`; reads the stream from out.draws_from.
   // `record`: keep its footprint (a sphere settled in its turn, with nothing ahead, needs none).
@@ -239,7 +236,7 @@ class Settler {
 
   const Setting& set_;
   Roller roller_;
-  bool recording_ = false;
+  bool recording_;  // footprints kept (more than one thread)
   std::vector<RollResult> sites_;  // find_site()'s sites and their heights
   std::vector<double> heights_;
   Settled* out_ = nullptr;       // the sphere being settled
@@ -265,9 +262,7 @@ class Crew {
     for (auto& t : others_) t.join();
   }
   // Runs task(t) on every thread t (the caller's is 0) and returns when all have; rethrows the first error.
-  template <class F>
-  void run(F&& task) {
-    std::function<void(int)> f = std::forward<F>(task);
+  void run(const std::function<void(int)>& f) {
     task_ = &f;
     busy_.store(static_cast<int>(others_.size()), std::memory_order_relaxed);
     round_.fetch_add(1, std::memory_order_release);
@@ -337,7 +332,8 @@ class Rearranger {
         r_max_(max_radius(packing)),
         d_c_(contact_cell_edge(r_max_)),
         grid_(make_grid(packing, work_, r_max_, spec.size_classes)),
-        setting_{packing.domain, spec, work_, grid_, r_max_, d_c_, packing_moves_} {}
+        setting_{packing.domain, spec, work_, grid_, r_max_, d_c_,
+                 kFreeMoves + kMovesPerSphereAndSite * work_.size() * static_cast<std::uint64_t>(spec.stable_sites)} {}
 
   RearrangementStats run(std::vector<SupportKind>& kinds) {
     auto& sp = packing_.spheres;
@@ -485,7 +481,7 @@ class Rearranger {
     // The packing's move budget is checked before every move: crossed with the count now known, the sequential run
     // stops there, and an error on the budget is word for word the sequential one only with the exact count.
     if (s.end == Settled::End::error && s.over_budget) return s.moves_before == committed_moves_;
-    return committed_moves_ + s.moves_made <= packing_moves_;
+    return committed_moves_ + s.moves_made <= setting_.packing_moves;
   }
 
   void commit(const Settled& s, std::vector<SupportKind>& kind, std::vector<bool>& removed) {
@@ -551,7 +547,6 @@ class Rearranger {
   std::vector<Sphere> work_;          // the spheres in that order; the grid's ids index it
   double r_max_, d_c_;
   SizeClassGrid grid_;
-  std::uint64_t packing_moves_ = kFreeMoves + kMovesPerSphereAndSite * work_.size() * static_cast<std::uint64_t>(spec_.stable_sites);
   Setting setting_;
   RearrangementStats stats_;
   TravelSums travel_[4];            // freeing, descent, choice, total (RearrangementStats::Travel)

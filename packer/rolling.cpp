@@ -495,10 +495,6 @@ bool Roller::overlaps(const Vec3& p, double r, double tolerance, Vec3& push) {
 
 void Roller::record(Footprint* footprint) { scratch_->footprint = footprint; }
 
-void Roller::forget() {
-  scratch_->near_count = 0;
-  scratch_->near_r = -1;
-  scratch_->near_lo = Vec3::Constant(kInf), scratch_->near_hi = Vec3::Constant(-kInf);
-}
+void Roller::forget() { scratch_->near_r = -1; }  // no radius: the next Descent finds the kept gather stale
 
 }  // namespace porepack::packer
