@@ -104,7 +104,7 @@ MeshInfo mesh_info(const meshing::MeshPlan& plan) {
 }  // namespace
 
 json box_json(const CaseInfo& c) {
-  json box = {{"lo", c.box_lo}, {"hi", c.box_hi}, {"volume", c.box_volume}};
+  json box = {{"lo", c.box_lo}, {"hi", c.box_hi}, {"volume", c.box_volume}, {"z_faces", c.z_periodic ? "periodic" : "mirror"}};
   if (const auto& f = c.face_clearance)
     box["face_clearance"] = {{"x", optional_number((*f)[0])}, {"y", optional_number((*f)[1])}, {"z", optional_number((*f)[2])},
                              {"tiling_gap", optional_number((*f)[3])}, {"surface_cells", optional_number(c.face_clearance_cells)}};
@@ -148,6 +148,7 @@ CaseInfo case_info_from_json(const json& j) {
   c.box_lo = box.value("lo", c.box_lo);
   c.box_hi = box.value("hi", c.box_hi);
   c.box_volume = box.at("volume");
+  c.z_periodic = box.value("z_faces", std::string("periodic")) != "mirror";  // cases written before z_faces are periodic
   if (box.contains("face_clearance")) {
     const auto& f = box["face_clearance"];
     c.face_clearance = std::array<std::optional<double>, 4>{number_or_none(f, "x"), number_or_none(f, "y"), number_or_none(f, "z"),
@@ -207,6 +208,7 @@ CaseInfo case_info(const meshing::MeshPlan& plan, const meshing::TriangleSurface
   c.box_lo = {plan.box.lo.x(), plan.box.lo.y(), plan.box.lo.z()};
   c.box_hi = {plan.box.hi.x(), plan.box.hi.y(), plan.box.hi.z()};
   c.box_volume = plan.box.volume();
+  c.z_periodic = plan.box.z_periodic;
   if (const auto& f = plan.face_clearance) {
     c.face_clearance = std::array<std::optional<double>, 4>{finite(f->faces[0]), finite(f->faces[1]), finite(f->faces[2]), finite(f->tiling_gap)};
     c.face_clearance_cells = finite(f->overall() / plan.surface_cell);

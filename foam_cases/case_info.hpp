@@ -58,6 +58,7 @@ struct CaseInfo {
   CaseFacts facts;
   std::array<double, 3> box_lo{}, box_hi{};  ///< (m)
   double box_volume = 0;                     ///< (m^3)
+  bool z_periodic = true;                    ///< the top and bottom: periodic, or mirror planes ([mesh] z_faces)
   /// Distances (m) from the faces to the nearest sphere tangent or contact (x, y, z, the z tiling's gap), none where
   /// infinite; and the smallest in surface cells. Absent for a lattice.
   std::optional<std::array<std::optional<double>, 4>> face_clearance;

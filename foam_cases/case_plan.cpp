@@ -105,7 +105,8 @@ CasePlan plan_case(const scene::Scene& scene, const packer::Packing& packing, co
     // chosen where the faces are clearest.
     for (const double z0 : floors) {
       try {
-        const auto [box, clearance] = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0);
+        const auto [box, clearance] = meshing::clearest_box(spheres, meshing::Vec3(sc.domain.size_x, sc.domain.size_y, h), sc.mesh.box_xy, z0,
+                                                              sc.mesh.z_faces == scene::ZFaces::periodic);
         boxes.push_back(box);
         clearances.emplace_back(clearance);
       } catch (const common::SettingError& e) {

@@ -115,15 +115,17 @@ void check_fits_machine(const CasePlan& plan, double available_bytes, bool clust
 std::vector<std::string> box_lines(const meshing::MeshPlan& plan, const meshing::TriangleSurface& surface) {
   std::vector<std::string> out;
   const auto size = plan.box.size();
-  out.push_back(fmt::format("  box {:.6g} x {:.6g} x {:.6g} m from ({:.6g}, {:.6g}, {:.6g}) m, periodic along x, y and z", size.x(), size.y(),
-                            size.z(), plan.box.lo.x(), plan.box.lo.y(), plan.box.lo.z()));
+  const bool z_periodic = plan.box.z_periodic;
+  out.push_back(fmt::format("  box {:.6g} x {:.6g} x {:.6g} m from ({:.6g}, {:.6g}, {:.6g}) m, {}", size.x(), size.y(), size.z(), plan.box.lo.x(),
+                            plan.box.lo.y(), plan.box.lo.z(),
+                            z_periodic ? "periodic along x, y and z" : "periodic along x and y, its top and bottom mirror planes"));
   if (const auto& c = plan.face_clearance)
-    out.push_back(fmt::format("  its faces pass {:.2f}, {:.2f}, {:.2f} surface cells (x, y, z) from the nearest sphere tangent or contact; "
-                              "the z tiling's tightest gap is {:.2f}",
+    out.push_back(fmt::format("  its faces pass {:.2f}, {:.2f}, {:.2f} surface cells (x, y, z) from the nearest sphere tangent or contact{}",
                               c->faces[0] / plan.surface_cell, c->faces[1] / plan.surface_cell, c->faces[2] / plan.surface_cell,
-                              c->tiling_gap / plan.surface_cell));
-  out.push_back(fmt::format("  {} spheres centred in the box, {} with their images; D = {:.6g} m; {} contacts ({}; solid volume {:+.3f}%)",
-                            plan.tile.spheres.size(), plan.spheres.size(), plan.diameter, plan.tile.contacts,
+                              z_periodic ? fmt::format("; the z tiling's tightest gap is {:.2f}", c->tiling_gap / plan.surface_cell) : ""));
+  out.push_back(fmt::format("  {} spheres {}, {} with their images; D = {:.6g} m; {} contacts ({}; solid volume {:+.3f}%)",
+                            plan.tile.spheres.size(), z_periodic ? "centred in the box" : "meet the box", plan.spheres.size(), plan.diameter,
+                            plan.tile.contacts,
                             meshing::to_string(plan.spec.contacts), 100 * (plan.tile.solid_volume_treated / plan.tile.solid_volume_packed - 1)));
   out.push_back(fmt::format("  background {} x {} x {} cells, refinement level {}: {:.4g} surface cells per D; {} triangles", plan.cells[0],
                             plan.cells[1], plan.cells[2], plan.spec.refinement, plan.diameter / plan.surface_cell, surface.triangles.size()));

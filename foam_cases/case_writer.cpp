@@ -64,10 +64,17 @@ std::string block_mesh_dict(const meshing::MeshPlan& plan) {
 
 // Couples the faces of the box once snappyHexMesh has meshed it with plain patches: cyclicAMI, since
 // the two sides of a pair no longer match face for face (docs/meshing.md, "Meshing on MPI ranks").
+// Mirror z faces become `symmetry` patches: snapping moves some of their points off the plane, and
+// `symmetryPlane` assumes one normal for the whole patch.
 std::string create_patch_dict(const meshing::MeshPlan& plan) {
   std::string patches;
   const Vec3 size = plan.box.size();
-  for (int a = 0; a < 3; ++a) {
+  if (!plan.box.z_periodic)
+    for (const char* side : {"min", "max"})
+      patches += fmt::format("    {{\n        name z_{0};\n        patchInfo\n        {{\n            type symmetry;\n        }}\n"
+                             "        constructFrom patches;\n        patches (z_{0}_open);\n    }}\n",
+                             side);
+  for (int a = 0; a < (plan.box.z_periodic ? 3 : 2); ++a) {
     Vec3 sep = Vec3::Zero();
     sep[a] = size[a];
     for (const auto& [self, other, sign] : {std::tuple{"min", "max", 1.0}, std::tuple{"max", "min", -1.0}})
@@ -268,7 +275,7 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
   std::string readme = fmt::format(
       "# OpenFOAM case written by porepack\n\n"
       "Steady {} flow (simpleFoam, SIMPLEC, laminar) through the pore space of a {:.4g} x {:.4g} x {:.4g} m box of "
-      "spheres, periodic along every axis (three cyclicAMI pairs, coupled by createPatch after meshing), driven by `meanVelocityForce`: a uniform pressure "
+      "spheres, {}, driven by `meanVelocityForce`: a uniform pressure "
       "gradient that holds the mean interstitial velocity at Ubar. No inlet or outlet.\n\n"
       "    ./Allrun [-np N]              # mesh, then simpleFoam, serially or on N MPI ranks\n"
       "                                  # (on N ranks the mesh and fields stay in processor*/: open the case in\n"
@@ -281,7 +288,11 @@ void write_case(const fs::path& dir, const meshing::MeshPlan& plan, const meshin
       "Re = rho U_s D / mu = {:g} with D = {:.6g} m, the mean diameter of the spheres centred in the box.{}\n\n"
       "`case.json` has the numbers `porepack permeability` needs; `scene.toml` is the scene that made the case; "
       "`spheres.vtp` is the surface for ParaView.\n",
-      flow.creeping() ? "creeping" : "laminar", size.x(), size.y(), size.z(), along, re, plan.diameter,
+      flow.creeping() ? "creeping" : "laminar", size.x(), size.y(), size.z(),
+      plan.box.z_periodic ? "periodic along every axis (three cyclicAMI pairs, coupled by createPatch after meshing)"
+                          : "periodic along x and y (two cyclicAMI pairs, coupled by createPatch after meshing), its top and bottom "
+                            "symmetry planes that cut the packing's spheres as they are ([mesh] z_faces = \"mirror\")",
+      along, re, plan.diameter,
       coarse ? " coarse/ is the same box with cells twice as large: k is extrapolated to h -> 0 from the two." : "");
   write_text(dir / "README.md", readme);
 }

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "analysis/porosity.hpp"
+
 namespace porepack::meshing {
 namespace {
 
@@ -33,6 +35,7 @@ struct Pair {
 std::vector<Pair> overlapping_pairs(const std::vector<PlacedSphere>& s, const Box& box, double tolerance) {
   std::vector<Pair> pairs;
   const Vec3 size = box.size();
+  const int kz = box.z_periodic ? 2 : 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (std::size_t j = i; j < s.size(); ++j) {
       const double reach = (s[i].radius + s[j].radius) * (1 + tolerance);
@@ -41,7 +44,7 @@ std::vector<Pair> overlapping_pairs(const std::vector<PlacedSphere>& s, const Bo
       const Vec3 direct = s[j].centre - s[i].centre;
       for (int a = -2; a <= 2; ++a) {
         for (int b = -2; b <= 2; ++b) {
-          for (int c = -2; c <= 2; ++c) {
+          for (int c = -kz; c <= kz; ++c) {
             // A sphere and its own image: count each pair of images once (the shift, not its negative).
             if (i == j && (a < 0 || (a == 0 && (b < 0 || (b == 0 && c <= 0))))) continue;
             const Vec3 d = direct + Vec3(a * size.x(), b * size.y(), c * size.z());
@@ -54,10 +57,17 @@ std::vector<Pair> overlapping_pairs(const std::vector<PlacedSphere>& s, const Bo
   return pairs;
 }
 
-double solid_volume(const std::vector<PlacedSphere>& s, const std::vector<Pair>& pairs) {
+// The solid in the box: with a periodic z, one period of it; without, the balls cut by the z faces, and
+// each lens counted where the middle of its pair's centres lies in the slab (a lens cut by a face is
+// counted whole or not at all: exact contacts have none, treated ones are thin).
+double solid_volume(const std::vector<PlacedSphere>& s, const std::vector<Pair>& pairs, const Box& box) {
   double v = 0;
-  for (const auto& p : s) v += ball_volume(p.radius);
-  for (const auto& p : pairs) v -= lens_volume(s[p.i].radius, s[p.j].radius, p.d.norm());
+  for (const auto& p : s)
+    v += box.z_periodic ? ball_volume(p.radius) : analysis::slab_solid_volume({p.centre, p.radius}, {box.lo.z(), box.hi.z()});
+  for (const auto& p : pairs) {
+    const double mid = s[p.i].centre.z() + 0.5 * p.d.z();
+    if (box.z_periodic || (mid >= box.lo.z() && mid < box.hi.z())) v -= lens_volume(s[p.i].radius, s[p.j].radius, p.d.norm());
+  }
   return v;
 }
 
@@ -93,13 +103,13 @@ TreatedTile treat_contacts(const std::vector<PlacedSphere>& tile, const Box& box
     throw std::invalid_argument(fmt::format("contact change must be in (0, 1), got {}", change));
   TreatedTile out;
   const auto packed_pairs = overlapping_pairs(tile, box, tolerance);
-  out.solid_volume_packed = solid_volume(tile, packed_pairs);
+  out.solid_volume_packed = solid_volume(tile, packed_pairs, box);
   out.contacts = packed_pairs.size();
   out.spheres = tile;
   if (treatment == ContactTreatment::shrink || treatment == ContactTreatment::enlarge) {
     const double f = treatment == ContactTreatment::shrink ? 1 - change : 1 + change;
     for (auto& s : out.spheres) s.radius *= f;
-    out.solid_volume_treated = solid_volume(out.spheres, overlapping_pairs(out.spheres, box, 0));
+    out.solid_volume_treated = solid_volume(out.spheres, overlapping_pairs(out.spheres, box, 0), box);
     return out;
   }
   out.solid_volume_treated = out.solid_volume_packed;
@@ -112,7 +122,9 @@ TreatedTile treat_contacts(const std::vector<PlacedSphere>& tile, const Box& box
       if (!(dist > 0)) continue;  // coincident centres: one sphere hides the other, nothing to bridge
       Bridge br{a.centre, a.centre + p.d, rho, {0, 0, 0}};
       out.bridges.push_back(br);
-      out.solid_volume_treated += std::max(0.0, kPi * rho * rho * dist - half_cylinder_in_ball(rho, a.radius) -
+      const double mid = a.centre.z() + 0.5 * p.d.z();  // counted as its pair's lens is
+      if (box.z_periodic || (mid >= box.lo.z() && mid < box.hi.z()))
+        out.solid_volume_treated += std::max(0.0, kPi * rho * rho * dist - half_cylinder_in_ball(rho, a.radius) -
                                                     half_cylinder_in_ball(rho, b.radius));
     }
   }
@@ -121,11 +133,12 @@ TreatedTile treat_contacts(const std::vector<PlacedSphere>& tile, const Box& box
 
 std::vector<Bridge> bridge_images_meeting_box(const std::vector<Bridge>& bridges, const Box& box) {
   const Vec3 size = box.size();
+  const int kz = box.z_periodic ? 1 : 0;
   std::vector<Bridge> out;
   for (const auto& b : bridges) {
     for (int i = -1; i <= 1; ++i) {
       for (int j = -1; j <= 1; ++j) {
-        for (int k = -1; k <= 1; ++k) {
+        for (int k = -kz; k <= kz; ++k) {
           const Vec3 shift(i * size.x(), j * size.y(), k * size.z());
           const Vec3 lo = b.a.cwiseMin(b.b) + shift - Vec3::Constant(b.radius);
           const Vec3 hi = b.a.cwiseMax(b.b) + shift + Vec3::Constant(b.radius);

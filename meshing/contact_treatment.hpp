@@ -32,14 +32,16 @@ struct TreatedTile {
   std::vector<PlacedSphere> spheres;  ///< the tile's spheres, radii changed by the treatment
   std::vector<Bridge> bridges;        ///< in tile coordinates (a inside the tile)
   std::size_t contacts = 0;           ///< pairs with gap <= tolerance (r_i + r_j), as packed
-  double solid_volume_packed = 0;     ///< m^3 of solid in one period of the box, as packed
+  double solid_volume_packed = 0;     ///< m^3 of solid in one period of the box (between its mirror faces), as packed
   double solid_volume_treated = 0;    ///< the same after the treatment
 };
 
 /// Applies `treatment` to the tile. `change` is the radius fraction (shrink, enlarge) or the bridge
 /// radius over the smaller sphere's (bridge); `tolerance` the relative gap counted as contact.
 /// Solid volumes are exact for pairwise overlaps (sphere volumes minus lenses, plus the part of each
-/// bridge outside its two spheres); a point inside three spheres at once is counted twice.
+/// bridge outside its two spheres); a point inside three spheres at once is counted twice. Between
+/// mirror faces (box.z_periodic false) the spheres are cut by the faces, and a lens or bridge counts
+/// where the middle of its pair lies.
 TreatedTile treat_contacts(const std::vector<PlacedSphere>& tile, const Box& box, ContactTreatment treatment, double change,
                            double tolerance);
 

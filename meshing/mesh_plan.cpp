@@ -79,11 +79,17 @@ MeshPlan plan_mesh(const std::vector<packer::Sphere>& spheres, const Box& box, c
   plan.box = box;
   plan.spec = spec;
   const auto tile = periodic_tile(spheres, box);
-  if (tile.empty())
-    throw common::SettingError("mesh", "box_z", fmt::format("the sample box z = [{}, {}] m holds no sphere centre", box.lo.z(), box.hi.z()));
+  // D and d_32 of the spheres centred in the box, whether or not its z faces are periodic.
   double sum_d = 0, sum_r2 = 0, sum_r3 = 0;
-  for (const auto& s : tile) sum_d += 2 * s.radius, sum_r2 += s.radius * s.radius, sum_r3 += s.radius * s.radius * s.radius;
-  plan.diameter = sum_d / static_cast<double>(tile.size());
+  std::size_t centred = 0;
+  for (const auto& s : tile) {
+    if (!centred_in(s, box)) continue;
+    ++centred;
+    sum_d += 2 * s.radius, sum_r2 += s.radius * s.radius, sum_r3 += s.radius * s.radius * s.radius;
+  }
+  if (centred == 0)
+    throw common::SettingError("mesh", "box_z", fmt::format("the sample box z = [{}, {}] m holds no sphere centre", box.lo.z(), box.hi.z()));
+  plan.diameter = sum_d / static_cast<double>(centred);
   plan.sauter_diameter = 2 * sum_r3 / sum_r2;
   plan.surface_cell = plan.diameter / spec.cells_per_diameter;
   const double background = plan.surface_cell * std::ldexp(1.0, spec.refinement);

@@ -38,8 +38,8 @@ struct MeshPlan {
   std::array<int, 3> cells{1, 1, 1};  ///< background (blockMesh) cells along x, y, z
   Vec3 background_cell = Vec3::Zero(); ///< their size (m)
   double surface_cell = 0;            ///< cell size at the spheres after refinement (m)
-  double diameter = 0;                ///< D: number mean diameter of the tile's spheres (m), as packed
-  double sauter_diameter = 0;         ///< d_32 = 2 sum r^3 / sum r^2 of the tile's spheres (m), as packed
+  double diameter = 0;                ///< D: number mean diameter of the spheres centred in the box (m), as packed
+  double sauter_diameter = 0;         ///< d_32 = 2 sum r^3 / sum r^2 of the spheres centred in the box (m), as packed
   MeshSpec spec;
   TreatedTile tile;                   ///< the tile's spheres and bridges after the contact treatment
   std::vector<PlacedSphere> spheres;  ///< every image of those that meets the box

@@ -11,9 +11,11 @@
 
 namespace porepack::meshing {
 
-/// An axis-aligned box [lo, hi] (m). The flow case is periodic with the box's size along every axis.
+/// An axis-aligned box [lo, hi] (m). The flow case is periodic with the box's size along x and y, and
+/// along z too unless `z_periodic` is false: then its top and bottom are mirror planes ([mesh] z_faces).
 struct Box {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  bool z_periodic = true;
   Vec3 size() const { return hi - lo; }
   double volume() const { return size().prod(); }
 };
@@ -26,14 +28,19 @@ struct PlacedSphere {
   std::array<int, 3> shift{0, 0, 0};  ///< periods added along x, y, z (0, 0, 0: the sphere itself)
 };
 
-/// The periodic tile of the box: the spheres whose centre lies in it (x and y wrapped into the
-/// box's period, which must be the packing's lateral period; z in [lo.z, hi.z)), each once.
-/// Along z the sample is made periodic with the box's height: the spheres cut by the top and bottom
-/// faces are replaced by the images of those across the other face (docs/meshing.md says what this
-/// costs). A sphere wider than the box is a common::SettingError naming [mesh] box_z.
+/// The periodic tile of the box, each sphere once, x and y wrapped into the box's period (which must be
+/// the packing's lateral period). With z_periodic: the spheres whose centre lies in it (z in
+/// [lo.z, hi.z)); along z the sample is made periodic with the box's height: the spheres cut by the top
+/// and bottom faces are replaced by the images of those across the other face (docs/meshing.md says
+/// what this costs). Without: every sphere that meets the open slab lo.z < z < hi.z, as packed; the
+/// faces cut them. A sphere wider than a periodic side of the box is a common::SettingError naming [mesh] box_z.
 std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spheres, const Box& box);
 
-/// Every image (shifts -1..1 along each axis, periods the box's size) of the tile's spheres that meets
+/// Whether a tile sphere's centre lies in the box (z in [lo.z, hi.z)): the spheres that D, the box's
+/// mean diameter, counts; with a periodic z every tile sphere.
+inline bool centred_in(const PlacedSphere& s, const Box& box) { return s.centre.z() >= box.lo.z() && s.centre.z() < box.hi.z(); }
+
+/// Every image (shifts -1..1 along each periodic axis, periods the box's size) of the tile's spheres that meets
 /// the closed box, or the box grown by `margin` (m, below the box's size) on every side.
 std::vector<PlacedSphere> images_meeting_box(const std::vector<PlacedSphere>& tile, const Box& box, double margin = 0);
 
@@ -53,7 +60,7 @@ inline bool stands_for_packing(double box, double bulk) { return bulk < 0 || std
 /// box is centred. Empty if they do not fit (count * height > z_hi - z_lo) or count < 1.
 std::vector<double> stacked_floors(double z_lo, double z_hi, double height, int count);
 
-/// The vector from a to b, each component wrapped to the nearest periodic image (periods = box size).
+/// The vector from a to b, each periodic component wrapped to the nearest image (periods = box size).
 Vec3 minimum_image(const Vec3& a, const Vec3& b, const Box& box);
 
 /// How clear of trouble the faces of a box are. Where a face grazes a sphere (cuts off a cap thinner
@@ -72,13 +79,14 @@ struct FaceClearance {
 /// than `near_gap` times their radii sum.
 FaceClearance face_clearance(const std::vector<packer::Sphere>& spheres, const Box& box, double near_gap = 0.05);
 
-/// The box of `size` from height `z0` whose lateral faces are clearest (the largest
-/// FaceClearance::faces along x and y): lo.x and lo.y over the lateral period (whose size they must
-/// be) unless `xy` fixes them. The packing is periodic laterally, so every lateral origin samples it
+/// The box of `size` from height `z0` (periodic along z or not, `z_periodic`) whose lateral faces are
+/// clearest (the largest FaceClearance::faces along x and y): lo.x and lo.y over the lateral period
+/// (whose size they must be) unless `xy` fixes them. The packing is periodic laterally, so every lateral origin samples it
 /// equally; the choice uses no mesh size, so every resolution of a scene meshes the same box. The
 /// height is the caller's: the clearest heights are loose seams (docs/meshing.md). No sphere centre in the box is a
 /// common::SettingError naming [mesh] box_z.
 std::pair<Box, FaceClearance> clearest_box(const std::vector<packer::Sphere>& spheres, const Vec3& size,
-                                           std::optional<std::array<double, 2>> xy, double z0, double near_gap = 0.05);
+                                           std::optional<std::array<double, 2>> xy, double z0, bool z_periodic = true,
+                                           double near_gap = 0.05);
 
 }  // namespace porepack::meshing

@@ -658,6 +658,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                     sc.domain.size_x, sc.domain.size_y, (*xy)[0], (*xy)[1]));
     m.box_xy = std::array<double, 2>{(*xy)[0], (*xy)[1]};
   }
+  m.z_faces = me.choice_of_or_default<ZFaces>();
+  if (m.z_faces == ZFaces::mirror) {
+    if (lattice) me.fail("z_faces", "\"mirror\" does not apply to a lattice: its box is its period, periodic along z");
+    if (f.tensor || f.direction == Axis::z)
+      me.fail("z_faces", "\"mirror\" closes the box's top and bottom, so no flow crosses them: give [flow] direction = \"x\" or \"y\" "
+                         "(and no tensor), or z_faces = \"periodic\"");
+  }
   m.cells_per_diameter = me.number("cells_per_diameter").value_or(acc.cells_per_diameter);
   m.refinement = static_cast<int>(me.integer_or_default("refinement"));
   m.contacts = me.choice_of_or_default<Contacts>();
@@ -776,6 +783,7 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     out += "\n[mesh]\n";
     if (m.box_z) out += fmt::format("box_z = [{}, {}]\n", toml_number(m.box_z->first), toml_number(m.box_z->second));
     if (m.box_xy) out += fmt::format("box_xy = [{}, {}]\n", toml_number((*m.box_xy)[0]), toml_number((*m.box_xy)[1]));
+    out += fmt::format("z_faces = {}\n", toml_string(name_of(m.z_faces)));
     if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
     out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(name_of(m.contacts)));
     if (m.contacts != Contacts::exact) out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));

@@ -27,6 +27,7 @@ enum class Preset { rcp, rlp };
 enum class CorrelationModel { exponential };
 enum class Contacts { exact, shrink, enlarge, bridge };
 enum class StlFormat { binary, ascii };
+enum class ZFaces { periodic, mirror };
 enum class Accuracy { draft, standard, fine };
 enum class Axis { x, y, z };
 
@@ -40,6 +41,7 @@ template <> struct ChoiceKey<packer::LatticeKind> { static constexpr const char*
 template <> struct ChoiceKey<CorrelationModel> { static constexpr const char* section = "correlation"; static constexpr const char* key = "model"; };
 template <> struct ChoiceKey<packer::CorrelatedPlacement> { static constexpr const char* section = "correlation"; static constexpr const char* key = "placement"; };
 template <> struct ChoiceKey<Contacts> { static constexpr const char* section = "mesh"; static constexpr const char* key = "contacts"; };
+template <> struct ChoiceKey<ZFaces> { static constexpr const char* section = "mesh"; static constexpr const char* key = "z_faces"; };
 template <> struct ChoiceKey<StlFormat> { static constexpr const char* section = "mesh"; static constexpr const char* key = "stl"; };
 template <> struct ChoiceKey<Accuracy> { static constexpr const char* section = "flow"; static constexpr const char* key = "accuracy"; };
 template <> struct ChoiceKey<Axis> { static constexpr const char* section = "flow"; static constexpr const char* key = "direction"; };
@@ -102,6 +104,7 @@ inline constexpr int kLatticeSnapIterations = 10;
 struct MeshSection {
   std::optional<std::pair<double, double>> box_z;  ///< [z0, z1] (m); default: centred in the bulk window
   std::optional<std::array<double, 2>> box_xy;  ///< lateral origin [x0, y0] (m); default: the clearest (meshing/sample_box.hpp)
+  ZFaces z_faces{};                    ///< the box's top and bottom: periodic (the z tiling) or mirror (symmetry planes)
   double cells_per_diameter = 0;       ///< surface cells per mean diameter; default from [flow] accuracy
   int refinement = 0;                  ///< snappy surface refinement level
   Contacts contacts{};                 ///< exact, shrink, enlarge, bridge

@@ -31,7 +31,7 @@ porepack_test(scene_tests SOURCES scene/scene_test.cpp LIBS porepack::scene GTes
 porepack_test(io_tests SOURCES io/io_test.cpp LIBS porepack::io GTest::gmock LABELS unit)
 porepack_test(cli_tests SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json GTest::gmock LABELS cli)
 add_dependencies(cli_tests porepack)
-porepack_test(meshing_tests SOURCES meshing/meshing_test.cpp LIBS porepack::meshing LABELS unit)
+porepack_test(meshing_tests SOURCES meshing/meshing_test.cpp LIBS porepack::meshing porepack::analysis LABELS unit)
 porepack_test(foam_cases_tests SOURCES foam_cases/case_test.cpp foam_cases/case_plan_test.cpp LIBS porepack::foam_cases porepack::packer nlohmann_json::nlohmann_json GTest::gmock LABELS unit)
 porepack_test(openfoam_tests SOURCES foam_cases/openfoam_test.cpp LIBS nlohmann_json::nlohmann_json LABELS openfoam)
 add_dependencies(openfoam_tests porepack)

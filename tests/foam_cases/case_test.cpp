@@ -77,6 +77,30 @@ TEST(CaseWriter, WritesACompleteCase) {
   EXPECT_NEAR(info["reynolds"].get<double>(), 1e-3, 1e-15);
 }
 
+TEST(CaseWriter, MirrorFacesAreSymmetryPatchesAndTheSidesStayCyclic) {
+  TempDir dir;
+  // Two spheres of a "packing", one cut by the bottom face, one by the top.
+  meshing::Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  box.z_periodic = false;
+  meshing::MeshSpec spec;
+  spec.cells_per_diameter = 8;
+  const auto plan = meshing::plan_mesh({{Vec3(5e-4, 5e-4, 5e-4), 2e-4}, {Vec3(2e-4, 2e-4, -0.5e-4), 1.5e-4}, {Vec3(7e-4, 7e-4, 1.1e-3), 2e-4}}, box, spec);
+  EXPECT_EQ(plan.tile.spheres.size(), 3u);
+  EXPECT_EQ(plan.diameter, 4e-4);  // the one centred in the box
+  CaseFacts facts;
+  write_case(dir.path, plan, meshing::build_surface(plan), FlowSpec{}, false, "# scene\n", facts);
+  const std::string create = slurp(dir.path / "system/createPatchDict");
+  EXPECT_THAT(create, ::testing::HasSubstr("name z_min;\n        patchInfo\n        {\n            type symmetry;"));
+  EXPECT_THAT(create, ::testing::HasSubstr("name z_max;\n        patchInfo\n        {\n            type symmetry;"));
+  EXPECT_THAT(create, ::testing::Not(::testing::HasSubstr("neighbourPatch z_")));
+  EXPECT_THAT(create, ::testing::HasSubstr("neighbourPatch x_max;"));
+  EXPECT_THAT(create, ::testing::HasSubstr("neighbourPatch y_min;"));
+  EXPECT_THAT(slurp(dir.path / "README.md"), ::testing::HasSubstr("symmetry planes"));
+  const auto info = nlohmann::json::parse(slurp(dir.path / "case.json"));
+  EXPECT_EQ(info["box"]["z_faces"], "mirror");
+  EXPECT_FALSE(case_info_from_json(info).z_periodic);
+}
+
 // checkPoreMesh (run_functions) with OpenFOAM replaced by stubs: the first checkMesh reports the
 // line `broken` (none if empty) for a mesh of 100000 cells, of which topoSet finds `bad` to cut; the
 // check after subsetMesh a clean mesh. Returns the exit code.

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <regex>
 #include <sstream>
 #include <tuple>
@@ -149,6 +150,29 @@ TEST_F(OpenFoam, SphereOnThePeriodicCornerGivesTheCentredPermeability) {
   EXPECT_EQ(corner["mesh"]["regions"], 1);
   EXPECT_TRUE(corner["converged"].get<bool>());
   EXPECT_NEAR(corner["permeability"]["m2"].get<double>() / centred["permeability"]["m2"].get<double>(), 1.0, 0.005);
+}
+
+TEST_F(OpenFoam, MirrorFacesOfAMirrorSymmetricColumnGiveThePeriodicPermeability) {
+  // A column of spheres one lattice period apart, the box cut through the gaps with a sphere centred in
+  // it: the mirror image of the box about its faces is the periodic array again, so mirror faces
+  // ([mesh] z_faces = "mirror", symmetry patches) and periodic ones must give the same k.
+  std::ofstream(dir_ / "column.toml") << "[domain]\nsize = [2.3e-4, 2.3e-4]\n[sizes]\ndistribution = \"uniform\"\nmedian_radius = 1e-4\n"
+                                         "[packing]\ncount = 12\n";
+  ASSERT_EQ(sh(std::string(POREPACK_BINARY) + " -q pack " + (dir_ / "column.toml").string() + " -o " + (dir_ / "column").string()), 0);
+  {
+    std::ofstream csv(dir_ / "column/packing.csv");
+    csv << std::setprecision(17) << "x,y,z,r\n";
+    for (int n = 0; n < 12; ++n) csv << 1.15e-4 << "," << 1.15e-4 << "," << (n + 0.5) * 2.3e-4 << ",0.0001\n";
+  }
+  const std::string sets = "--set mesh.box_z=[9.2e-4,1.15e-3] --set mesh.cells_per_diameter=16 --set flow.extrapolate=false";
+  const auto periodic = solve("column_periodic", sets, 1, "column");
+  const auto mirror = solve("column_mirror", sets + " --set mesh.z_faces=\\\"mirror\\\"", 2, "column");
+  EXPECT_EQ(mirror["box"]["z_faces"], "mirror");
+  EXPECT_TRUE(mirror["converged"].get<bool>());
+  EXPECT_EQ(mirror["mesh"]["regions"], 1);
+  EXPECT_EQ(sh("grep -q \"type *symmetry;\" " + (dir_ / "column_mirror/processor0/constant/polyMesh/boundary").string()), 0);
+  EXPECT_NEAR(mirror["porosity"]["box_packed"].get<double>(), periodic["porosity"]["box_packed"].get<double>(), 1e-12);
+  EXPECT_NEAR(mirror["permeability"]["m2"].get<double>() / periodic["permeability"]["m2"].get<double>(), 1.0, 0.005);
 }
 
 TEST_F(OpenFoam, TouchingSpheresMeshAndConverge) {

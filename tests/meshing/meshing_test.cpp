@@ -2,12 +2,14 @@
 // treatments with exact volumes, the point in the pore space.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <set>
 
+#include "analysis/porosity.hpp"
 #include "common/error.hpp"
 #include "meshing/contact_treatment.hpp"
 #include "meshing/mesh_plan.hpp"
@@ -157,6 +159,69 @@ std::vector<packer::Sphere> random_pile(int n, double x, double y, double z, std
   };
   for (int k = 0; k < n; ++k) spheres.push_back({Vec3(uniform() * x, uniform() * y, uniform() * z), 0.2 + 0.2 * uniform()});
   return spheres;
+}
+
+// Mirror z faces ([mesh] z_faces = "mirror"): the box holds the packing's spheres as they are.
+TEST(MirrorFaces, TheTileIsEverySphereThatMeetsTheSlabAsPackedAndHasNoImagesAlongZ) {
+  const auto spheres = random_pile(400, 4, 3, 10, 21);
+  Box box{Vec3(0, 0, 3), Vec3(4, 3, 6.5)};
+  box.z_periodic = false;
+  const auto tile = periodic_tile(spheres, box);
+  std::set<std::uint32_t> want, got;
+  for (std::uint32_t i = 0; i < spheres.size(); ++i)
+    if (spheres[i].centre.z() > 3 - spheres[i].radius && spheres[i].centre.z() < 6.5 + spheres[i].radius) want.insert(i);
+  for (const auto& s : tile) {
+    got.insert(s.source);
+    EXPECT_EQ(s.centre.z(), spheres[s.source].centre.z());  // not moved along z
+  }
+  EXPECT_EQ(got, want);
+  EXPECT_GT(std::count_if(tile.begin(), tile.end(), [&](const PlacedSphere& s) { return !centred_in(s, box); }), 0);
+  // The lateral images are those of brute force; along z there are none.
+  std::multiset<std::tuple<std::uint32_t, int, int, int>> images, lateral;
+  for (const auto& p : images_meeting_box(tile, box)) images.insert({p.source, p.shift[0], p.shift[1], p.shift[2]});
+  for (const auto& t : brute_images(tile, box))
+    if (std::get<3>(t) == 0) lateral.insert(t);
+  EXPECT_EQ(images, lateral);
+  // A sphere taller than the box but narrower than the period is allowed between mirror faces.
+  Box thin{Vec3(0, 0, 3), Vec3(4, 3, 5)};
+  thin.z_periodic = false;
+  EXPECT_NO_THROW(periodic_tile({{Vec3(1, 1, 4), 1.4}}, thin));
+  EXPECT_THROW(periodic_tile({{Vec3(1, 1, 4), 1.6}}, thin), common::SettingError);  // wider than y's 3
+}
+
+TEST(MirrorFaces, TheBoxPorosityIsTheSlabsOfThePacking) {
+  // Spheres on a jittered grid, none touching, many cut by the faces: the solid between the mirror
+  // faces is the packing's slab, sphere by sphere (analysis::slab_porosity, the bulk window's measure).
+  std::vector<packer::Sphere> spheres;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.1, 0.1), radius(0.2, 0.39);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 8; ++k) spheres.push_back({Vec3(i + 0.5 + jitter(rng), j + 0.5 + jitter(rng), k + 0.5 + jitter(rng)), radius(rng)});
+  Box box{Vec3(0, 0, 2.3), Vec3(4, 4, 5.7)};
+  box.z_periodic = false;
+  MeshSpec spec;
+  spec.cells_per_diameter = 4;
+  const auto plan = plan_mesh(spheres, box, spec);
+  packer::Packing packing;
+  packing.domain.size_x = packing.domain.size_y = 4;
+  packing.spheres = spheres;
+  EXPECT_NEAR(plan.porosity_packed(), analysis::slab_porosity(packing, {2.3, 5.7}), 1e-12);
+  // D counts the spheres centred in the box only, with mirror faces as with periodic ones.
+  box.z_periodic = true;
+  EXPECT_EQ(plan.diameter, plan_mesh(spheres, box, spec).diameter);
+}
+
+TEST(MirrorFaces, ASphereCutByAFaceCountsItsPartInside) {
+  Box box{Vec3(0, 0, 0), Vec3(2, 2, 2)};
+  box.z_periodic = false;
+  const double r = 0.5;
+  // Centred on the bottom face: half inside; centre r/2 below the top: all but a cap of height r/2.
+  const auto tile = periodic_tile({{Vec3(1, 1, 0), r}, {Vec3(0.5, 0.5, 2 - r / 2), r}, {Vec3(1.5, 1.5, 2.5), r}}, box);
+  ASSERT_EQ(tile.size(), 2u);  // the third only touches the top face
+  const auto treated = treat_contacts(tile, box, ContactTreatment::exact, 0, 1e-6);
+  const double cap = kPi * (r / 2) * (r / 2) * (3 * r - r / 2) / 3;
+  EXPECT_NEAR(treated.solid_volume_packed, ball(r) / 2 + ball(r) - cap, 1e-14);
 }
 
 TEST(FaceClearance, MatchesBruteForce) {

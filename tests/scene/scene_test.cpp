@@ -372,6 +372,20 @@ TEST(Scene, MeshAndFlowKeysAreChecked) {
   EXPECT_FALSE(parse_scene(kMinimal, "s.toml").mesh.box_xy);
 }
 
+TEST(Scene, MirrorFacesNeedALateralFlowAndAPacking) {
+  EXPECT_EQ(parse_scene(kMinimal, "s.toml").mesh.z_faces, ZFaces::periodic);
+  auto s = parse_scene(kMinimal + "[mesh]\nz_faces = \"mirror\"\n", "s.toml");
+  EXPECT_EQ(s.mesh.z_faces, ZFaces::mirror);
+  s.has_flow = true;
+  EXPECT_EQ(parse_scene(to_toml(s), "echo").mesh.z_faces, ZFaces::mirror);
+  EXPECT_EQ(parse_scene(kMinimal + "[mesh]\nz_faces = \"mirror\"\n[flow]\ndirection = \"y\"\n", "s.toml").mesh.z_faces, ZFaces::mirror);
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nz_faces = \"mirror\"\n[flow]\ndirection = \"z\"\n"),
+              ::testing::AllOf(HasSubstr("[mesh] z_faces"), HasSubstr("no flow crosses them")));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nz_faces = \"mirror\"\n[flow]\ntensor = true\n"), HasSubstr("(and no tensor)"));
+  EXPECT_THAT(error_of(kLattice + "[mesh]\nz_faces = \"mirror\"\n"), HasSubstr("does not apply to a lattice"));
+  EXPECT_THAT(error_of(kMinimal + "[mesh]\nz_faces = \"mirrored\"\n"), HasSubstr("\"periodic\", \"mirror\""));
+}
+
 TEST(Scene, MissingFileIsAnInputError) {
   EXPECT_THROW(load_scene("/nonexistent/scene.toml"), common::InputError);
 }
