@@ -44,6 +44,8 @@ QUICK_START = (ROOT / "tutorials" / "quick_start" / "scene.toml").read_text()
 # Measured with porepack's meshing defaults until 2026-12-17 (one-cell triangles, level 1, 10 snapping iterations); these
 # keep the runs reproducible (docs/accuracy-cost.md, "snappyHexMesh's settings", for what changed).
 BEFORE = ["--set", "mesh.facet_size=1", "--set", "mesh.refinement=1", "--set", "mesh.snap_iterations=10"]
+# The uniform, sigma0.5 and seeds series were measured with the periodic tile, the only z faces until 2026-12-22.
+TILED = ["--set", 'mesh.z_faces="periodic"']
 
 def scene(sigma, width_d, count, seed=1):
     width = width_d * 2 * RADIUS
@@ -103,7 +105,22 @@ def solve(case, np, key):
     return rec
 
 
-def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
+def measure(cache, key, pk, case, sets, np, extra, packed_by="porepack pack SCENE -o PK"):
+    """`porepack case PK -o CASE` with `sets` (--set arguments), solved on np ranks: the record of solve() with `extra`
+    and the command, cached under `key`; the case is removed after."""
+    porepack("case", str(pk), "-o", str(case), *sets)
+    rec = solve(case, np, key)
+    rec.update(extra)
+    rec["command"] = f"{packed_by}; porepack case PK -o CASE {' '.join(sets)}; ./Allrun -np {np}; porepack permeability CASE"
+    cache.data[key] = rec
+    cache.save()
+    shutil.rmtree(case, ignore_errors=True)
+    return rec
+
+
+def columns(cache, name, sigma, sizes, rerun, only_width):
+    """For each box width whose K boxes are not all cached: (width_d, the K keys, the work folder, the column's sphere
+    count, its stats.json, its packing's wall time), the column packed into the work folder, which goes after."""
     for width_d, k in sizes.items():
         if only_width and width_d != only_width:
             continue
@@ -117,25 +134,83 @@ def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
             start = time.perf_counter()
             porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"))
             pack_wall = time.perf_counter() - start
-            stats = json.loads((work / "pk" / "stats.json").read_text())
-            width = width_d * 2 * RADIUS
-            for i, (z0, z1) in enumerate(boxes_in(stats["porosity_window"], width, k)):
-                key = keys[i]
-                if key in cache.data and not rerun:
-                    continue
-                case = work / f"case{i + 1}"
-                porepack("case", str(work / "pk"), "-o", str(case), "--set", f"mesh.box_z=[{z0!r}, {z1!r}]", *BEFORE)
-                rec = solve(case, np, key)
-                rec.update({"box_z": [z0, z1], "np": np, "pack_count": count, "pack_wall": pack_wall,
-                            "packing_porosity": stats["porosity"], "window": stats["porosity_window"],
-                            "command": f"porepack pack SCENE -o PK; porepack case PK -o CASE --set mesh.box_z=[{z0:.6g}, {z1:.6g}] {' '.join(BEFORE)}; "
-                                       f"./Allrun -np {np}; porepack permeability CASE",
-                            "scene": scene(sigma, width_d, count)})
-                cache.data[key] = rec
-                cache.save()
-                shutil.rmtree(case, ignore_errors=True)
+            yield width_d, keys, work, count, json.loads((work / "pk" / "stats.json").read_text()), pack_wall
         finally:
             shutil.rmtree(work, ignore_errors=True)
+
+
+def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
+    for width_d, keys, work, count, stats, pack_wall in columns(cache, name, sigma, sizes, rerun, only_width):
+        width = width_d * 2 * RADIUS
+        for i, (z0, z1) in enumerate(boxes_in(stats["porosity_window"], width, len(keys))):
+            key = keys[i]
+            if key in cache.data and not rerun:
+                continue
+            measure(cache, key, work / "pk", work / f"case{i + 1}", ["--set", f"mesh.box_z=[{z0!r}, {z1!r}]", *BEFORE, *TILED], np,
+                    {"box_z": [z0, z1], "np": np, "pack_count": count, "pack_wall": pack_wall, "packing_porosity": stats["porosity"],
+                     "window": stats["porosity_window"], "scene": scene(sigma, width_d, count)})
+
+
+# The same boxes as the uniform series, their top and bottom mirror planes instead of the z tiling (issue 20's z seam).
+MIRROR = ["--set", 'mesh.z_faces="mirror"']
+MIRROR_SIZES = {4: 8, 6: 6, 8: 4}
+
+
+def run_mirror(cache, np, rerun, only_width=None):
+    """Each cached uniform box again with mirror z faces: the same packing (checked: the periodic tile's porosity of
+    the box is the cached one) and the same box_z."""
+    for width_d, keys, work, count, stats, _ in columns(cache, "uniform-mirror", 0.0, MIRROR_SIZES, rerun, only_width):
+        for i, key in enumerate(keys):
+            periodic = cache.data.get(f"uniform {width_d}D box {i + 1}")
+            if not periodic or (key in cache.data and not rerun):
+                continue
+            z0, z1 = periodic["box_z"]
+            box = f"mesh.box_z=[{z0!r}, {z1!r}]"
+            check = work / f"check{i + 1}"
+            porepack("case", str(work / "pk"), "-o", str(check), "--set", box, *BEFORE, *TILED)
+            tile = json.loads((check / "case.json").read_text())
+            shutil.rmtree(check, ignore_errors=True)
+            if abs(tile["porosity"]["box_packed"] - periodic["porosity_box"]) > 1e-9:
+                raise RuntimeError(f"{key}: the packing is not the one the uniform series measured (periodic tile porosity "
+                                   f"{tile['porosity']['box_packed']} against {periodic['porosity_box']})")
+            measure(cache, key, work / "pk", work / f"case{i + 1}", ["--set", box, *BEFORE, *MIRROR], np,
+                    {"box_z": [z0, z1], "np": np, "pack_count": count, "packing_porosity": periodic["packing_porosity"],
+                     "packing_porosity_now": stats["porosity"], "window": periodic["window"], "scene": scene(0.0, width_d, count)})
+
+
+# Boxes of the uniform 4 D column as wide as it and taller (in D: boxes), with either kind of z faces: both faces'
+# errors are a surface effect, so they shrink as the box grows taller, and k extrapolated in 1 / height tells
+# each kind's limit.
+TALL = {8: 5, 12: 3}
+
+
+def tall_key(height_d, i, kind):
+    return f"tall 4x{height_d}D box {i + 1} {kind}"
+
+
+def run_tall(cache, np, rerun, only_height=None):
+    width_d = 4
+    count = count_for(0.0, width_d, SERIES[0][2][width_d])  # the uniform 4 D column's packing
+    work = pathlib.Path(tempfile.mkdtemp(prefix="porepack-tall-"))
+    try:
+        (work / "scene.toml").write_text(scene(0.0, width_d, count))
+        porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"))
+        stats = json.loads((work / "pk" / "stats.json").read_text())
+        for height_d, k in TALL.items():
+            if only_height and height_d != only_height:
+                continue
+            for i, (z0, z1) in enumerate(boxes_in(stats["porosity_window"], height_d * 2 * RADIUS, k)):
+                for kind in ("periodic", "mirror"):
+                    key = tall_key(height_d, i, kind)
+                    if key in cache.data and not rerun:
+                        continue
+                    sets = ["--set", f"mesh.box_z=[{z0!r}, {z1!r}]", *BEFORE, "--set", f'mesh.z_faces="{kind}"']
+                    measure(cache, key, work / "pk", work / f"case{height_d}_{i + 1}_{kind}", sets, np,
+                            {"box_z": [z0, z1], "np": np, "pack_count": count, "packing_porosity": stats["porosity"],
+                             "window": stats["porosity_window"], "width_d": width_d, "height_d": height_d, "z_faces": kind,
+                             "scene": scene(0.0, width_d, count)})
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def run_seeds(cache, np, rerun):
@@ -147,14 +222,8 @@ def run_seeds(cache, np, rerun):
         try:
             (work / "scene.toml").write_text(QUICK_START)
             porepack("pack", str(work / "scene.toml"), "-o", str(work / "pk"), "--set", f"packing.seed={seed}")
-            case = work / "case"
-            porepack("case", str(work / "pk"), "-o", str(case), *BEFORE)
-            rec = solve(case, np, key)
-            rec.update({"np": np, "seed": seed,
-                        "command": f"porepack pack tutorials/quick_start/scene.toml -o PK --set packing.seed={seed}; porepack case PK -o CASE {' '.join(BEFORE)}; "
-                                   f"./Allrun -np {np}; porepack permeability CASE"})
-            cache.data[key] = rec
-            cache.save()
+            measure(cache, key, work / "pk", work / "case", [*BEFORE, *TILED], np, {"np": np, "seed": seed},
+                    packed_by=f"porepack pack tutorials/quick_start/scene.toml -o PK --set packing.seed={seed}")
         finally:
             shutil.rmtree(work, ignore_errors=True)
 
@@ -250,6 +319,108 @@ def lognormal_wide(cache):
     return "".join(out)
 
 
+def mirror_table(cache):
+    """The boxes of the uniform series with mirror z faces against the same boxes tiled along z."""
+    kc = lambda e: e ** 3 / (1 - e) ** 2  # Kozeny-Carman's porosity function
+    rows = []
+    for w in MIRROR_SIZES:
+        pairs = [(cache.data.get(f"uniform {w}D box {i + 1}"), cache.data.get(f"uniform-mirror {w}D box {i + 1}"))
+                 for i in range(MIRROR_SIZES[w])]
+        pairs = [(p, m) for p, m in pairs if p and m and "k" in p and "k" in m]
+        if len(pairs) > 1:
+            rows.append((w, pairs))
+    if not rows:
+        return []
+    out = ["## Mirror z faces against the z tiling", "",
+           "The same boxes of the uniform column (the same packing, checked by the periodic tile's porosity, and the same "
+           "box_z), meshed and solved once more with `--set mesh.z_faces=\"mirror\"`: the box holds the packing's spheres as "
+           "they are, cut by its top and bottom, which are symmetry planes ([meshing.md](meshing.md#the-z-faces)). "
+           "Porosity − bulk is the box's porosity as packed against the packing's bulk porosity; k_b is k scaled to the bulk "
+           "porosity by Kozeny-Carman's porosity function (as above); the ratio is each box's mirror k over its periodic k.", "",
+           "| box (D) | boxes | mean k, periodic (m^2) | mean k, mirror (m^2) | mirror / periodic, mean (sd) | sd of k, periodic | sd of k, mirror | porosity − bulk, periodic | porosity − bulk, mirror | mean k_b, periodic | mean k_b, mirror |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for w, pairs in rows:
+        kp = [p["k"] for p, _ in pairs]
+        km = [m["k"] for _, m in pairs]
+        ratio = [m["k"] / p["k"] for p, m in pairs]
+        kb = lambda r: r["k"] * kc(r["packing_porosity"]) / kc(r["porosity_box"])
+        cv = lambda xs: 100 * statistics.stdev(xs) / statistics.fmean(xs)
+        out.append(f"| {w} | {len(pairs)} | {statistics.fmean(kp):.4g} | {statistics.fmean(km):.4g} | "
+                   f"{statistics.fmean(ratio):.3f} ({statistics.stdev(ratio):.3f}) | {cv(kp):.1f}% | {cv(km):.1f}% | "
+                   f"{statistics.fmean(p['porosity_box'] - p['packing_porosity'] for p, _ in pairs):+.4f} | "
+                   f"{statistics.fmean(m['porosity_box'] - m['packing_porosity'] for _, m in pairs):+.4f} | "
+                   f"{statistics.fmean(kb(p) for p, _ in pairs):.4g} | {statistics.fmean(kb(m) for _, m in pairs):.4g} |")
+    out += ["", "Each box:", "", "| box (D) | z (mm) | spheres meeting it (mirror) | porosity, periodic | porosity, mirror | k periodic (m^2) | k mirror (m^2) | mirror / periodic |",
+            "|---|---|---|---|---|---|---|---|"]
+    for w, pairs in rows:
+        for p, m in pairs:
+            out.append(f"| {w} | {1e3 * m['box_z'][0]:.2f} to {1e3 * m['box_z'][1]:.2f} | {m['spheres']} | {p['porosity_box']:.4f} | "
+                       f"{m['porosity_box']:.4f} | {p['k']:.4g} | {m['k']:.4g} | {m['k'] / p['k']:.3f} |")
+    # Taller boxes of the 4 D column: k against 1 / height for each kind of faces.
+    by_height = {4: {"periodic": [cache.data.get(f"uniform 4D box {i + 1}") for i in range(8)],
+                     "mirror": [cache.data.get(f"uniform-mirror 4D box {i + 1}") for i in range(8)]}}
+    for h, n in TALL.items():
+        by_height[h] = {kind: [cache.data.get(tall_key(h, i, kind)) for i in range(n)] for kind in ("periodic", "mirror")}
+    by_height = {h: {kind: [r for r in rs if r and "k" in r] for kind, rs in v.items()} for h, v in by_height.items()}
+    by_height = {h: v for h, v in by_height.items() if all(len(rs) > 1 for rs in v.values())}
+    if len(by_height) > 1:
+        out += ["", "### Taller boxes", "",
+                "Boxes of the same 4 D column (as wide as its period) and taller, with each kind of z faces: K disjoint boxes per "
+                "height, one above the other with equal gaps (the 4 D cubes are those of the table above). Both faces' errors are "
+                "a surface effect, so they should shrink as 1 / height; the last rows are the least-squares line k = k_inf + c / "
+                "height through the heights' means, for each kind.", "",
+                "| box height (D) | boxes | mean k, periodic (m^2) | se | mean k, mirror (m^2) | se | porosity − bulk, periodic | porosity − bulk, mirror |",
+                "|---|---|---|---|---|---|---|---|"]
+        means = {"periodic": [], "mirror": []}
+        for h, v in sorted(by_height.items()):
+            cells = []
+            for kind in ("periodic", "mirror"):
+                ks = [r["k"] for r in v[kind]]
+                means[kind].append((h, statistics.fmean(ks)))
+                cells.append(f"{statistics.fmean(ks):.4g} | {100 * statistics.stdev(ks) / statistics.fmean(ks) / math.sqrt(len(ks)):.1f}%")
+            out.append(f"| {h} | {min(len(v['periodic']), len(v['mirror']))} | {cells[0]} | {cells[1]} | "
+                       f"{statistics.fmean(r['porosity_box'] - r['packing_porosity'] for r in v['periodic']):+.4f} | "
+                       f"{statistics.fmean(r['porosity_box'] - r['packing_porosity'] for r in v['mirror']):+.4f} |")
+        out += ["", "| faces | k_inf (m^2) | error at 4 D | at 8 D | at 12 D |", "|---|---|---|---|---|"]
+        for kind, pts in means.items():
+            xs = [1 / h for h, _ in pts]
+            ys = [k for _, k in pts]
+            mx, my = statistics.fmean(xs), statistics.fmean(ys)
+            c = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+            k_inf = my - c * mx
+            out.append(f"| {kind} | {k_inf:.4g} | " + " | ".join(f"{100 * c / h / k_inf:+.1f}%" for h in (4, 8, 12)) + " |")
+    known = Cache(ROOT / "bench" / "results" / "mirror_bias.json").data
+    heights = sorted({r.get("height", 1) for r in known.values()})
+    if known:
+        out += ["", "### Media periodic along z", "",
+                "Where the medium is periodic along z too, the periodic box of one period is that medium exactly, and the mirror "
+                "box of the same period shows the mirror faces' own error (`/usr/bin/python3 bench/mirror_bias.py`, cache "
+                "`bench/results/mirror_bias.json`): equal spheres (d = 0.5 mm) at random in a box 4 D wide, periodic along x, y "
+                "and z, pushed apart until none overlap, at a solid fraction of 0.58, a dense random arrangement with many near "
+                "contacts (not a deposition); the box is one period, at draft on 2 ranks. The two cases have the same surface, "
+                "the same cells and the same porosity; only the top and bottom differ (cyclicAMI or symmetry).", "",
+                "| box height (D) | media | k, periodic: mean (m^2) | mirror / periodic: mean | sd | se of the mean | range |",
+                "|---|---|---|---|---|---|---|"]
+        for h in heights:
+            pairs = [(v, known.get(k.replace("periodic", "mirror"))) for k, v in sorted(known.items())
+                     if k.endswith("periodic") and v.get("height", 1) == h]
+            ratios = [m["k"] / p["k"] for p, m in pairs if m and "k" in m and "k" in p]
+            if len(ratios) > 1:
+                out.append(f"| {4 * h} | {len(ratios)} | {statistics.fmean(p['k'] for p, _ in pairs):.4g} | "
+                           f"{statistics.fmean(ratios):.3f} | {statistics.stdev(ratios):.3f} | "
+                           f"{statistics.stdev(ratios) / math.sqrt(len(ratios)):.3f} | {min(ratios):.3f} to {max(ratios):.3f} |")
+    out += ["", "The periodic runs of the packings are those of the uniform series above (2026-12-17); the mirror runs were made "
+            "on 2026-12-22, in another sitting, so their times are not compared here (some shared the machine with compiles, the "
+            "test suite and bench/mirror_bias.py)."]
+    for h in heights:
+        walls = {kind: [v["allrun_wall"] for k, v in known.items() if k.endswith(kind) and v.get("height", 1) == h] for kind in ("periodic", "mirror")}
+        if all(walls.values()):
+            out[-1] += (f" The media periodic along z {4 * h} D tall were solved in one sitting: periodic {min(walls['periodic']):.0f} to "
+                        f"{max(walls['periodic']):.0f} s a box, mirror {min(walls['mirror']):.0f} to {max(walls['mirror']):.0f} s, on the same meshes.")
+    out.append("")
+    return out
+
+
 def report(cache):
     lines = ["# Sampling error: how much k depends on which box", "",
              "Made by `/usr/bin/python3 bench/sampling_error.py` (cache `bench/results/sampling_error.json`). For each box width "
@@ -285,6 +456,7 @@ def report(cache):
                              f"{r['porosity_box']:.4f} | {r['k']:.4g} | {r['allrun_wall']:.0f} |")
         lines.append("")
     lines += what_they_say(cache)
+    lines += mirror_table(cache)
     s = summary(cache, "seeds", 4)
     if s:
         lines += ["## Boxes of one column against boxes of independent packings", "",
@@ -312,7 +484,8 @@ def report(cache):
                   "+0.005 to +0.009 above the bulk porosity, more the smaller the box: a surface effect, presumably the z seam, where "
                   "the images of the spheres cut by the top and bottom faces meet and can overlap (the tile's union is counted once). "
                   "So a box's k lies about 5 to 10% above what the bulk porosity gives; a larger box, not more boxes, removes that "
-                  "part. Whether porepack should report the scaled k, or cut boxes whose seams match, is open (issue 20).",
+                  "part. Since 2026-12-22 porepack does not tile a box for a lateral flow: its default z faces are mirror planes, "
+                  "whose boxes have the packing's own porosity (the mirror section below; these tables are of the tiled boxes).",
                   f"- The time for a 3% standard error is about the same from 4 to 10 D on 2 ranks at draft (11 to 32 min, table "
                   "above): small boxes need more of them. Larger boxes are the better buy, since their porosity bias is smaller; "
                   "`tutorials/medium` takes six 6 D boxes.",
@@ -365,13 +538,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--report-only", action="store_true")
-    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds), optionally with a width: uniform:6")
+    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds, mirror, tall), optionally with a width (a height for tall): uniform:6")
     ap.add_argument("--np", type=int, default=2)
     args = ap.parse_args()
     cache = Cache(CACHE)
     if not args.report_only:
         if args.only == "seeds":
             run_seeds(cache, args.np, args.rerun)
+        if args.only and args.only.startswith("tall"):
+            h = args.only.partition(":")[2]
+            run_tall(cache, args.np, args.rerun, int(h) if h else None)
+        if args.only and args.only.startswith("mirror"):
+            w = args.only.partition(":")[2]
+            run_mirror(cache, args.np, args.rerun, int(w) if w else None)
         for name, sigma, sizes in SERIES:
             only_width = None
             if args.only:
