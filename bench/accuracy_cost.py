@@ -148,13 +148,17 @@ PRESETS = ["draft", "standard", "fine"]
 # user runs them, with today's defaults (docs/accuracy-cost.md, "snappyHexMesh's settings").
 BEFORE_LATTICE = ["mesh.facet_size=1"]
 BEFORE_PACKING = ["mesh.facet_size=1", "mesh.refinement=1", "mesh.snap_iterations=10"]
+# Every packing here was measured with the periodic tile, the only z faces until 2026-12-22 (docs/meshing.md#the-z-faces).
+TILED = ['mesh.z_faces="periodic"']
 
 
 def experiments():
     """(key, scene, overrides, np) of every run, cheapest first."""
-    out = [(key, scene, overrides if preset else overrides + (BEFORE_LATTICE if key.startswith(("sc", "parallel sc", "cyclic sc"))
-                                                              else BEFORE_PACKING), np)
-           for key, scene, overrides, np, preset in _experiments()]
+    out = []
+    for key, scene, overrides, np, preset in _experiments():
+        lattice = key.startswith(("sc", "parallel sc", "cyclic sc"))
+        before = [] if preset else (BEFORE_LATTICE if lattice else BEFORE_PACKING)
+        out.append((key, scene, overrides + before + ([] if lattice else TILED), np))
     return out
 
 
@@ -347,7 +351,9 @@ def report(cache):
            "mesh.refinement=1 --set mesh.snap_iterations=10`) in each run's command; the presets' rows are run as a "
            "user runs them, with today's defaults (triangles of two cells, a packing with 3 snapping iterations, binary "
            "files), which "
-           "\"snappyHexMesh's settings\" below measured against the old ones. Since "
+           "\"snappyHexMesh's settings\" below measured against the old ones. Every packing's box here is the periodic "
+           "tile (`--set mesh.z_faces=\"periodic\"`), the only z faces until 2026-12-22; the default since, for a lateral "
+           "flow, is mirror faces, whose boxes give a lower k (docs/meshing.md#the-z-faces). Since "
            "2026-12-17 the box's faces are plain patches while snappyHexMesh meshes and are coupled as cyclicAMI pairs "
            "afterwards (docs/meshing.md, \"Meshing on MPI ranks\"); a section not measured again since is shown from the "
            "cyclic meshing's runs (`bench/results/accuracy_cost_cyclic.json`) and says so in its title.", ""]

@@ -76,6 +76,7 @@ Inputs scene_keys(const scene::Scene& sc) {
     out["flow.tolerance"] = fmt::format("{}", sc.flow.tolerance);
     out["flow.max_iterations"] = fmt::format("{}", sc.flow.max_iterations);
     out["flow.extrapolate"] = sc.flow.extrapolate ? "true" : "false";
+    out["mesh.z_faces"] = fmt::format("'{}'", scene::name_of(sc.mesh.z_faces));  // its default follows the flow
     if (!sc.flow.tensor) out["flow.direction"] = fmt::format("'{}'", scene::name_of(sc.flow.direction));  // the echo leaves out x
   }
   return out;

@@ -327,6 +327,13 @@ bool extrapolate_by_default(const Scene& sc) { return sc.mesh.cells_per_diameter
 
 int extrapolation_order_by_default(const Scene& sc) { return sc.is_lattice() ? 2 : 1; }
 
+// Mirror faces need a flow that does not cross them, and a lattice's box is its period.
+bool mirror_faces_allowed(const Scene& sc) { return !sc.is_lattice() && !sc.flow.tensor && sc.flow.direction != Axis::z; }
+
+// Mirror where it can be: measured, the z tiling's seam raises a lateral k by far more than mirror faces lower it
+// (docs/meshing.md#the-z-faces).
+ZFaces z_faces_by_default(const Scene& sc) { return mirror_faces_allowed(sc) ? ZFaces::mirror : ZFaces::periodic; }
+
 std::string toml_number(double v) {
   std::string s = fmt::format("{}", v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML tells floats from integers
@@ -658,12 +665,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                     sc.domain.size_x, sc.domain.size_y, (*xy)[0], (*xy)[1]));
     m.box_xy = std::array<double, 2>{(*xy)[0], (*xy)[1]};
   }
-  m.z_faces = me.choice_of_or_default<ZFaces>();
-  if (m.z_faces == ZFaces::mirror) {
+  m.z_faces = me.choice_of<ZFaces>().value_or(z_faces_by_default(sc));
+  if (m.z_faces == ZFaces::mirror && !mirror_faces_allowed(sc)) {
     if (lattice) me.fail("z_faces", "\"mirror\" does not apply to a lattice: its box is its period, periodic along z");
-    if (f.tensor || f.direction == Axis::z)
-      me.fail("z_faces", "\"mirror\" closes the box's top and bottom, so no flow crosses them: give [flow] direction = \"x\" or \"y\" "
-                         "(and no tensor), or z_faces = \"periodic\"");
+    me.fail("z_faces", "\"mirror\" closes the box's top and bottom, so no flow crosses them: give [flow] direction = \"x\" or \"y\" "
+                       "(and no tensor), or z_faces = \"periodic\"");
   }
   m.cells_per_diameter = me.number("cells_per_diameter").value_or(acc.cells_per_diameter);
   m.refinement = static_cast<int>(me.integer_or_default("refinement"));
@@ -783,7 +789,10 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     out += "\n[mesh]\n";
     if (m.box_z) out += fmt::format("box_z = [{}, {}]\n", toml_number(m.box_z->first), toml_number(m.box_z->second));
     if (m.box_xy) out += fmt::format("box_xy = [{}, {}]\n", toml_number((*m.box_xy)[0]), toml_number((*m.box_xy)[1]));
-    out += fmt::format("z_faces = {}\n", toml_string(name_of(m.z_faces)));
+    // Echoed only where it differs from the default, which follows the flow: the echo, given a flow along z
+    // later (porepack case --set flow.direction=...), takes that flow's default.
+    out += fmt::format("{}z_faces = {}{}\n", m.z_faces == z_faces_by_default(sc) ? "# " : "", toml_string(name_of(m.z_faces)),
+                       m.z_faces == z_faces_by_default(sc) ? "  (the default for this flow)" : "");
     if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
     out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(name_of(m.contacts)));
     if (m.contacts != Contacts::exact) out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));

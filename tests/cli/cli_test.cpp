@@ -468,7 +468,7 @@ TEST_F(Cli, MeshWritesClosedSurfacesOfTheSampleBox) {
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"spheres.stl", "spheres.vtp", "scene.toml"}) EXPECT_TRUE(fs::exists(dir_ / "m" / f)) << f;
   EXPECT_THAT(slurp(dir_ / "m/scene.toml"), HasSubstr("[mesh]"));
-  EXPECT_THAT(r.output, HasSubstr("periodic along x, y and z"));
+  EXPECT_THAT(r.output, HasSubstr("periodic along x and y, its top and bottom mirror planes"));  // the default for a lateral flow
 }
 
 TEST_F(Cli, CaseRefusesToChangeThePacking) {
@@ -638,12 +638,17 @@ TEST_F(Cli, PackWarnsWhenLockUpShrinksLoseMuchOfTheSolid) {
 }
 
 TEST_F(Cli, CaseSaysWhatItsBoxAndMeshWillMiss) {
-  // sigma = 0.8, 600 spheres in a 2.5 mm period: the box holds 181 spheres up to 1.5 mm across, and its
-  // porosity is 0.380 against the bulk's 0.312. At 8 cells per D the smallest are under 4 cells.
+  // sigma = 0.8, 600 spheres in a 2.5 mm period: the box's periodic tile holds 181 spheres up to 1.5 mm across,
+  // and its porosity is 0.380 against the bulk's 0.312. At 8 cells per D the smallest are under 4 cells.
   const std::string data = POREPACK_TEST_DATA;
   ASSERT_EQ(run("pack " + data + "/wide_sizes.toml -o " + out("w")).code, 0);
-  const auto r = run("case " + out("w") + " -o " + out("c") + " --set flow.accuracy=draft --set mesh.cells_per_diameter=8");
+  const auto r = run("case " + out("w") + " -o " + out("c") + " --set flow.accuracy=draft --set mesh.cells_per_diameter=8 --set mesh.z_faces=\"periodic\"");
   ASSERT_EQ(r.code, 0) << r.output;
+  // Mirror faces (the default) keep the packing's spheres as they are: the box is the slab, 0.318.
+  const auto mirror = run("case " + out("w") + " -o " + out("m") + " --set flow.accuracy=draft --set mesh.cells_per_diameter=8");
+  ASSERT_EQ(mirror.code, 0) << mirror.output;
+  EXPECT_THAT(mirror.output, HasSubstr("box porosity 0.31810 as packed"));
+  EXPECT_THAT(mirror.output, ::testing::Not(HasSubstr("off the packing's bulk porosity")));
   EXPECT_THAT(r.output, HasSubstr("off the packing's bulk porosity 0.3117 (more than 0.05)"));
   EXPECT_THAT(r.output, HasSubstr("surface cells across on this mesh"));
   EXPECT_THAT(r.output, HasSubstr("snappyHexMesh will make about"));
@@ -783,8 +788,8 @@ TEST_F(Cli, FlowKeysThatKeepTheMeshLeaveEveryMeshingFileAlike) {
     return out;
   };
   int k = 0;
-  for (const std::string set : {"flow.tolerance=1e-5", "flow.max_iterations=50", "flow.direction=\"y\"", "flow.tensor=true",
-                                "flow.viscosity=2e-3", "flow.density=900", "flow.reynolds=1"}) {
+  for (const std::string set : {"flow.tolerance=1e-5", "flow.max_iterations=50", "flow.direction=\"y\"", "flow.viscosity=2e-3",
+                                "flow.density=900", "flow.reynolds=1"}) {
     const std::string name = "c" + std::to_string(++k);
     const auto r = run("case " + out("p") + " -o " + out(name) + base + " --set " + set);
     ASSERT_EQ(r.code, 0) << set << "\n" << r.output;
@@ -792,8 +797,9 @@ TEST_F(Cli, FlowKeysThatKeepTheMeshLeaveEveryMeshingFileAlike) {
     EXPECT_EQ(controls_of_meshing(slurp(dir_ / name / "system/controlDict")), controls_of_meshing(slurp(dir_ / "c0/system/controlDict")))
         << set;
   }
-  // And the keys that change the mesh do change a meshing file.
-  for (const std::string set : {"mesh.cells_per_diameter=10", "mesh.snap_iterations=5", "mesh.facet_size=1"}) {
+  // And the keys that change the mesh do change a meshing file; a tensor crosses the z faces, whose default
+  // then turns from mirror to periodic.
+  for (const std::string set : {"mesh.cells_per_diameter=10", "mesh.snap_iterations=5", "mesh.facet_size=1", "flow.tensor=true"}) {
     const std::string name = "c" + std::to_string(++k);
     ASSERT_EQ(run("case " + out("p") + " -o " + out(name) + base + " --set " + set).code, 0) << set;
     bool differs = false;

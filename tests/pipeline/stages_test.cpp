@@ -108,6 +108,15 @@ TEST(Stages, WhatAccuracySetsIsWrittenOut) {
   EXPECT_EQ(stages({"mesh.cells_per_diameter=16"})[2].fingerprint(), s[2].fingerprint());
 }
 
+TEST(Stages, TheZFacesTheFlowDirectionImpliesAreTheMeshStages) {
+  // A flow along z closes no face: the default z_faces turns periodic, which is another mesh.
+  const auto x = stages(), z = stages({"flow.direction=\"z\""});
+  EXPECT_EQ(x[2].inputs.at("mesh.z_faces"), "'mirror'");
+  EXPECT_EQ(z[2].inputs.at("mesh.z_faces"), "'periodic'");
+  EXPECT_NE(x[2].fingerprint(), z[2].fingerprint());
+  EXPECT_EQ(stages({"mesh.z_faces=\"mirror\""})[2].fingerprint(), x[2].fingerprint()) << "the default asked for is the default";
+}
+
 TEST(Stages, FingerprintsAreStableAndFollowTheInputs) {
   const auto a = stages(), b = stages();
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].fingerprint(), b[i].fingerprint());

@@ -373,11 +373,21 @@ TEST(Scene, MeshAndFlowKeysAreChecked) {
 }
 
 TEST(Scene, MirrorFacesNeedALateralFlowAndAPacking) {
-  EXPECT_EQ(parse_scene(kMinimal, "s.toml").mesh.z_faces, ZFaces::periodic);
-  auto s = parse_scene(kMinimal + "[mesh]\nz_faces = \"mirror\"\n", "s.toml");
-  EXPECT_EQ(s.mesh.z_faces, ZFaces::mirror);
+  // The default follows the flow: mirror for a lateral one, periodic where the flow crosses z, and for a lattice.
+  EXPECT_EQ(parse_scene(kMinimal, "s.toml").mesh.z_faces, ZFaces::mirror);
+  EXPECT_EQ(parse_scene(kMinimal + "[flow]\ndirection = \"z\"\n", "s.toml").mesh.z_faces, ZFaces::periodic);
+  EXPECT_EQ(parse_scene(kMinimal + "[flow]\ntensor = true\n", "s.toml").mesh.z_faces, ZFaces::periodic);
+  EXPECT_EQ(parse_scene(kLattice, "s.toml").mesh.z_faces, ZFaces::periodic);
+  // Echoed only where it is not the default, so that the echo with another flow takes that flow's default.
+  auto s = parse_scene(kMinimal + "[mesh]\nz_faces = \"periodic\"\n", "s.toml");
+  EXPECT_EQ(s.mesh.z_faces, ZFaces::periodic);
   s.has_flow = true;
-  EXPECT_EQ(parse_scene(to_toml(s), "echo").mesh.z_faces, ZFaces::mirror);
+  EXPECT_THAT(to_toml(s), HasSubstr("z_faces = 'periodic'"));
+  EXPECT_EQ(parse_scene(to_toml(s), "echo").mesh.z_faces, ZFaces::periodic);
+  auto d = parse_scene(kMinimal, "s.toml");
+  d.has_flow = true;
+  EXPECT_THAT(to_toml(d), HasSubstr("# z_faces = 'mirror'  (the default for this flow)"));
+  EXPECT_EQ(parse_scene(to_toml(d), "echo", {"flow.direction=\"z\""}).mesh.z_faces, ZFaces::periodic);
   EXPECT_EQ(parse_scene(kMinimal + "[mesh]\nz_faces = \"mirror\"\n[flow]\ndirection = \"y\"\n", "s.toml").mesh.z_faces, ZFaces::mirror);
   EXPECT_THAT(error_of(kMinimal + "[mesh]\nz_faces = \"mirror\"\n[flow]\ndirection = \"z\"\n"),
               ::testing::AllOf(HasSubstr("[mesh] z_faces"), HasSubstr("no flow crosses them")));
