@@ -1,7 +1,7 @@
 #pragma once
 // OpenFOAM v1912 case directories that compute the permeability of a sample box's pore space:
 // blockMesh (a box with plain patches) + snappyHexMesh (the spheres' STL, serial or on MPI ranks) +
-// createPatch (the faces coupled as cyclicAMI pairs) + simpleFoam (SIMPLEC,
+// createPatch (x and y coupled as cyclicAMI pairs, z as a third pair or as symmetry patches) + simpleFoam (SIMPLEC,
 // laminar) driven by meanVelocityForce, so that no inlet or outlet biases the result.
 #include <array>
 #include <filesystem>
