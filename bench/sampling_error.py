@@ -151,17 +151,18 @@ def run_series(cache, name, sigma, sizes, np, rerun, only_width=None):
                      "window": stats["porosity_window"], "scene": scene(sigma, width_d, count)})
 
 
-# The same boxes as the uniform series, their top and bottom mirror planes instead of the z tiling (issue 20's z seam).
+# The same boxes as a tiled series, their top and bottom mirror planes instead of the z tiling (issue 20's z seam):
+# series name, sigma, {box width in D: boxes}.
 MIRROR = ["--set", 'mesh.z_faces="mirror"']
-MIRROR_SIZES = {4: 8, 6: 6, 8: 4}
+MIRROR_SERIES = [("uniform", 0.0, {4: 8, 6: 6, 8: 4}), ("sigma0.5", 0.5, {8: 4, 10: 3})]
 
 
-def run_mirror(cache, np, rerun, only_width=None):
-    """Each cached uniform box again with mirror z faces: the same packing (checked: the periodic tile's porosity of
-    the box is the cached one) and the same box_z."""
-    for width_d, keys, work, count, stats, _ in columns(cache, "uniform-mirror", 0.0, MIRROR_SIZES, rerun, only_width):
+def run_mirror(cache, name, sigma, sizes, np, rerun, only_width=None):
+    """Each cached box of series `name` again with mirror z faces: the same packing (checked: the periodic tile's
+    porosity of the box is the cached one) and the same box_z."""
+    for width_d, keys, work, count, stats, _ in columns(cache, f"{name}-mirror", sigma, sizes, rerun, only_width):
         for i, key in enumerate(keys):
-            periodic = cache.data.get(f"uniform {width_d}D box {i + 1}")
+            periodic = cache.data.get(f"{name} {width_d}D box {i + 1}")
             if not periodic or (key in cache.data and not rerun):
                 continue
             z0, z1 = periodic["box_z"]
@@ -171,11 +172,11 @@ def run_mirror(cache, np, rerun, only_width=None):
             tile = json.loads((check / "case.json").read_text())
             shutil.rmtree(check, ignore_errors=True)
             if abs(tile["porosity"]["box_packed"] - periodic["porosity_box"]) > 1e-9:
-                raise RuntimeError(f"{key}: the packing is not the one the uniform series measured (periodic tile porosity "
+                raise RuntimeError(f"{key}: the packing is not the one the {name} series measured (periodic tile porosity "
                                    f"{tile['porosity']['box_packed']} against {periodic['porosity_box']})")
             measure(cache, key, work / "pk", work / f"case{i + 1}", ["--set", box, *BEFORE, *MIRROR], np,
                     {"box_z": [z0, z1], "np": np, "pack_count": count, "packing_porosity": periodic["packing_porosity"],
-                     "packing_porosity_now": stats["porosity"], "window": periodic["window"], "scene": scene(0.0, width_d, count)})
+                     "packing_porosity_now": stats["porosity"], "window": periodic["window"], "scene": scene(sigma, width_d, count)})
 
 
 # Boxes of the uniform 4 D column as wide as it and taller (in D: boxes), with either kind of z faces: both faces'
@@ -320,41 +321,41 @@ def lognormal_wide(cache):
 
 
 def mirror_table(cache):
-    """The boxes of the uniform series with mirror z faces against the same boxes tiled along z."""
+    """The boxes of the tiled series with mirror z faces against the same boxes tiled along z."""
     kc = lambda e: e ** 3 / (1 - e) ** 2  # Kozeny-Carman's porosity function
     rows = []
-    for w in MIRROR_SIZES:
-        pairs = [(cache.data.get(f"uniform {w}D box {i + 1}"), cache.data.get(f"uniform-mirror {w}D box {i + 1}"))
-                 for i in range(MIRROR_SIZES[w])]
-        pairs = [(p, m) for p, m in pairs if p and m and "k" in p and "k" in m]
-        if len(pairs) > 1:
-            rows.append((w, pairs))
+    for name, sigma, sizes in MIRROR_SERIES:
+        for w, n in sizes.items():
+            pairs = [(cache.data.get(f"{name} {w}D box {i + 1}"), cache.data.get(f"{name}-mirror {w}D box {i + 1}")) for i in range(n)]
+            pairs = [(p, m) for p, m in pairs if p and m and "k" in p and "k" in m]
+            if len(pairs) > 1:
+                rows.append((sigma, w, pairs))
     if not rows:
         return []
     out = ["## Mirror z faces against the z tiling", "",
-           "The same boxes of the uniform column (the same packing, checked by the periodic tile's porosity, and the same "
+           "The same boxes of each column (the same packing, checked by the periodic tile's porosity, and the same "
            "box_z), meshed and solved once more with `--set mesh.z_faces=\"mirror\"`: the box holds the packing's spheres as "
            "they are, cut by its top and bottom, which are symmetry planes ([meshing.md](meshing.md#the-z-faces)). "
            "Porosity − bulk is the box's porosity as packed against the packing's bulk porosity; k_b is k scaled to the bulk "
            "porosity by Kozeny-Carman's porosity function (as above); the ratio is each box's mirror k over its periodic k.", "",
-           "| box (D) | boxes | mean k, periodic (m^2) | mean k, mirror (m^2) | mirror / periodic, mean (sd) | sd of k, periodic | sd of k, mirror | porosity − bulk, periodic | porosity − bulk, mirror | mean k_b, periodic | mean k_b, mirror |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for w, pairs in rows:
+           "| sigma | box (D) | boxes | mean k, periodic (m^2) | mean k, mirror (m^2) | mirror / periodic, mean (sd) | sd of k, periodic | sd of k, mirror | porosity − bulk, periodic | porosity − bulk, mirror | mean k_b, periodic | mean k_b, mirror |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for sigma, w, pairs in rows:
         kp = [p["k"] for p, _ in pairs]
         km = [m["k"] for _, m in pairs]
         ratio = [m["k"] / p["k"] for p, m in pairs]
         kb = lambda r: r["k"] * kc(r["packing_porosity"]) / kc(r["porosity_box"])
         cv = lambda xs: 100 * statistics.stdev(xs) / statistics.fmean(xs)
-        out.append(f"| {w} | {len(pairs)} | {statistics.fmean(kp):.4g} | {statistics.fmean(km):.4g} | "
+        out.append(f"| {sigma:g} | {w} | {len(pairs)} | {statistics.fmean(kp):.4g} | {statistics.fmean(km):.4g} | "
                    f"{statistics.fmean(ratio):.3f} ({statistics.stdev(ratio):.3f}) | {cv(kp):.1f}% | {cv(km):.1f}% | "
                    f"{statistics.fmean(p['porosity_box'] - p['packing_porosity'] for p, _ in pairs):+.4f} | "
                    f"{statistics.fmean(m['porosity_box'] - m['packing_porosity'] for _, m in pairs):+.4f} | "
                    f"{statistics.fmean(kb(p) for p, _ in pairs):.4g} | {statistics.fmean(kb(m) for _, m in pairs):.4g} |")
-    out += ["", "Each box:", "", "| box (D) | z (mm) | spheres meeting it (mirror) | porosity, periodic | porosity, mirror | k periodic (m^2) | k mirror (m^2) | mirror / periodic |",
-            "|---|---|---|---|---|---|---|---|"]
-    for w, pairs in rows:
+    out += ["", "Each box:", "", "| sigma | box (D) | z (mm) | spheres meeting it (mirror) | porosity, periodic | porosity, mirror | k periodic (m^2) | k mirror (m^2) | mirror / periodic |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for sigma, w, pairs in rows:
         for p, m in pairs:
-            out.append(f"| {w} | {1e3 * m['box_z'][0]:.2f} to {1e3 * m['box_z'][1]:.2f} | {m['spheres']} | {p['porosity_box']:.4f} | "
+            out.append(f"| {sigma:g} | {w} | {1e3 * m['box_z'][0]:.2f} to {1e3 * m['box_z'][1]:.2f} | {m['spheres']} | {p['porosity_box']:.4f} | "
                        f"{m['porosity_box']:.4f} | {p['k']:.4g} | {m['k']:.4g} | {m['k'] / p['k']:.3f} |")
     # Taller boxes of the 4 D column: k against 1 / height for each kind of faces.
     by_height = {4: {"periodic": [cache.data.get(f"uniform 4D box {i + 1}") for i in range(8)],
@@ -409,7 +410,7 @@ def mirror_table(cache):
                 out.append(f"| {4 * h} | {len(ratios)} | {statistics.fmean(p['k'] for p, _ in pairs):.4g} | "
                            f"{statistics.fmean(ratios):.3f} | {statistics.stdev(ratios):.3f} | "
                            f"{statistics.stdev(ratios) / math.sqrt(len(ratios)):.3f} | {min(ratios):.3f} to {max(ratios):.3f} |")
-    out += ["", "The periodic runs of the packings are those of the uniform series above (2026-12-17); the mirror runs were made "
+    out += ["", "The periodic runs of the packings are those of the series above (uniform 2026-12-17, sigma = 0.5 2026-12-22); the mirror runs were made "
             "on 2026-12-22, in another sitting, so their times are not compared here (some shared the machine with compiles, the "
             "test suite and bench/mirror_bias.py)."]
     for h in heights:
@@ -538,7 +539,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--report-only", action="store_true")
-    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds, mirror, tall), optionally with a width (a height for tall): uniform:6")
+    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds, uniform-mirror, sigma0.5-mirror, tall), optionally with a width (a height for tall): uniform:6")
     ap.add_argument("--np", type=int, default=2)
     args = ap.parse_args()
     cache = Cache(CACHE)
@@ -548,9 +549,11 @@ def main():
         if args.only and args.only.startswith("tall"):
             h = args.only.partition(":")[2]
             run_tall(cache, args.np, args.rerun, int(h) if h else None)
-        if args.only and args.only.startswith("mirror"):
-            w = args.only.partition(":")[2]
-            run_mirror(cache, args.np, args.rerun, int(w) if w else None)
+        if args.only and "mirror" in args.only:  # uniform-mirror, sigma0.5-mirror, optionally :WIDTH
+            want, _, w = args.only.partition(":")
+            for name, sigma, sizes in MIRROR_SERIES:
+                if want in ("mirror", f"{name}-mirror"):
+                    run_mirror(cache, name, sigma, sizes, args.np, args.rerun, int(w) if w else None)
         for name, sigma, sizes in SERIES:
             only_width = None
             if args.only:
