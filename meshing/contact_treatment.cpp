@@ -57,17 +57,21 @@ std::vector<Pair> overlapping_pairs(const std::vector<PlacedSphere>& s, const Bo
   return pairs;
 }
 
-// The solid in the box: with a periodic z, one period of it; without, the balls cut by the z faces, and
-// each lens counted where the middle of its pair's centres lies in the slab (a lens cut by a face is
-// counted whole or not at all: exact contacts have none, treated ones are thin).
+// Whether the solid between a pair (a lens, a bridge) is the box's: with a periodic z, always; between mirror
+// faces, where the middle of the pair's centres lies (a lens cut by a face is counted whole or not at all:
+// exact contacts have none, treated ones are thin).
+bool pair_counts(const Box& box, const Vec3& a, const Vec3& d) {
+  const double mid = a.z() + 0.5 * d.z();
+  return box.z_periodic || (mid >= box.lo.z() && mid < box.hi.z());
+}
+
+// The solid in the box: with a periodic z, one period of it; without, the balls cut by the z faces.
 double solid_volume(const std::vector<PlacedSphere>& s, const std::vector<Pair>& pairs, const Box& box) {
   double v = 0;
   for (const auto& p : s)
     v += box.z_periodic ? ball_volume(p.radius) : analysis::slab_solid_volume({p.centre, p.radius}, {box.lo.z(), box.hi.z()});
-  for (const auto& p : pairs) {
-    const double mid = s[p.i].centre.z() + 0.5 * p.d.z();
-    if (box.z_periodic || (mid >= box.lo.z() && mid < box.hi.z())) v -= lens_volume(s[p.i].radius, s[p.j].radius, p.d.norm());
-  }
+  for (const auto& p : pairs)
+    if (pair_counts(box, s[p.i].centre, p.d)) v -= lens_volume(s[p.i].radius, s[p.j].radius, p.d.norm());
   return v;
 }
 
@@ -122,8 +126,7 @@ TreatedTile treat_contacts(const std::vector<PlacedSphere>& tile, const Box& box
       if (!(dist > 0)) continue;  // coincident centres: one sphere hides the other, nothing to bridge
       Bridge br{a.centre, a.centre + p.d, rho, {0, 0, 0}};
       out.bridges.push_back(br);
-      const double mid = a.centre.z() + 0.5 * p.d.z();  // counted as its pair's lens is
-      if (box.z_periodic || (mid >= box.lo.z() && mid < box.hi.z()))
+      if (pair_counts(box, a.centre, p.d))
         out.solid_volume_treated += std::max(0.0, kPi * rho * rho * dist - half_cylinder_in_ball(rho, a.radius) -
                                                     half_cylinder_in_ball(rho, b.radius));
     }

@@ -791,8 +791,9 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
     if (m.box_xy) out += fmt::format("box_xy = [{}, {}]\n", toml_number((*m.box_xy)[0]), toml_number((*m.box_xy)[1]));
     // Echoed only where it differs from the default, which follows the flow: the echo, given a flow along z
     // later (porepack case --set flow.direction=...), takes that flow's default.
-    out += fmt::format("{}z_faces = {}{}\n", m.z_faces == z_faces_by_default(sc) ? "# " : "", toml_string(name_of(m.z_faces)),
-                       m.z_faces == z_faces_by_default(sc) ? "  (the default for this flow)" : "");
+    const bool faces_default = m.z_faces == z_faces_by_default(sc);
+    out += fmt::format("{}z_faces = {}{}\n", faces_default ? "# " : "", toml_string(name_of(m.z_faces)),
+                       faces_default ? "  (the default for this flow)" : "");
     if (m.cells_per_diameter != acc.cells_per_diameter) out += fmt::format("cells_per_diameter = {}\n", toml_number(m.cells_per_diameter));
     out += fmt::format("refinement = {}\ncontacts = {}\n", m.refinement, toml_string(name_of(m.contacts)));
     if (m.contacts != Contacts::exact) out += fmt::format("contact_change = {}\n", toml_number(m.contact_change));
