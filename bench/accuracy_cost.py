@@ -140,6 +140,7 @@ FEW_CPD = [3, 4, 6, 8]  # the c = 0.125 sphere a few cells across (docs/meshing.
 RANDOM_CPD = [8, 12, 16, 20, 24, 32, 40, 48]
 SEED2_CPD = [16, 24, 32]
 LOGNORMAL_CPD = [16, 24, 32, 40]
+MIRROR_CPD = [16, 24, 32, 40, 48]  # the quick start's packing with today's defaults, mirror z faces
 PRESETS = ["draft", "standard", "fine"]
 
 
@@ -156,6 +157,9 @@ def experiments():
     """(key, scene, overrides, np) of every run, cheapest first."""
     out = []
     for key, scene, overrides, np, preset in _experiments():
+        if key.startswith("mirror "):  # today's defaults throughout, with the default z faces said
+            out.append((key, scene, overrides + ['mesh.z_faces="mirror"'], np))
+            continue
         lattice = key.startswith(("sc", "parallel sc", "cyclic sc"))
         before = [] if preset else (BEFORE_LATTICE if lattice else BEFORE_PACKING)
         out.append((key, scene, overrides + before + ([] if lattice else TILED), np))
@@ -201,6 +205,17 @@ def _experiments():
     for cpd in LOGNORMAL_CPD:
         out.append((f"lognormal cpd={cpd}", LOGNORMAL_SCENE,
                     [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP, False))
+    # The quick start's packing again as a user gets it since 2026-12-22: today's meshing defaults and mirror z faces,
+    # to see where its converged k lies and where the presets fall against it (the series above are tiled boxes).
+    for cpd in MIRROR_CPD:
+        out.append((f"mirror cpd={cpd}", RANDOM_SCENE,
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP, True))
+    for preset in ("draft", "standard"):
+        out.append((f"mirror {preset}", RANDOM_SCENE, [f"flow.accuracy={preset}"], RANDOM_NP, True))
+    for cpd in LOGNORMAL_CPD:  # and the log-normal tutorial's, likewise
+        out.append((f"mirror lognormal cpd={cpd}", LOGNORMAL_SCENE,
+                    [f"mesh.cells_per_diameter={cpd}", "flow.accuracy=standard", "flow.extrapolate=false"], RANDOM_NP, True))
+    out.append(("mirror lognormal standard", LOGNORMAL_SCENE, ["flow.accuracy=standard"], RANDOM_NP, True))
     # Serial against 2 ranks, each pair back to back on an otherwise idle machine, and the same case meshed with
     # cyclic pairs as before 2026-12-17 (serial only) right after, in the same sitting.
     for name, scene, cpd in (("sc c=0.343", SC_SCENE.format(c=0.343), 64), ("random", RANDOM_SCENE, 24)):
@@ -325,6 +340,60 @@ def comparison_section(current, cyclic):
     return out
 
 
+def power_fit(points):
+    """k0, p of k = k0 + C h^p through three (cells per D, k), h = 1 / cells per D; None where no p in (0.2, 4) fits."""
+    (c1, k1), (c2, k2), (c3, k3) = sorted(points)
+    h1, h2, h3 = 1 / c1, 1 / c2, 1 / c3
+    def ratio(p):
+        return (k1 - k2) / (k2 - k3) - (h1 ** p - h2 ** p) / (h2 ** p - h3 ** p)
+    lo, hi = 0.2, 4.0
+    if (k2 - k3) == 0 or ratio(lo) * ratio(hi) > 0:
+        return None
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if ratio(lo) * ratio(mid) > 0 else (lo, mid)
+    p = (lo + hi) / 2
+    c = (k2 - k3) / (h2 ** p - h3 ** p)
+    return k3 - c * h3 ** p, p
+
+
+def mirror_section(d, prefix, cpds, title, intro):
+    """A packing with today's meshing and mirror z faces (keys `prefix cpd=N`, `prefix draft`, `prefix standard`): the
+    series, where its converged k lies, and the presets as a user runs them against it."""
+    rows = [(c, d[f"{prefix} cpd={c}"]) for c in cpds if "results" in d.get(f"{prefix} cpd={c}", {})]
+    if len(rows) < 2:
+        return []
+    out = ["", f"### {title}", "", intro + f" Today's meshing defaults, {RANDOM_NP} ranks; each row `--set "
+           "mesh.cells_per_diameter=N --set flow.extrapolate=false`. Errors against the finest mesh.", "",
+           "| cells per D | cells | k (m²) | vs finest | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
+           "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    finest = rows[-1][1]
+    prev = None
+    for cpd, rec in rows:
+        out.append(f"| {cpd} | {rec['results']['mesh']['cells']} | {k_of(rec):.5g} | {100 * (k_of(rec) / k_of(finest) - 1):+.2f}% | "
+                   f"{random_row_tail(cpd, rec, prev)}")
+        prev = (cpd, k_of(rec))
+    (ca, ka), (cb, kb) = [(c, k_of(r)) for c, r in rows[-2:]]
+    r = cb / ca
+    linear, quadratic = (r * kb - ka) / (r - 1), (r * r * kb - ka) / (r * r - 1)
+    low, high = min(linear, quadratic), max(linear, quadratic)
+    fit = power_fit([(c, k_of(rec)) for c, rec in rows[-3:]]) if len(rows) >= 3 else None
+    through = f"; k₀ + C hᵖ through the three finest gives p = {fit[1]:.2f}, k₀ = {fit[0]:.4g} m²" if fit else ""
+    out += ["", f"The finest pair, {ca}/{cb}, extrapolates to {linear:.4g} m² as h and {quadratic:.4g} m² as h²{through}. "
+                f"Taken as the converged range: {low:.4g} to {high:.4g} m²."]
+    presets = [(p, d.get(f"{prefix} {p}")) for p in ("draft", "standard")]
+    presets = [(p, rec) for p, rec in presets if rec and "results" in rec]
+    if presets:
+        out += ["", "| preset (as a user runs it) | cells per D | k (m²) | against the converged range | Allrun (s) |", "|---|---|---|---|---|"]
+        for name, rec in presets:
+            k = k_of(rec)
+            against = f"{100 * (k / high - 1):+.1f}% to {100 * (k / low - 1):+.1f}%" if not low <= k <= high else "inside"
+            ex = rec["results"].get("extrapolation")
+            how = f" (from {ex['k_fine_m2']:.4g} and {ex['k_coarse_m2']:.4g})" if ex else ""
+            out.append(f"| `{name}` | {rec['results']['mesh']['cells_per_diameter']:g} | {k:.4g}{how} | {against} | {rec['allrun_wall']:.0f} |")
+    return out
+
+
 def report(cache):
     import matplotlib
     matplotlib.use("Agg")
@@ -352,8 +421,9 @@ def report(cache):
            "user runs them, with today's defaults (triangles of two cells, a packing with 3 snapping iterations, binary "
            "files), which "
            "\"snappyHexMesh's settings\" below measured against the old ones. Every packing's box here is the periodic "
-           "tile (`--set mesh.z_faces=\"periodic\"`), the only z faces until 2026-12-22; the default since, for a lateral "
-           "flow, is mirror faces, whose boxes give a lower k (docs/meshing.md#the-z-faces). Since "
+           "tile (`--set mesh.z_faces=\"periodic\"`), the only z faces until 2026-12-22, but in the two sections \"with "
+           "mirror z faces\": the default since, for a lateral flow, whose boxes give a lower k "
+           "([meshing.md](meshing.md#the-z-faces)). Since "
            "2026-12-17 the box's faces are plain patches while snappyHexMesh meshes and are coupled as cyclicAMI pairs "
            "afterwards (docs/meshing.md, \"Meshing on MPI ranks\"); a section not measured again since is shown from the "
            "cyclic meshing's runs (`bench/results/accuracy_cost_cyclic.json`) and says so in its title.", ""]
@@ -513,6 +583,12 @@ def report(cache):
                         f"coarse/ at 32, extrapolated linearly in h, {RANDOM_NP} ranks): k = {k_of(fine):.4g} m² from "
                         f"{ex['k_fine_m2']:.4g} (64) and {ex['k_coarse_m2']:.4g} (32); the whole run {fine['allrun_wall']:.0f} s"
                         + (f" ({fine['command']})" if fine.get("command") else "") + "."]
+        out += mirror_section(current, "mirror", MIRROR_CPD, "With mirror z faces",
+                              "The quick start's packing as a user gets it since 2026-12-22: the same spheres, its box with mirror z "
+                              "faces (symmetry planes cutting the spheres as packed: [meshing.md](meshing.md#the-z-faces)).")
+        out += mirror_section(current, "mirror lognormal", LOGNORMAL_CPD, "The log-normal packing with mirror z faces",
+                              "The log-normal tutorial's packing (500 spheres, σ = 0.5, rcp; cells per mean diameter) in the box "
+                              "`porepack case` cuts today (the stationary interior's, issue 18), with mirror z faces.")
         d2, mark2 = source(current, cyclic, [f"random seed=2 cpd={c}" for c in SEED2_CPD])
         place(out, history, mark2, series_section(
             d2, "random seed=2", SEED2_CPD, "A second packing" + mark2,

@@ -282,6 +282,9 @@ def section(mesh_error_16=None):
                 k0.append(f"{name} {2 * by[32] - by[16]:.4g} m²")
         if k0:
             out += ["", "Linear extrapolation from 16 and 32: " + "; ".join(k0) + "."]
+        out += ["", "The lognormal rows are of the box `porepack case` cut before the bulk window became the stationary interior (issue 18,",
+                "2026-12-22); the tutorial's box now lies 0.65 mean diameters lower (half the 1.3 D the window lost at its top), in a window that ends below the top layer, and holds other spheres",
+                "(tiled, box porosity 0.3723, k 5.8095e-10 m² at 16 cells per D on 2 ranks; with today's default mirror faces: [run.md](run.md)). The quick start's box is unchanged."]
     before = d.get(_key(sitting, "cyclic pairs, as before 2026-12-17", 24, 1))
     rows = [("cyclic pairs, before 2026-12-17", 24, before)]
     rows += [(f"{level0}, 10 snapping iterations", c, d.get(_key(sitting, level0, c, 1))) for c in (24, 28)]

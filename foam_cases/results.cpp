@@ -105,8 +105,8 @@ json to_json(const PermeabilityResult& r) {
                                            "cells per diameter on (docs/accuracy-cost.md); the reported permeability is k0"
                                          : "k0 = (r k_fine - k_coarse) / (r - 1): linear in h, as two uniform random packings fall from 16 to "
                                            "48 cells per diameter; a log-normal one falls more steeply from 24 on, and this k0 still lay "
-                                           "within 2% of where its finest meshes point (docs/accuracy-cost.md); the reported permeability "
-                                           "is k0"}};
+                                           "within 2% of where its finest meshes point, 1.8-1.9% below it in boxes with mirror z faces "
+                                           "(docs/accuracy-cost.md); the reported permeability is k0"}};
     if (e->coarse_solid_volume_vs_spheres) out["extrapolation"]["coarse_solid_volume_vs_spheres"] = *e->coarse_solid_volume_vs_spheres;
     if (!e->coarse_converged) out["converged_coarse"] = false;
   }
