@@ -49,6 +49,7 @@ def series():
     even = ['correlation.placement="even_solid"']
     flat = even + ["correlation.vertical_scale=1"]
     rlp = ['packing.preset="rlp"']
+    own = ['packing.site_spread_unit="own_diameter"']
 
     def six(extra):
         return [
@@ -80,6 +81,18 @@ def series():
         "anisotropic": [
             ("paper, rcp", ["correlation.lengths=[0.006,0.002,0.002]"]),
             ("even_solid, rcp", even + ["correlation.lengths=[0.006,0.002,0.002]"]),
+            ("even_solid, rcp, sites in own diameters", even + own + ["correlation.lengths=[0.006,0.002,0.002]"]),
+        ],
+        # The sites of each sphere spread in its own diameters rather than in d_c (3.4 mean diameters at sigma = 0.5).
+        "own diameter": [
+            ("even_solid, rcp, in d_c (the same sitting)", even),
+            ("even_solid, rlp, in d_c (the same sitting)", even + rlp),
+            ("even_solid, rcp", even + own),
+            ("even_solid, rlp", even + rlp + own),
+            ("even_solid, rcp, sigma 0.3", even + own + ["sizes.sigma=0.3"]),
+            ("even_solid, rlp, sigma 0.3", even + rlp + own + ["sizes.sigma=0.3"]),
+            ("even_solid, rcp, site_spread 2", even + own + ["packing.site_spread=2"]),
+            ("even_solid, rlp, site_spread 0.3 in d_c", even + rlp + ["packing.site_spread=0.3"]),
         ],
     }
 
