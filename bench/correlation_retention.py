@@ -49,7 +49,6 @@ def series():
     even = ['correlation.placement="even_solid"']
     flat = even + ["correlation.vertical_scale=1"]
     rlp = ['packing.preset="rlp"']
-    own = ['packing.site_spread_unit="own_diameter"']
 
     def six(extra):
         return [
@@ -81,18 +80,14 @@ def series():
         "anisotropic": [
             ("paper, rcp", ["correlation.lengths=[0.006,0.002,0.002]"]),
             ("even_solid, rcp", even + ["correlation.lengths=[0.006,0.002,0.002]"]),
-            ("even_solid, rcp, sites in own diameters", even + own + ["correlation.lengths=[0.006,0.002,0.002]"]),
+            ("even_solid, rcp, site_spread 0.3", even + ["packing.site_spread=0.3", "correlation.lengths=[0.006,0.002,0.002]"]),
         ],
-        # The sites of each sphere spread in its own diameters rather than in d_c (3.4 mean diameters at sigma = 0.5).
-        "own diameter": [
-            ("even_solid, rcp, in d_c (the same sitting)", even),
-            ("even_solid, rlp, in d_c (the same sitting)", even + rlp),
-            ("even_solid, rcp", even + own),
-            ("even_solid, rlp", even + rlp + own),
-            ("even_solid, rcp, sigma 0.3", even + own + ["sizes.sigma=0.3"]),
-            ("even_solid, rlp, sigma 0.3", even + rlp + own + ["sizes.sigma=0.3"]),
-            ("even_solid, rcp, site_spread 2", even + own + ["packing.site_spread=2"]),
-            ("even_solid, rlp, site_spread 0.3 in d_c", even + rlp + ["packing.site_spread=0.3"]),
+        # A smaller site spread for rlp too, with both presets' defaults again in the same sitting (the sites spread in each
+        # sphere's own diameter, tried in commit 0422b4b, kept as much as this: docs/notes/site-spread-unit.md).
+        "site spread": [
+            ("even_solid, rcp (the same sitting)", even),
+            ("even_solid, rlp (the same sitting)", even + rlp),
+            ("even_solid, rlp, site_spread 0.3", even + rlp + ["packing.site_spread=0.3"]),
         ],
     }
 
@@ -228,6 +223,10 @@ FINDINGS = """What the tables say (measured 2026-12-22 in one sitting, no other 
   site spread of 0.3 d_c (and the depth pilot) the packing keeps 0.77 to 0.91 of the field's correlation along every axis, at an interior
   porosity of 0.41 or 0.38 against rcp's 0.35: a trade of density against structure that `[packing] site_spread`
   and `stable_sites` set (controls table). The initial porosity does not matter (phi_0 = 0.7: as phi_0 = 0.5).
+  For rlp a spread of 0.3 d_c costs next to nothing: 0.72 to 0.79 of the field along every axis against 0.44 to 0.63,
+  interior porosity 0.42 against 0.41, and 3.6 s against 5.7 (series "site spread", one sitting). Spreading each
+  sphere's sites in its own diameter instead of d_c keeps as much as a spread of 0.3 d_c, no more (tried and not
+  kept: [notes/site-spread-unit.md](notes/site-spread-unit.md)).
 - **The depth pilot** (`vertical_scale`, s = 0.77 to 0.79 over the seeds at sigma = 0.5 with rcp, 0.81 at 0.3, 0.85
   to 0.89 with rlp; stats.json `timings.depth_pilot` 0.16 to 0.76 s, 1.2 s for the 12 mm lengths) restores the vertical correlation where the site choice moves spheres
   less: z from 0.66 to 0.91 of the field's at sigma = 0.3 with rcp, and from 0.65 to 0.87 with a site spread of

@@ -122,9 +122,7 @@ std::string tiny_scene(Choices& c) {
     s += fmt::format("[correlation]\nlengths = [{}, {}, {}]\n", l[0], l[1], l[2]);
   }
   const int threads[] = {1, 1, 2, 0};  // 0: the machine's cores
-  const auto thread_count = threads[c.byte() % 4];
-  const char* units[] = {"d_c", "d_c", "d_c", "own_diameter"};  // drawn after the threads, for the same reason
-  s.insert(packing_end, fmt::format("threads = {}\nsite_spread_unit = \"{}\"\n", thread_count, units[c.byte() % 4]));
+  s.insert(packing_end, fmt::format("threads = {}\n", threads[c.byte() % 4]));
   return s;
 }
 

@@ -184,11 +184,10 @@ class Settler {
         double stop_below = -std::numeric_limits<double>::infinity();
         const auto rank = static_cast<std::size_t>(spec.porosity_index);
         bool first_descent_found = false;
-        const double spread = spec.site_spread * (spec.site_spread_unit == SiteSpreadUnit::own_diameter ? 2 * r / set_.d_c : 1.0);
         for (int t = 0; t < spec.stable_sites; ++t) {
           Vec3 q = p;
           if (t > 0) {
-            kick(q, spread);
+            kick(q, spec.site_spread);
             if (!remove_overlaps(q, r)) continue;
           }
           const auto site = roller_.roll(q, r, *draws_, stop_below);

@@ -22,10 +22,6 @@
 
 namespace porepack::packer {
 
-/// What `site_spread` counts in: the paper's kick unit d_c (the largest diameter, Eqs. 3.9-3.10), or each sphere's own
-/// diameter 2r, so that small spheres of a wide distribution look for their sites near where they were freed.
-enum class SiteSpreadUnit { d_c, own_diameter };
-
 /// Controls of the rearrangement. Lengths in metres.
 struct RearrangementSpec {
   int stable_sites = 1;          ///< N_s, stable sites found per sphere
@@ -36,8 +32,7 @@ struct RearrangementSpec {
   bool bridging = true;          ///< register bridged spheres (lateral support)
   int kicks_before_shrink = 10;  ///< kicks after which a sphere counts as locked in and shrinks
   double shrink = 0.1;           ///< fraction of the radius lost in each shrink (the paper: 10%)
-  double site_spread = 1.0;      ///< starting points of sites 2..N_s: horizontal offsets up to this many d_c (or 2r)
-  SiteSpreadUnit site_spread_unit = SiteSpreadUnit::d_c;  ///< what site_spread counts in
+  double site_spread = 1.0;      ///< starting points of sites 2..N_s: horizontal offsets up to this many d_c
   std::uint64_t seed = 1;        ///< scene seed (rearrangement stream)
   bool stop_early = true;        ///< stop descents that cannot give the I-th site (exact; off only to test that)
   int threads = 1;               ///< threads that settle spheres, 0: as many as the machine has. Speed only: any number gives the same packing, bit for bit

@@ -387,7 +387,6 @@ packer::RearrangementSpec Scene::rearrangement() const {
   r.kicks_before_shrink = packing.kicks_before_shrink;
   r.shrink = packing.shrink;
   r.site_spread = packing.site_spread;
-  r.site_spread_unit = packing.site_spread_unit;
   r.threads = packing.threads;
   r.seed = packing.seed;
   return r;
@@ -568,7 +567,6 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   pk.kicks_before_shrink = static_cast<int>(packing.integer_or_default("kicks_before_shrink"));
   pk.shrink = packing.number_or_default("shrink");
   pk.site_spread = packing.number_or_default("site_spread");
-  pk.site_spread_unit = packing.choice_of_or_default<packer::SiteSpreadUnit>();
   pk.threads = static_cast<int>(packing.integer_or_default("threads"));
   if (sc.packing.porosity_index > sc.packing.stable_sites)
     packing.fail(packing.has("porosity_index") ? "porosity_index" : "stable_sites",
@@ -759,10 +757,9 @@ std::string to_toml(const Scene& sc, const std::vector<std::string>& notes) {
                        p.stable_sites, p.porosity_index);
   }
   out += fmt::format("max_moves = {}\nseed = {}\nrearrange = {}\nmax_step = {}\nsmall_radius = {}\nbridging = {}\n"
-                     "kicks_before_shrink = {}\nshrink = {}\nsite_spread = {}\nsite_spread_unit = {}\nthreads = {}\n",
+                     "kicks_before_shrink = {}\nshrink = {}\nsite_spread = {}\nthreads = {}\n",
                      p.max_moves, p.seed, p.rearrange, toml_number(p.max_step), toml_number(p.small_radius), p.bridging,
-                     p.kicks_before_shrink, toml_number(p.shrink), toml_number(p.site_spread), toml_string(name_of(p.site_spread_unit)),
-                     p.threads);
+                     p.kicks_before_shrink, toml_number(p.shrink), toml_number(p.site_spread), p.threads);
   }
 
   if (const auto& c = sc.correlation) {

@@ -37,7 +37,6 @@ struct ChoiceKey;
 template <> struct ChoiceKey<Distribution> { static constexpr const char* section = "sizes"; static constexpr const char* key = "distribution"; };
 template <> struct ChoiceKey<TableBasis> { static constexpr const char* section = "sizes"; static constexpr const char* key = "table_basis"; };
 template <> struct ChoiceKey<Preset> { static constexpr const char* section = "packing"; static constexpr const char* key = "preset"; };
-template <> struct ChoiceKey<packer::SiteSpreadUnit> { static constexpr const char* section = "packing"; static constexpr const char* key = "site_spread_unit"; };
 template <> struct ChoiceKey<packer::LatticeKind> { static constexpr const char* section = "packing"; static constexpr const char* key = "lattice"; };
 template <> struct ChoiceKey<CorrelationModel> { static constexpr const char* section = "correlation"; static constexpr const char* key = "model"; };
 template <> struct ChoiceKey<packer::CorrelatedPlacement> { static constexpr const char* section = "correlation"; static constexpr const char* key = "placement"; };
@@ -89,8 +88,7 @@ struct PackingSection {
   bool bridging = false;               ///< register bridged spheres
   int kicks_before_shrink = 0;         ///< kicks before a sphere counts as locked in
   double shrink = 0;                   ///< radius fraction lost per shrink
-  double site_spread = 0;              ///< offsets of the starting points of sites 2..N_s, in site_spread_unit
-  packer::SiteSpreadUnit site_spread_unit{};  ///< d_c or the sphere's own diameter
+  double site_spread = 0;              ///< offsets of the starting points of sites 2..N_s, in d_c
   int threads = 0;                     ///< threads of the rearrangement, 0: all the machine has (speed only: the same packing)
   std::optional<packer::LatticeKind> lattice;  ///< sc, bcc or fcc: a regular lattice instead of a random packing
   double solid_fraction = 0;           ///< c of the lattice (1 - porosity)

@@ -159,30 +159,6 @@ TEST(Rearrangement, HigherPorosityIndexPacksDenser) {
   EXPECT_GT(loose - dense, 0.01) << "I = 1 (highest of 5 sites) " << loose << ", I = 5 (lowest) " << dense;
 }
 
-// Sites spread in each sphere's own diameters: a wide distribution's spheres move less between the first site and the
-// one chosen (most are smaller than d_c), the packing stays valid, and threads still give the one thread's packing.
-TEST(Rearrangement, SitesSpreadInOwnDiametersTravelLess) {
-  const SizeDistribution sizes(LognormalSizes{1.0, 0.5, 0.005});
-  auto settle = [&](SiteSpreadUnit unit, int threads) {
-    auto p = place_initial({12, 12, std::nullopt, 1200, 0.5, 21}, sizes);
-    auto spec = spec_for(1.0);
-    spec.stable_sites = spec.porosity_index = 10;
-    spec.site_spread_unit = unit;
-    spec.threads = threads;
-    std::vector<SupportKind> kinds;
-    const auto stats = rearrange(p, spec, &kinds);
-    expect_valid(p, kinds, spec, stats);
-    return std::pair{p, stats};
-  };
-  const auto [own, own_stats] = settle(SiteSpreadUnit::own_diameter, 1);
-  const auto [largest, largest_stats] = settle(SiteSpreadUnit::d_c, 1);
-  EXPECT_LT(own_stats.choice.lateral_rms, 0.8 * largest_stats.choice.lateral_rms)
-      << own_stats.choice.lateral_rms << " m against " << largest_stats.choice.lateral_rms << " m";
-  const auto [threaded, threaded_stats] = settle(SiteSpreadUnit::own_diameter, 2);
-  ASSERT_EQ(threaded.spheres.size(), own.spheres.size());
-  for (std::size_t i = 0; i < own.spheres.size(); ++i) ASSERT_EQ(threaded.spheres[i].centre, own.spheres[i].centre) << i;
-}
-
 TEST(Rearrangement, SettlesLowerThanItStarted) {
   // phi_0 = 0.5 starts looser than any packing: the depth decreases (Sec. III.A) and nothing overlaps.
   const SizeDistribution sizes(LognormalSizes{1.0, 0.3, 0.005});
