@@ -157,10 +157,10 @@ MIRROR = ["--set", 'mesh.z_faces="mirror"']
 MIRROR_SERIES = [("uniform", 0.0, {4: 8, 6: 6, 8: 4}), ("sigma0.5", 0.5, {8: 4, 10: 3})]
 
 
-def run_mirror(cache, name, sigma, sizes, np, rerun, only_width=None):
-    """Each cached box of series `name` again with mirror z faces: the same packing (checked: the periodic tile's
-    porosity of the box is the cached one) and the same box_z."""
-    for width_d, keys, work, count, stats, _ in columns(cache, f"{name}-mirror", sigma, sizes, rerun, only_width):
+def run_again(cache, name, sigma, sizes, np, rerun, only_width=None, label="mirror", sets=(*BEFORE, *MIRROR)):
+    """Each cached box of series `name` again with `sets` (keys `name-label WD box i`): the same packing (checked: the
+    periodic tile's porosity of the box is the cached one) and the same box_z."""
+    for width_d, keys, work, count, stats, _ in columns(cache, f"{name}-{label}", sigma, sizes, rerun, only_width):
         for i, key in enumerate(keys):
             periodic = cache.data.get(f"{name} {width_d}D box {i + 1}")
             if not periodic or (key in cache.data and not rerun):
@@ -174,9 +174,15 @@ def run_mirror(cache, name, sigma, sizes, np, rerun, only_width=None):
             if abs(tile["porosity"]["box_packed"] - periodic["porosity_box"]) > 1e-9:
                 raise RuntimeError(f"{key}: the packing is not the one the {name} series measured (periodic tile porosity "
                                    f"{tile['porosity']['box_packed']} against {periodic['porosity_box']})")
-            measure(cache, key, work / "pk", work / f"case{i + 1}", ["--set", box, *BEFORE, *MIRROR], np,
+            measure(cache, key, work / "pk", work / f"case{i + 1}", ["--set", box, *sets], np,
                     {"box_z": [z0, z1], "np": np, "pack_count": count, "packing_porosity": periodic["packing_porosity"],
                      "packing_porosity_now": stats["porosity"], "window": periodic["window"], "scene": scene(sigma, width_d, count)})
+
+
+# The uniform 4 D column's boxes as a user gets them today (mirror faces, today's meshing), at draft and at standard:
+# whether the spread between boxes that draft measures is the sampling error or partly the mesh's (label: --set arguments).
+PRESET_SIZES = {4: 8}
+PRESET_RUNS = {"today-draft": [*MIRROR], "today-standard": [*MIRROR, "--set", 'flow.accuracy="standard"']}
 
 
 # Boxes of the uniform 4 D column as wide as it and taller (in D: boxes), with either kind of z faces: both faces'
@@ -390,6 +396,32 @@ def mirror_table(cache):
             c = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
             k_inf = my - c * mx
             out.append(f"| {kind} | {k_inf:.4g} | " + " | ".join(f"{100 * c / h / k_inf:+.1f}%" for h in (4, 8, 12)) + " |")
+        # For a budget of cells, K boxes of n cells give a standard error of sd / sqrt(K) = sd sqrt(n / budget): the boxes'
+        # sd times sqrt(n) compares shapes at equal cost.
+        shapes = [(f"4 x 4 x {h}", v["mirror"]) for h, v in sorted(by_height.items())]
+        shapes += [(f"{w} x {w} x {w}", [r for r in (cache.data.get(f"uniform-mirror {w}D box {i + 1}") for i in range(n)) if r and "k" in r])
+                   for w, n in MIRROR_SERIES[0][2].items() if w != 4]
+        out += ["", "The mirror boxes' spread against their cost: for a budget of cells, K boxes of n cells give the mean a standard "
+                    "error of sd / √K = sd √(n / budget), so sd √n compares the shapes at equal cost (the 4 D wide boxes are as "
+                    "wide as the packing's period; the cubes are the mirror series' of wider columns). Within what 3 to 8 boxes "
+                    "tell, every shape buys about the same standard error per cell (sd √n 6.8 to 7.9%; the 12 D tall boxes, 3 of "
+                    "them, the least sure); a taller box of the same width halves its faces' bias (−3.4% to −0.5% from 4 to 8 D "
+                    "tall), so where a box must stay narrow, cutting K/2 boxes twice as tall costs no precision. `[flow] samples` "
+                    "still cuts cubes.", "",
+                "| box (D) | boxes | cells per box | sd of k | sd √(cells / 10⁵) | mean k against the 4 D column's mirror k_inf (the cubes: other packings) |", "|---|---|---|---|---|---|"]
+        k_inf_mirror = None
+        xs = [1 / h for h, _ in means["mirror"]]
+        ys = [k for _, k in means["mirror"]]
+        mx, my = statistics.fmean(xs), statistics.fmean(ys)
+        k_inf_mirror = my - sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs) * mx
+        for label, recs in shapes:
+            if len(recs) < 2:
+                continue
+            ks = [r["k"] for r in recs]
+            cv = statistics.stdev(ks) / statistics.fmean(ks)
+            cells = statistics.fmean(r["cells"] for r in recs)
+            out.append(f"| {label} | {len(ks)} | {cells:.3g} | {100 * cv:.1f}% | {100 * cv * math.sqrt(cells / 1e5):.1f}% | "
+                       f"{100 * (statistics.fmean(ks) / k_inf_mirror - 1):+.1f}% |")
     known = Cache(ROOT / "bench" / "results" / "mirror_bias.json").data
     heights = sorted({r.get("height", 1) for r in known.values()})
     if known:
@@ -419,6 +451,41 @@ def mirror_table(cache):
             out[-1] += (f" The media periodic along z {4 * h} D tall were solved in one sitting: periodic {min(walls['periodic']):.0f} to "
                         f"{max(walls['periodic']):.0f} s a box, mirror {min(walls['mirror']):.0f} to {max(walls['mirror']):.0f} s, on the same meshes.")
     out.append("")
+    return out
+
+
+def presets_table(cache):
+    """The uniform 4 D column's boxes as a user gets them today, at draft and at standard: the spread of each."""
+    out = []
+    for width_d, n in PRESET_SIZES.items():
+        pairs = [(cache.data.get(f"uniform-today-draft {width_d}D box {i + 1}"), cache.data.get(f"uniform-today-standard {width_d}D box {i + 1}"))
+                 for i in range(n)]
+        pairs = [(d, st) for d, st in pairs if d and st and "k" in d and "k" in st]
+        if len(pairs) < 2:
+            continue
+        out += ["## The spread at draft and at standard", "",
+                f"The uniform {width_d} D column's boxes once more as a user gets them since 2026-12-22 (mirror z faces, today's "
+                "meshing defaults), each at `draft` (16 cells per D) and at `standard` (32 cells per D, extrapolated linearly with a "
+                f"16-cell mesh of its own: [accuracy-cost.md](accuracy-cost.md#with-mirror-z-faces)), 2 ranks, `--only presets`. "
+                "If the spread between boxes were partly the mesh's, standard would spread less.", "",
+                "| preset | boxes | mean k (m^2) | sd of k | se of the mean | Allrun per box, mean (s) | peak (GB) |", "|---|---|---|---|---|---|---|"]
+        for label, col in (("draft", 0), ("standard", 1)):
+            ks = [pair[col]["k"] for pair in pairs]
+            m, sd = statistics.fmean(ks), statistics.stdev(ks)
+            out.append(f"| {label} | {len(ks)} | {m:.4g} | {100 * sd / m:.1f}% | {100 * sd / m / math.sqrt(len(ks)):.1f}% | "
+                       f"{statistics.fmean(pair[col]['allrun_wall'] for pair in pairs):.0f} | {max(pair[col]['peak_kB'] for pair in pairs) / 1e6:.2f} |")
+        ratio = [st["k"] / d["k"] for d, st in pairs]
+        cv = {col: statistics.stdev([pair[col]["k"] for pair in pairs]) / statistics.fmean([pair[col]["k"] for pair in pairs]) for col in (0, 1)}
+        out += ["", f"Standard over draft, box by box: mean {statistics.fmean(ratio):.3f}, sd {statistics.stdev(ratio):.3f} "
+                    f"({min(ratio):.3f} to {max(ratio):.3f}). So the spread that draft measures is the boxes' own, not the mesh's: "
+                    f"standard moves every box's k by about the same factor and spreads the boxes by {100 * cv[1]:.1f}% against "
+                    f"draft's {100 * cv[0]:.1f}%. A sample can be sized at draft, in an eighth of the time, and one box at standard "
+                    "tells the factor.", "",
+                "| box | z (mm) | porosity as packed | k draft (m^2) | k standard (m^2) | standard / draft |", "|---|---|---|---|---|---|"]
+        for i, (d, st) in enumerate(pairs):
+            out.append(f"| {i + 1} | {1e3 * d['box_z'][0]:.2f} to {1e3 * d['box_z'][1]:.2f} | {d['porosity_box']:.4f} | {d['k']:.4g} | "
+                       f"{st['k']:.4g} | {st['k'] / d['k']:.3f} |")
+        out.append("")
     return out
 
 
@@ -458,6 +525,7 @@ def report(cache):
         lines.append("")
     lines += what_they_say(cache)
     lines += mirror_table(cache)
+    lines += presets_table(cache)
     s = summary(cache, "seeds", 4)
     if s:
         lines += ["## Boxes of one column against boxes of independent packings", "",
@@ -539,7 +607,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--report-only", action="store_true")
-    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds, uniform-mirror, sigma0.5-mirror, tall), optionally with a width (a height for tall): uniform:6")
+    ap.add_argument("--only", help="one series (uniform, sigma0.5, seeds, uniform-mirror, sigma0.5-mirror, tall, presets), optionally with a width (a height for tall): uniform:6")
     ap.add_argument("--np", type=int, default=2)
     args = ap.parse_args()
     cache = Cache(CACHE)
@@ -553,7 +621,10 @@ def main():
             want, _, w = args.only.partition(":")
             for name, sigma, sizes in MIRROR_SERIES:
                 if want in ("mirror", f"{name}-mirror"):
-                    run_mirror(cache, name, sigma, sizes, args.np, args.rerun, int(w) if w else None)
+                    run_again(cache, name, sigma, sizes, args.np, args.rerun, int(w) if w else None)
+        if args.only == "presets":
+            for label, sets in PRESET_RUNS.items():
+                run_again(cache, "uniform", 0.0, PRESET_SIZES, args.np, args.rerun, label=label, sets=sets)
         for name, sigma, sizes in SERIES:
             only_width = None
             if args.only:
