@@ -22,7 +22,7 @@ std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spher
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     const auto& s = spheres[i];
     const double z = s.centre.z();
-    if (box.z_periodic ? (z < box.lo.z() || z >= box.hi.z()) : (z <= box.lo.z() - s.radius || z >= box.hi.z() + s.radius)) continue;
+    if (box.z_periodic ? !in_box_height(z, box) : (z <= box.lo.z() - s.radius || z >= box.hi.z() + s.radius)) continue;
     if (2 * s.radius > widest * (1 + 1e-9))
       throw common::SettingError("mesh", "box_z", fmt::format("sphere {} (radius {} m) is wider than the sample box ({} x {} x {} m); "
                                                              "make the box larger",

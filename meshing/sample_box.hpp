@@ -36,9 +36,12 @@ struct PlacedSphere {
 /// faces cut them. A sphere wider than a periodic side of the box is a common::SettingError naming [mesh] box_z.
 std::vector<PlacedSphere> periodic_tile(const std::vector<packer::Sphere>& spheres, const Box& box);
 
+/// Whether height z (m) lies in the box's [lo.z, hi.z): the rule for which spheres a periodic z tiles.
+inline bool in_box_height(double z, const Box& box) { return z >= box.lo.z() && z < box.hi.z(); }
+
 /// Whether a tile sphere's centre lies in the box (z in [lo.z, hi.z)): the spheres that D, the box's
 /// mean diameter, counts; with a periodic z every tile sphere.
-inline bool centred_in(const PlacedSphere& s, const Box& box) { return s.centre.z() >= box.lo.z() && s.centre.z() < box.hi.z(); }
+inline bool centred_in(const PlacedSphere& s, const Box& box) { return in_box_height(s.centre.z(), box); }
 
 /// Every image (shifts -1..1 along each periodic axis, periods the box's size) of the tile's spheres that meets
 /// the closed box, or the box grown by `margin` (m, below the box's size) on every side.
