@@ -33,7 +33,7 @@ Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDi
   for (int i : {1, 2, 3, 5, 8, 12, 16, 20, 30, 50, 100, 200, 500, 1000})
     if (i < ns) ladder.push_back(i);
   ladder.push_back(ns);
-  for (int index : ladder) {
+  auto pack_pilot = [&](int index) {
     auto pilot = packer::place_initial(place, sizes);
     auto rearrangement = spec.rearrangement;
     rearrangement.porosity_index = index;
@@ -46,6 +46,28 @@ Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDi
     }
     c.pilots.push_back({index, porosity});
     if (on_pilot) on_pilot(c.pilots.back());
+    return porosity;
+  };
+  for (int index : ladder) pack_pilot(index);
+  // Porosity changes fastest between the ladder's last rungs, further apart than the target needs (docs/validation.md,
+  // "Target porosity"): where neighbouring rungs bracket the target, bisect between them down to neighbouring indices.
+  // Of several brackets (the pilots' noise), the one with the pilot nearest the target.
+  const auto side = [&](double porosity) { return porosity - c.target; };
+  std::size_t bracket = ladder.size();
+  for (std::size_t k = 0; k + 1 < ladder.size(); ++k) {
+    if (side(c.pilots[k].porosity) * side(c.pilots[k + 1].porosity) > 0) continue;
+    const auto nearest = [&](std::size_t j) { return std::min(std::abs(side(c.pilots[j].porosity)), std::abs(side(c.pilots[j + 1].porosity))); };
+    if (bracket == ladder.size() || nearest(k) < nearest(bracket)) bracket = k;
+  }
+  if (bracket < ladder.size()) {
+    int a = ladder[bracket], b = ladder[bracket + 1];
+    double pa = c.pilots[bracket].porosity;
+    while (b - a > 1) {
+      const int m = a + (b - a) / 2;
+      const double pm = pack_pilot(m);
+      if (side(pa) * side(pm) <= 0) b = m;
+      else a = m, pa = pm;
+    }
   }
   double lo = c.pilots.front().porosity, hi = lo;
   for (const auto& p : c.pilots) lo = std::min(lo, p.porosity), hi = std::max(hi, p.porosity);

@@ -16,6 +16,7 @@ import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import correlation_retention  # noqa: E402
+import target_porosity  # noqa: E402
 import porepack_runs as pr  # noqa: E402
 
 RESULTS = pr.ROOT / "bench" / "results" / "validation.json"
@@ -422,6 +423,8 @@ def write_report(cache):
     report_map(cache, out)
     out.append(f"\n## Porosity against the porosity index at N_s = 20 (Fig. 8, and the presets)\n\nphi_0 = 0.5, N = {MAP_N}, seed 1.\n")
     report_index(cache, out)
+    # [packing] target_porosity, which chooses I on pilots: from its own script and cache.
+    out.append("\n" + "\n".join(target_porosity.section(pr.Cache(target_porosity.RESULTS))))
     out.append("\n## Porosity and coordination against the number of spheres, uniform spheres (Fig. 3)\n")
     report_size(cache, out)
     out.append("\n## Radial distribution function of uniform RCP (Fig. 4)\n")

@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/error.hpp"
 
 namespace porepack::analysis {
@@ -26,14 +28,25 @@ const packer::SizeDistribution kUniform(packer::LognormalSizes{2.5e-4, 0.0, 0.00
 TEST(Calibration, TakesTheIndexWhosePilotIsNearestTheTarget) {
   std::vector<Pilot> heard;
   const auto first = calibrate_porosity_index(pilots(0.42), kUniform, [&](const Pilot& p) { heard.push_back(p); });
-  ASSERT_EQ(first.pilots.size(), 4u);
-  EXPECT_EQ(heard.size(), 4u);
-  for (std::size_t k = 0; k < first.pilots.size(); ++k) EXPECT_EQ(first.pilots[k].porosity_index, (std::vector<int>{1, 2, 3, 5})[k]);
+  ASSERT_GE(first.pilots.size(), 4u);
+  EXPECT_EQ(heard.size(), first.pilots.size());
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(first.pilots[k].porosity_index, (std::vector<int>{1, 2, 3, 5})[k]);
   // Aim at each pilot's own porosity: that pilot is chosen, and the pilots are the same (one seed for all).
   for (const auto& p : first.pilots) {
     const auto c = calibrate_porosity_index(pilots(p.porosity), kUniform);
     EXPECT_DOUBLE_EQ(c.pilot_porosity, p.porosity) << "I = " << p.porosity_index;
   }
+}
+
+// Between the rungs 3 and 5 of the ladder, a target there is bisected to neighbouring indices: I = 4 is tried.
+TEST(Calibration, BisectsBetweenTheRungsThatBracketTheTarget) {
+  const auto ladder = calibrate_porosity_index(pilots(0.42), kUniform).pilots;
+  const double p3 = ladder[2].porosity, p5 = ladder[3].porosity;
+  ASSERT_NE(p3, p5);
+  const auto c = calibrate_porosity_index(pilots(0.5 * (p3 + p5)), kUniform);
+  ASSERT_EQ(c.pilots.size(), 5u);
+  EXPECT_EQ(c.pilots.back().porosity_index, 4);
+  for (const auto& p : c.pilots) EXPECT_LE(std::abs(c.pilot_porosity - c.target), std::abs(p.porosity - c.target)) << "I = " << p.porosity_index;
 }
 
 TEST(Calibration, ATargetThePilotsDoNotReachNamesTheKeyAndTheRange) {
