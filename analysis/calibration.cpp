@@ -53,10 +53,11 @@ Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDi
   // "Target porosity"): where neighbouring rungs bracket the target, bisect between them down to neighbouring indices.
   // Of several brackets (the pilots' noise), the one with the pilot nearest the target.
   const auto side = [&](double porosity) { return porosity - c.target; };
+  // How near the target the pilots of rungs j and j + 1 come.
+  const auto nearest = [&](std::size_t j) { return std::min(std::abs(side(c.pilots[j].porosity)), std::abs(side(c.pilots[j + 1].porosity))); };
   std::size_t bracket = ladder.size();
   for (std::size_t k = 0; k + 1 < ladder.size(); ++k) {
     if (side(c.pilots[k].porosity) * side(c.pilots[k + 1].porosity) > 0) continue;
-    const auto nearest = [&](std::size_t j) { return std::min(std::abs(side(c.pilots[j].porosity)), std::abs(side(c.pilots[j + 1].porosity))); };
     if (bracket == ladder.size() || nearest(k) < nearest(bracket)) bracket = k;
   }
   if (bracket < ladder.size()) {

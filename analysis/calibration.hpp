@@ -38,8 +38,7 @@ struct PilotSpec {
 /// Packs `pilot_count` spheres of `sizes` in a cube about as tall as wide for a ladder of I from 1 to N_s
 /// (rearrangement.stable_sites: 1, 2, 3, 5, 8, 12, 16, 20, ... below it, and N_s), bisects between the two neighbouring
 /// rungs that bracket the target down to neighbouring indices, and picks the I whose bulk porosity is nearest the
-/// target; `on_pilot` hears of
-/// each pilot as it is measured. A target the pilots do not reach (to 0.002) is a common::SettingError naming
+/// target; `on_pilot` hears of each pilot as it is measured. A target the pilots do not reach (to 0.002) is a common::SettingError naming
 /// [packing] target_porosity with the range they reach; pilots too small for a bulk window, one naming
 /// [packing] pilot_count.
 Calibration calibrate_porosity_index(const PilotSpec& spec, const packer::SizeDistribution& sizes,
