@@ -168,11 +168,16 @@ PackedScene pack(scene::Scene sc, const common::Log& log) {
 std::optional<std::string> check_packing_memory(const scene::Scene& sc, double available_bytes) {
   const auto dist = sc.size_distribution();
   const double mean_volume = 4.0 / 3.0 * std::numbers::pi * dist.moment(3);
-  const double n = sc.packing.count ? static_cast<double>(*sc.packing.count)
-                                    : sc.domain.size_x * sc.domain.size_y * sc.domain.height.value_or(0) *
-                                          (1 - sc.packing.initial_porosity) / mean_volume;
+  double n = sc.packing.count ? static_cast<double>(*sc.packing.count)
+                              : sc.domain.size_x * sc.domain.size_y * sc.domain.height.value_or(0) *
+                                    (1 - sc.packing.initial_porosity) / mean_volume;
+  std::string what = sc.packing.count ? "[packing] count" : "[domain] height (by Eq. 3.3)";
+  // target_porosity's pilots are packed one at a time before the packing: the larger of the two is the peak.
+  if (sc.packing.target_porosity && static_cast<double>(sc.packing.pilot_count) > n) {
+    n = static_cast<double>(sc.packing.pilot_count);
+    what = "[packing] pilot_count, each pilot of target_porosity";
+  }
   const double bytes = n * kPackBytesPerSphere;
-  const std::string what = sc.packing.count ? "[packing] count" : "[domain] height (by Eq. 3.3)";
   if (available_bytes > 0 && bytes > available_bytes)
     throw common::InputError(fmt::format("{}: {} spheres ({}) need about {:.3g} GB to pack ({:g} bytes a sphere, docs/performance.md), "
                                          "more than this machine's {:.3g} GB; pack fewer",

@@ -75,9 +75,9 @@ struct PackedScene {
 /// Peak memory of a packing per sphere (bytes), rounded up from docs/performance.md's 127 to 149 at 10^6.
 inline constexpr double kPackBytesPerSphere = 150;
 
-/// What packing the scene will need in memory, from the scene, before anything is drawn: an InputError naming
-/// [packing] count (or [domain] height) above `available_bytes` (0: unknown); a warning above
-/// common::kAnnouncedMemoryBytes.
+/// What packing the scene will need in memory, from the scene, before anything is drawn (the packing, or
+/// target_porosity's pilots where they are larger): an InputError naming [packing] count (or [domain] height, or
+/// pilot_count) above `available_bytes` (0: unknown); a warning above common::kAnnouncedMemoryBytes.
 std::optional<std::string> check_packing_memory(const scene::Scene& scene, double available_bytes);
 
 /// Places the scene's spheres, calibrating the porosity index first for [packing] target_porosity, and rearranges

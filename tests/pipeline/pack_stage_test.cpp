@@ -42,6 +42,11 @@ TEST(PackStage, MemoryIsCheckedFromTheSceneBeforeAnything) {
   ASSERT_TRUE(w);
   EXPECT_THAT(*w, HasSubstr("need about 15 GB"));
   EXPECT_FALSE(pipeline::check_packing_memory(scene_with(), 4e9));
+  // target_porosity's pilots, packed before the packing, count where they are the larger.
+  const auto pilots = scene_with({"packing.target_porosity=0.4", "packing.pilot_count=10000000"});
+  EXPECT_THAT(error_of([&] { pipeline::check_packing_memory(pilots, 1e9); }),
+              ::testing::AllOf(HasSubstr("[packing] pilot_count"), HasSubstr("more than this machine's 1 GB")));
+  EXPECT_FALSE(pipeline::check_packing_memory(scene_with({"packing.target_porosity=0.4"}), 1e9));
 }
 
 TEST(PackStage, ASceneIsPackedTheSameBitForBit) {
