@@ -405,9 +405,9 @@ def mirror_table(cache):
                     "error of sd / √K = sd √(n / budget), so sd √n compares the shapes at equal cost (the 4 D wide boxes are as "
                     "wide as the packing's period; the cubes are the mirror series' of wider columns). Within what 3 to 8 boxes "
                     "tell, every shape buys about the same standard error per cell (sd √n 6.8 to 7.9%; the 12 D tall boxes, 3 of "
-                    "them, the least sure); a taller box of the same width halves its faces' bias (−3.4% to −0.5% from 4 to 8 D "
-                    "tall), so where a box must stay narrow, cutting K/2 boxes twice as tall costs no precision. `[flow] samples` "
-                    "still cuts cubes.", "",
+                    "them, the least sure); a taller box of the same width has less of its faces' bias (the fit above: −3.2% 4 D "
+                    "tall, −1.6% 8 D tall; the heights' means −3.4% and −0.5%), so where a box must stay narrow, K/2 boxes twice "
+                    "as tall cost about the same precision for less bias. `[flow] samples` still cuts cubes.", "",
                 "| box (D) | boxes | cells per box | sd of k | sd √(cells / 10⁵) | mean k against the 4 D column's mirror k_inf (the cubes: other packings) |", "|---|---|---|---|---|---|"]
         k_inf_mirror = None
         xs = [1 / h for h, _ in means["mirror"]]
