@@ -42,6 +42,11 @@ Measurements measure(const packer::Packing& packing, const AnalysisSpec& spec, d
 
   m.porosity = m.interior.porosity;
   m.porosity_whole = slab_porosity(packing, {0.0, m.top});
+  if (m.top / (spec.profile_bin * d) > kMaxProfileSlabs)
+    throw common::SettingError("analysis", "profile_bin", fmt::format(
+        "{} mean diameters cuts the packing, {:.4g} mean diameters thick, into {:.3g} slabs, more than the {:g} a profile may "
+        "have; give at least {:.3g}",
+        spec.profile_bin, m.top / d, m.top / (spec.profile_bin * d), kMaxProfileSlabs, m.top / d / kMaxProfileSlabs));
   m.profile = porosity_profile(packing, spec.profile_bin * d, m.top);
   m.timings["porosity"] = clock.seconds();
 

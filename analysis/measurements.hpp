@@ -14,6 +14,11 @@
 
 namespace porepack::analysis {
 
+/// The most slabs the porosity profile may have (tens of bytes a slab, and a row of porosity_profile.csv): a
+/// profile_bin that would give more is a common::SettingError naming [analysis] profile_bin. `porepack pack` refuses
+/// such a scene before the rearrangement, from the placement (pipeline/pack_stage.cpp).
+inline constexpr double kMaxProfileSlabs = 1e7;
+
 /// The scene's [analysis] section. Lengths in units of the mean diameter D (number mean of 2 r_i).
 struct AnalysisSpec {
   double margin = 3.0;              ///< D excluded above the floor and below the top for bulk measures

@@ -28,8 +28,8 @@ namespace {
 // of 1.9 s).
 constexpr double kLoosestPorosity = 0.7;
 
-// The porosity profile's slabs at most: 10^7 (issue 15: profile_bin = 1e-9 ended in bad_alloc after 72 s).
-constexpr double kMaxProfileSlabs = 1e7;
+// The porosity profile's slabs at most: analysis::kMaxProfileSlabs (issue 15: profile_bin = 1e-9 ended in bad_alloc
+// after 72 s), checked here from the placement, before the rearrangement.
 
 // Solid volume lost to lock-up shrinks above which pack warns: a uniform packing at the rcp preset
 // lost 0.01%, one at initial_porosity 0.35 5%, the correlated_flow tutorial 10% (docs/algorithm.md).
@@ -51,11 +51,11 @@ void refuse_a_packing_too_thin_for_its_window(const packer::Packing& placed, con
   const double loosest = std::max(kLoosestPorosity, sc.packing.initial_porosity);
   const double thickest = solid / (placed.domain.size_x * placed.domain.size_y * (1 - loosest)) + d_max;
   const double slabs = thickest / (sc.analysis.profile_bin * d);
-  if (slabs > kMaxProfileSlabs)
+  if (slabs > analysis::kMaxProfileSlabs)
     throw common::InputError(fmt::format("{}: [analysis] profile_bin = {} mean diameters cuts a packing up to {:.3g} mean diameters thick "
                                          "into up to {:.3g} slabs, more than the {:g} a profile may have; give at least {:.3g}",
-                                         sc.source, sc.analysis.profile_bin, thickest / d, slabs, kMaxProfileSlabs,
-                                         thickest / d / kMaxProfileSlabs));
+                                         sc.source, sc.analysis.profile_bin, thickest / d, slabs, analysis::kMaxProfileSlabs,
+                                         thickest / d / analysis::kMaxProfileSlabs));
   if (thickest > 2 * sc.analysis.margin * d) return;
   throw common::InputError(fmt::format(
       "{}: {} spheres in a {} x {} m domain pack at most {:.3g} mean diameters thick (at a porosity of {}), too thin for a bulk window "

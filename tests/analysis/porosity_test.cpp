@@ -2,9 +2,12 @@
 #include <cmath>
 #include <numbers>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "analysis/measurements.hpp"
 #include "analysis/porosity.hpp"
+#include "common/error.hpp"
 
 namespace porepack::analysis {
 namespace {
@@ -137,6 +140,25 @@ TEST(Interior, BulkWindowIsTheInteriorWithinTheMargins) {
   const auto thin = bulk_window(loose, 10);
   EXPECT_FALSE(thin.window.thickness() > 0);
   EXPECT_EQ(bulk_window(Packing{}, 3).window.thickness(), 0.0);
+}
+
+// measure() refuses a profile of more than kMaxProfileSlabs slabs before it allocates them, naming the key (the pack
+// fuzzer's input that ran out of memory: fuzz/corpus/pack/regression-profile-slabs), and takes one at the limit.
+TEST(PorosityProfile, MoreSlabsThanAProfileMayHaveNameTheKey) {
+  const auto lattice = cubic_lattice(2, 10, 0.5);  // 10 D thick
+  AnalysisSpec spec;
+  spec.rdf = false;
+  spec.margin = 1;
+  spec.profile_bin = 10 / kMaxProfileSlabs / 2;
+  try {
+    measure(lattice, spec, 0.5);
+    FAIL() << "accepted";
+  } catch (const common::SettingError& e) {
+    EXPECT_EQ(e.key(), "profile_bin");
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("more than the 1e+07 a profile may have; give at least 1e-06"));
+  }
+  spec.profile_bin = 0.01;
+  EXPECT_EQ(measure(lattice, spec, 0.5).profile.size(), 1000u);
 }
 
 // A packing with no slab in its lower half keeps the bulk window.
