@@ -266,6 +266,12 @@ def random_row_tail(cpd, rec, prev):
             f"{mesh_wall(rec):.1f} | {solve_wall(rec):.1f} |")
 
 
+# The table of a packing meshed at several resolutions, errors against its finest mesh (the random packing's and the
+# mirror series'); random_row_tail gives the columns from the extrapolation on.
+FINEST_HEADER = ["| cells per D | cells | k (m²) | vs finest | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
+                 "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+
+
 def series_section(d, prefix, cpds, title, intro):
     """A table of one packing meshed at several resolutions (keys `prefix cpd=N`), each mesh on its own, with the
     linear extrapolation of each neighbouring pair and of the coarsest and finest if they are a factor 2 apart."""
@@ -364,9 +370,7 @@ def mirror_section(d, prefix, cpds, title, intro):
     if len(rows) < 2:
         return []
     out = ["", f"### {title}", "", intro + f" Today's meshing defaults, {RANDOM_NP} ranks; each row `--set "
-           "mesh.cells_per_diameter=N --set flow.extrapolate=false`. Errors against the finest mesh.", "",
-           "| cells per D | cells | k (m²) | vs finest | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
-           "cells cut | coupling | mesh (s) | solve (s) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "mesh.cells_per_diameter=N --set flow.extrapolate=false`. Errors against the finest mesh.", "", *FINEST_HEADER]
     finest = rows[-1][1]
     prev = None
     for cpd, rec in rows:
@@ -536,10 +540,7 @@ def report(cache):
                 "sample box (4 diameters, periodic, placed where its faces are clearest: docs/meshing.md), errors against "
                 f"the finest mesh that ran ({fine_cpd} cells per D). `cells cut`: broken cells that snappyHexMesh left "
                 "(inverted, or on wrongly oriented or folded faces) and Allrun cut out. `coupling`: SIMPLEC, or SIMPLE "
-                "where SIMPLEC diverged (docs/flow.md).", "",
-                "| cells per D | cells | k (m²) | vs finest | linear extrapolation with the row above (m²) | mesh porosity | box porosity | "
-                "cells cut | coupling | mesh (s) | solve (s) |",
-                "|---|---|---|---|---|---|---|---|---|---|---|"]
+                "where SIMPLEC diverged (docs/flow.md).", "", *FINEST_HEADER]
         xs, ys, notes = [], [], []
         prev = None  # (cells per D, k) of the row above
         for cpd in RANDOM_CPD:

@@ -389,13 +389,14 @@ def mirror_table(cache):
                        f"{statistics.fmean(r['porosity_box'] - r['packing_porosity'] for r in v['periodic']):+.4f} | "
                        f"{statistics.fmean(r['porosity_box'] - r['packing_porosity'] for r in v['mirror']):+.4f} |")
         out += ["", "| faces | k_inf (m^2) | error at 4 D | at 8 D | at 12 D |", "|---|---|---|---|---|"]
+        k_inf = {}  # faces: the least-squares line k = k_inf + c / height through the heights' means
         for kind, pts in means.items():
             xs = [1 / h for h, _ in pts]
             ys = [k for _, k in pts]
             mx, my = statistics.fmean(xs), statistics.fmean(ys)
             c = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-            k_inf = my - c * mx
-            out.append(f"| {kind} | {k_inf:.4g} | " + " | ".join(f"{100 * c / h / k_inf:+.1f}%" for h in (4, 8, 12)) + " |")
+            k_inf[kind] = my - c * mx
+            out.append(f"| {kind} | {k_inf[kind]:.4g} | " + " | ".join(f"{100 * c / h / k_inf[kind]:+.1f}%" for h in (4, 8, 12)) + " |")
         # For a budget of cells, K boxes of n cells give a standard error of sd / sqrt(K) = sd sqrt(n / budget): the boxes'
         # sd times sqrt(n) compares shapes at equal cost.
         shapes = [(f"4 x 4 x {h}", v["mirror"]) for h, v in sorted(by_height.items())]
@@ -409,11 +410,6 @@ def mirror_table(cache):
                     "tall, −1.6% 8 D tall; the heights' means −3.4% and −0.5%), so where a box must stay narrow, K/2 boxes twice "
                     "as tall cost about the same precision for less bias. `[flow] samples` still cuts cubes.", "",
                 "| box (D) | boxes | cells per box | sd of k | sd √(cells / 10⁵) | mean k against the 4 D column's mirror k_inf (the cubes: other packings) |", "|---|---|---|---|---|---|"]
-        k_inf_mirror = None
-        xs = [1 / h for h, _ in means["mirror"]]
-        ys = [k for _, k in means["mirror"]]
-        mx, my = statistics.fmean(xs), statistics.fmean(ys)
-        k_inf_mirror = my - sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs) * mx
         for label, recs in shapes:
             if len(recs) < 2:
                 continue
@@ -421,7 +417,7 @@ def mirror_table(cache):
             cv = statistics.stdev(ks) / statistics.fmean(ks)
             cells = statistics.fmean(r["cells"] for r in recs)
             out.append(f"| {label} | {len(ks)} | {cells:.3g} | {100 * cv:.1f}% | {100 * cv * math.sqrt(cells / 1e5):.1f}% | "
-                       f"{100 * (statistics.fmean(ks) / k_inf_mirror - 1):+.1f}% |")
+                       f"{100 * (statistics.fmean(ks) / k_inf['mirror'] - 1):+.1f}% |")
     known = Cache(ROOT / "bench" / "results" / "mirror_bias.json").data
     heights = sorted({r.get("height", 1) for r in known.values()})
     if known:
@@ -469,13 +465,14 @@ def presets_table(cache):
                 f"16-cell mesh of its own: [accuracy-cost.md](accuracy-cost.md#with-mirror-z-faces)), 2 ranks, `--only presets`. "
                 "If the spread between boxes were partly the mesh's, standard would spread less.", "",
                 "| preset | boxes | mean k (m^2) | sd of k | se of the mean | Allrun per box, mean (s) | peak (GB) |", "|---|---|---|---|---|---|---|"]
+        cv = {}  # preset column: the boxes' sd of k over their mean
         for label, col in (("draft", 0), ("standard", 1)):
             ks = [pair[col]["k"] for pair in pairs]
-            m, sd = statistics.fmean(ks), statistics.stdev(ks)
-            out.append(f"| {label} | {len(ks)} | {m:.4g} | {100 * sd / m:.1f}% | {100 * sd / m / math.sqrt(len(ks)):.1f}% | "
+            m = statistics.fmean(ks)
+            cv[col] = statistics.stdev(ks) / m
+            out.append(f"| {label} | {len(ks)} | {m:.4g} | {100 * cv[col]:.1f}% | {100 * cv[col] / math.sqrt(len(ks)):.1f}% | "
                        f"{statistics.fmean(pair[col]['allrun_wall'] for pair in pairs):.0f} | {max(pair[col]['peak_kB'] for pair in pairs) / 1e6:.2f} |")
         ratio = [st["k"] / d["k"] for d, st in pairs]
-        cv = {col: statistics.stdev([pair[col]["k"] for pair in pairs]) / statistics.fmean([pair[col]["k"] for pair in pairs]) for col in (0, 1)}
         out += ["", f"Standard over draft, box by box: mean {statistics.fmean(ratio):.3f}, sd {statistics.stdev(ratio):.3f} "
                     f"({min(ratio):.3f} to {max(ratio):.3f}). So the spread that draft measures is the boxes' own, not the mesh's: "
                     f"standard moves every box's k by about the same factor and spreads the boxes by {100 * cv[1]:.1f}% against "
